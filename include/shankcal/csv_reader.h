@@ -1,0 +1,55 @@
+// Reading recordings from CSV files (DESIGN.md, "File contract").
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "shankcal/recording.h"
+
+namespace shankcal {
+
+enum class GyroUnit { kRadPerSecond, kDegPerSecond };
+
+// Parses "rad/s" or "deg/s"; throws UsageError naming --gyro-unit otherwise.
+GyroUnit ParseGyroUnit(std::string_view text);
+
+// Maps the file's axes onto the sensor frame, with signs. "-z,y,x" means
+// S.x = -file.z, S.y = file.y, S.z = file.x. Only proper rotations are accepted: a
+// mirrored mapping would silently flip the sense of every rotation.
+class AxisMapping {
+ public:
+  AxisMapping() : sensor_from_file_(Eigen::Matrix3d::Identity()) {}
+
+  // Throws UsageError naming --axes for a malformed, repeated or mirrored mapping.
+  static AxisMapping Parse(std::string_view spec);
+
+  const Eigen::Matrix3d& sensor_from_file() const { return sensor_from_file_; }
+  Eigen::Vector3d Apply(const Eigen::Vector3d& file_vector) const {
+    return sensor_from_file_ * file_vector;
+  }
+
+ private:
+  explicit AxisMapping(const Eigen::Matrix3d& m) : sensor_from_file_(m) {}
+  Eigen::Matrix3d sensor_from_file_;
+};
+
+struct CsvReadOptions {
+  // Unit of the gx,gy,gz columns. Default: rad/s (DESIGN.md).
+  GyroUnit gyro_unit = GyroUnit::kRadPerSecond;
+  // File axes onto sensor axes. Default: identity.
+  AxisMapping axes;
+};
+
+// Reads a recording. Required columns: t (s, strictly increasing), gx, gy, gz. Optional:
+// ax, ay, az (m/s^2). Other columns are ignored; columns may come in any order. A UTF-8
+// BOM, CRLF line ends and a missing final newline are accepted. Throws InputError naming
+// the file, the line and the column of the first problem.
+Recording ReadRecordingCsv(const std::string& path, const CsvReadOptions& options = {});
+
+// The same on text in memory; `name` stands for the file name in messages.
+Recording ParseRecordingCsv(std::string_view text, const std::string& name,
+                            const CsvReadOptions& options = {});
+
+}  // namespace shankcal

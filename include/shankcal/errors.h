@@ -1,0 +1,64 @@
+// Error types that the CLI maps onto exit codes (README, "Exit codes").
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace shankcal {
+
+// Exit codes of the `shankcal` tool.
+enum class ExitCode : int {
+  kOk = 0,
+  kUsage = 1,          // bad command-line options
+  kBadInput = 2,       // unreadable or malformed input file
+  kUnobservable = 3,   // the recording holds no walking: the offset cannot be estimated
+  kSolverFailure = 4,  // the solver did not reach a usable solution
+  kOutputFailure = 5,  // an output could not be written
+};
+
+// A malformed input file. The message names the file, the 1-based line (the header is
+// line 1, so `sed -n Np` shows the culprit) and, where known, the column.
+class InputError : public std::runtime_error {
+ public:
+  InputError(const std::string& file, std::size_t line, const std::string& column,
+             const std::string& what)
+      : std::runtime_error(Format(file, line, column, what)),
+        file_(file), line_(line), column_(column) {}
+
+  const std::string& file() const { return file_; }
+  std::size_t line() const { return line_; }  // 0 when the error is not tied to a line
+  const std::string& column() const { return column_; }
+
+ private:
+  static std::string Format(const std::string& file, std::size_t line,
+                            const std::string& column, const std::string& what) {
+    std::string message = file;
+    if (line > 0) message += ":" + std::to_string(line);
+    if (!column.empty()) message += ": column '" + column + "'";
+    return message + ": " + what;
+  }
+  std::string file_;
+  std::size_t line_;
+  std::string column_;
+};
+
+// A bad option value (for example a mirrored axis mapping). The message names the option.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The offset is not observable from this recording (no walking).
+class UnobservableError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The solver did not converge to a usable solution.
+class SolverError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace shankcal

@@ -1,0 +1,79 @@
+// Synthetic shank gyro recordings with known truth, for tests, benchmarks and the
+// paper's experiments (datasets/*.json).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "shankcal/recording.h"
+
+namespace shankcal {
+
+// What the wearer is doing. Labels as written in TRUTH.csv.
+enum class Activity { kWalk, kCurve, kTurn, kStairsUp, kStairsDown, kRest, kFidget };
+const char* ActivityLabel(Activity activity);
+
+// One bout of the scenario's schedule.
+struct ActivityBout {
+  Activity activity = Activity::kWalk;
+  double duration_s = 60.0;
+  // Walking speed for gait activities, m/s. Sets cadence and swing amplitude.
+  double speed_m_s = 1.3;
+  // Path radius for kCurve, m (the paper's Fig. 3 curve: about 65 m).
+  double curve_radius_m = 65.0;
+};
+
+// Everything that defines a synthetic recording. The units are in the names; defaults
+// give a healthy adult walking on level ground with a 100 Hz IMU.
+struct GaitScenario {
+  std::string name = "default";
+  double sample_rate_hz = 100.0;
+  // The schedule, played in order. When `hours` > 0 the simulator instead draws a
+  // daily-life schedule of that length (walking, curves, turns, stairs, rest, fidget).
+  std::vector<ActivityBout> bouts;
+  double hours = 0.0;
+
+  // Mounting offset theta(t): initial value, linear drift, and re-seat steps.
+  double offset_initial_deg = 12.0;
+  double offset_drift_deg_per_h = 10.0 / 14.0;
+  int reseat_steps = 0;          // number of sudden re-seats, at random rest times
+  double reseat_step_deg = 4.0;  // typical magnitude (sign random)
+
+  // Gyro error model, sensor frame.
+  double bias_initial_deg_s = 0.1;       // magnitude of the initial bias vector
+  double bias_drift_deg_s = 0.05;        // amplitude of the slow, temperature-like drift
+  double noise_density_deg_s = 0.05;     // white noise std per sample, deg/s
+
+  // Gait realism.
+  double stride_variability = 0.08;      // relative stride-to-stride variation
+  double off_axis_amplitude_deg_s = 25;  // ab/adduction and axial-rotation rate amplitude
+  double wobble_amplitude_deg_s = 8;     // soft-tissue wobble of the band
+  double heel_strike_shock_deg_s = 40;   // peak of the heel-strike transient
+  double stairs_axis_tilt_deg = 15;      // how far the stair swing axis leaves the level one
+};
+
+// Truth sampled on a regular grid (TRUTH.csv rows).
+struct SimulationTruth {
+  std::vector<double> t_s;
+  // The offset that the STL criterion finds in level walking (see simulator.cc).
+  std::vector<double> offset_deg;
+  std::vector<Eigen::Vector3d> bias_rad_s;
+  std::vector<Activity> activity;
+};
+
+struct Simulation {
+  Recording recording;  // t, gyro (rad/s, sensor frame), accel
+  SimulationTruth truth;
+};
+
+// Deterministic for a given scenario and seed.
+Simulation SimulateGait(const GaitScenario& scenario, std::uint64_t seed);
+
+// Reads a scenario JSON file (datasets/*.json). Throws InputError naming the file and
+// the field on bad content.
+GaitScenario LoadScenario(const std::string& path);
+
+}  // namespace shankcal
