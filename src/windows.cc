@@ -1,0 +1,92 @@
+#include "shankcal/windows.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "shankcal/errors.h"
+
+namespace shankcal {
+
+void WindowOptions::Validate() const {
+  if (!(length_s > 0.0) || !std::isfinite(length_s)) {
+    throw UsageError("--window must be a positive number of seconds, got " +
+                     std::to_string(length_s));
+  }
+  if (!(gap_factor > 1.0)) {
+    throw UsageError("gap factor must be greater than 1, got " + std::to_string(gap_factor));
+  }
+  if (!(min_fraction > 0.0 && min_fraction <= 1.0)) {
+    throw UsageError("minimum window fraction must be in (0, 1], got " +
+                     std::to_string(min_fraction));
+  }
+}
+
+namespace {
+
+double MedianStepS(const std::vector<double>& t_s) {
+  // A strided sample of the steps is enough for the median and keeps a 7-day file cheap.
+  const std::size_t step_count = t_s.size() - 1;
+  const std::size_t stride = std::max<std::size_t>(1, step_count / 200000);
+  std::vector<double> dt_s;
+  dt_s.reserve(step_count / stride + 1);
+  for (std::size_t k = 0; k < step_count; k += stride) dt_s.push_back(t_s[k + 1] - t_s[k]);
+  auto middle = dt_s.begin() + static_cast<std::ptrdiff_t>(dt_s.size() / 2);
+  std::nth_element(dt_s.begin(), middle, dt_s.end());
+  return *middle;
+}
+
+}  // namespace
+
+Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOptions& options) {
+  options.Validate();
+  Segmentation result;
+  if (t_s.size() < 2) return result;
+  result.median_dt_s = MedianStepS(t_s);
+  const double gap_threshold_s = options.gap_factor * result.median_dt_s;
+  const double min_span_s = options.min_fraction * options.length_s;
+  const double t0_s = t_s.front();
+  // Guards against t = 1.0 landing in cell 0 through rounding of (t - t0) / length.
+  const double cell_epsilon = 1e-9;
+  auto cell_of = [&](double t) {
+    return static_cast<long long>(std::floor((t - t0_s) / options.length_s + cell_epsilon));
+  };
+
+  Window open;
+  bool is_open = false;
+  long long open_cell = 0;
+  auto close = [&]() {
+    if (!is_open) return;
+    open.t_end_s = t_s[open.end_step];
+    if (open.t_end_s - open.t_start_s >= min_span_s - 1e-12) {
+      result.windows.push_back(open);
+    } else {
+      ++result.dropped_windows;
+    }
+    is_open = false;
+  };
+
+  const std::size_t step_count = t_s.size() - 1;
+  for (std::size_t k = 0; k < step_count; ++k) {
+    const double dt_s = t_s[k + 1] - t_s[k];
+    if (dt_s > gap_threshold_s) {
+      ++result.gap_count;
+      close();
+      continue;
+    }
+    const long long cell = cell_of(t_s[k]);
+    if (is_open && cell != open_cell) close();
+    if (!is_open) {
+      open = Window{};
+      open.first_step = k;
+      open.t_start_s = t_s[k];
+      open_cell = cell;
+      is_open = true;
+    }
+    open.end_step = k + 1;
+  }
+  close();
+  return result;
+}
+
+}  // namespace shankcal
