@@ -1,0 +1,561 @@
+// Reading recordings from CSV text (DESIGN.md, "File contract").
+//
+// A 14-hour day is about 5 million rows (200 MB), so the reader maps the whole file and
+// walks it with a pointer: std::from_chars for the numbers, no stream per field and no
+// allocation per row. Every problem is reported with the file's own 1-based line number
+// (the header is line 1), so `sed -n Np` shows the culprit.
+#include "shankcal/csv_reader.h"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "shankcal/errors.h"
+
+namespace shankcal {
+namespace {
+
+// No body-worn gyro measures more than this (about 2900 deg/s); a larger value almost
+// always means the file is in deg/s and was read as rad/s.
+constexpr double kMaxPlausibleGyroRadS = 50.0;
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+
+// What a header column feeds. The numeric roles double as indices into a row's values.
+enum Role : std::uint8_t { kT, kGx, kGy, kGz, kAx, kAy, kAz, kRoleCount, kIgnored };
+
+constexpr std::array<const char*, kRoleCount> kRoleNames = {"t",  "gx", "gy", "gz",
+                                                            "ax", "ay", "az"};
+
+bool IsBlank(char c) { return c == ' ' || c == '\t'; }
+
+std::string_view TrimBlanks(std::string_view text) {
+  while (!text.empty() && IsBlank(text.front())) text.remove_prefix(1);
+  while (!text.empty() && IsBlank(text.back())) text.remove_suffix(1);
+  return text;
+}
+
+// A field as it may appear in a message: bounded in length, and every byte outside
+// printable ASCII escaped, so binary garbage cannot wreck the terminal.
+std::string Printable(std::string_view field) {
+  constexpr std::size_t kMaxShown = 32;
+  std::string shown;
+  for (std::size_t i = 0; i < field.size() && i < kMaxShown; ++i) {
+    const auto byte = static_cast<unsigned char>(field[i]);
+    if (byte < 0x20 || byte >= 0x7f) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02X", static_cast<unsigned>(byte));
+      shown += escaped;
+    } else {
+      shown += field[i];
+    }
+  }
+  if (field.size() > kMaxShown) shown += "...";
+  return shown;
+}
+
+std::string FormatNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
+// A file saved as UTF-16 without a BOM shows NUL in every other byte of its ASCII text.
+bool LooksLikeNulInterleavedUtf16(std::string_view text) {
+  const std::size_t probed = std::min<std::size_t>(text.size(), 1024);
+  std::size_t nul_at_even = 0;
+  std::size_t nul_at_odd = 0;
+  for (std::size_t i = 0; i < probed; ++i) {
+    if (text[i] != '\0') continue;
+    if (i % 2 == 0) {
+      ++nul_at_even;
+    } else {
+      ++nul_at_odd;
+    }
+  }
+  // ASCII text in UTF-16 has NUL at (nearly) every position of one parity.
+  const std::size_t one_parity = probed / 2;
+  return one_parity > 0 && std::max(nul_at_even, nul_at_odd) * 10 >= one_parity * 8;
+}
+
+// Length of the UTF-8 sequence that starts `text`, or 0 when it is not valid UTF-8.
+std::size_t Utf8SequenceLength(std::string_view text) {
+  const auto lead = static_cast<unsigned char>(text[0]);
+  std::size_t length = 0;
+  if (lead < 0x80) return 1;
+  if (lead >= 0xC2 && lead <= 0xDF) length = 2;
+  if (lead >= 0xE0 && lead <= 0xEF) length = 3;
+  if (lead >= 0xF0 && lead <= 0xF4) length = 4;
+  if (length == 0 || text.size() < length) return 0;
+  for (std::size_t i = 1; i < length; ++i) {
+    if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) return 0;
+  }
+  return length;
+}
+
+// Reserves room for `count` elements and, on Linux, asks for transparent huge pages. A day
+// of samples fills a few hundred MB of fresh memory, and faulting it in 4 KB at a time
+// costs as much as the parse itself on some (virtualised) machines; 2 MB pages cut the
+// fault count 512-fold. Only a hint: ignored where unsupported or disabled.
+template <typename T>
+void ReserveLarge(std::vector<T>& values, std::size_t count) {
+  values.reserve(count);
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHugePageBytes = std::uintptr_t{2} << 20;
+  const auto begin = reinterpret_cast<std::uintptr_t>(values.data());
+  const std::uintptr_t end = begin + values.capacity() * sizeof(T);
+  const std::uintptr_t huge_begin = (begin + kHugePageBytes - 1) & ~(kHugePageBytes - 1);
+  const std::uintptr_t huge_end = end & ~(kHugePageBytes - 1);
+  if (huge_end > huge_begin) {
+    ::madvise(reinterpret_cast<void*>(huge_begin), huge_end - huge_begin, MADV_HUGEPAGE);
+  }
+#endif
+}
+
+class CsvParser {
+ public:
+  CsvParser(std::string_view text, const std::string& name, const CsvReadOptions& options)
+      : text_(text), name_(name), options_(options) {}
+
+  Recording Parse();
+
+ private:
+  [[noreturn]] void Fail(std::size_t line, const std::string& column,
+                         const std::string& what) const {
+    throw InputError(name_, line, column, what);
+  }
+
+  void RefuseNonText() const;
+  // Reads the header from `cursor_`, fills roles_ and names_, and leaves `cursor_` at the
+  // start of line 2.
+  void ParseHeader();
+  void CheckHeaderIsText(std::string_view header) const;
+  std::size_t EstimateRowCount() const;
+  // True when only blank lines remain from `from` on.
+  bool OnlyBlankLinesFrom(const char* from) const;
+  // Parses one number that starts at `field`; returns the position just past it and its
+  // trailing blanks, which must be a field or line end.
+  const char* ParseNumber(const char* field, std::size_t column, double* value) const;
+  // Counts the fields of the line that starts at `line_start`, for the too-many message.
+  std::size_t CountFields(const char* line_start) const;
+  [[noreturn]] void FailRowLength(std::size_t found_fields) const;
+
+  std::string_view text_;
+  const std::string& name_;
+  const CsvReadOptions& options_;
+
+  const char* cursor_ = nullptr;
+  const char* end_ = nullptr;
+  std::size_t line_ = 1;
+  std::vector<Role> roles_;         // one per header column
+  std::vector<std::string> names_;  // the trimmed header names
+  bool has_accel_ = false;
+};
+
+void CsvParser::RefuseNonText() const {
+  const auto starts_with = [this](std::string_view prefix) {
+    return text_.substr(0, prefix.size()) == prefix;
+  };
+  if (starts_with("\xFF\xFE") || starts_with("\xFE\xFF")) {
+    Fail(0, "", "looks like UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8");
+  }
+  if (starts_with("\x1F\x8B")) Fail(0, "", "looks gzip-compressed; decompress it first");
+  if (starts_with("PK\x03\x04")) {
+    Fail(0, "", "looks like a ZIP archive (an .xlsx workbook?); export it as CSV");
+  }
+  const void* first_nul = std::memchr(text_.data(), '\0', text_.size());
+  if (first_nul == nullptr) return;
+  if (LooksLikeNulInterleavedUtf16(text_)) {
+    Fail(0, "", "looks like UTF-16 (NUL bytes between the characters); save it as UTF-8");
+  }
+  const auto nul_offset =
+      static_cast<std::size_t>(static_cast<const char*>(first_nul) - text_.data());
+  const std::size_t nul_line =
+      1 + static_cast<std::size_t>(std::count(text_.data(), text_.data() + nul_offset, '\n'));
+  Fail(nul_line, "", "contains a NUL byte: this is a binary file, not CSV text");
+}
+
+void CsvParser::CheckHeaderIsText(std::string_view header) const {
+  for (std::size_t i = 0; i < header.size();) {
+    const std::size_t length = Utf8SequenceLength(header.substr(i));
+    if (length == 0) {
+      Fail(1, "", "the header is not UTF-8 text (" + Printable(header) +
+                      "): a binary file, or text in another encoding? save it as UTF-8");
+    }
+    i += length;
+  }
+  for (const char c : header) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '\r') {
+      Fail(1, "", "carriage return inside the header: the file seems to use old Mac (CR-only) "
+                  "line ends; save it with LF or CRLF line ends");
+    }
+    if ((byte < 0x20 && c != '\t') || byte == 0x7f) {
+      Fail(1, "", "the header holds control bytes (" + Printable(header) +
+                      "): this looks like a binary file, not CSV text");
+    }
+  }
+}
+
+void CsvParser::ParseHeader() {
+  const char* header_end = std::find(cursor_, end_, '\n');
+  std::string_view header(cursor_, static_cast<std::size_t>(header_end - cursor_));
+  if (!header.empty() && header.back() == '\r') header.remove_suffix(1);
+  CheckHeaderIsText(header);
+
+  std::size_t name_start = 0;
+  while (true) {
+    const std::size_t comma = header.find(',', name_start);
+    const std::size_t name_end = comma == std::string_view::npos ? header.size() : comma;
+    names_.emplace_back(TrimBlanks(header.substr(name_start, name_end - name_start)));
+    if (comma == std::string_view::npos) break;
+    name_start = comma + 1;
+  }
+
+  std::array<bool, kRoleCount> role_seen{};
+  roles_.assign(names_.size(), kIgnored);
+  for (std::size_t column = 0; column < names_.size(); ++column) {
+    const std::string& name = names_[column];
+    if (name.empty()) continue;
+    for (std::size_t earlier = 0; earlier < column; ++earlier) {
+      if (names_[earlier] == name) {
+        Fail(1, name, "appears twice in the header (columns " +
+                          std::to_string(earlier + 1) + " and " + std::to_string(column + 1) +
+                          ")");
+      }
+    }
+    for (std::size_t role = 0; role < kRoleCount; ++role) {
+      if (name == kRoleNames[role]) {
+        roles_[column] = static_cast<Role>(role);
+        role_seen[role] = true;
+      }
+    }
+  }
+
+  for (const Role required : {kT, kGx, kGy, kGz}) {
+    if (role_seen[required]) continue;
+    std::string what = std::string("missing required column '") + kRoleNames[required] +
+                       "' (the header must name t, gx, gy, gz";
+    if (names_.size() == 1 && header.find_first_of(";\t") != std::string_view::npos) {
+      what += "; the columns seem separated by ';' or tabs, but shankcal needs commas";
+    } else {
+      what += "; it has: " + Printable(header);
+    }
+    Fail(1, kRoleNames[required], what + ")");
+  }
+  has_accel_ = role_seen[kAx] || role_seen[kAy] || role_seen[kAz];
+  if (has_accel_) {
+    for (const Role accel : {kAx, kAy, kAz}) {
+      if (!role_seen[accel]) {
+        Fail(1, kRoleNames[accel],
+             std::string("missing column '") + kRoleNames[accel] +
+                 "': accelerometer columns ax, ay, az come as all three or none");
+      }
+    }
+  }
+
+  cursor_ = header_end == end_ ? end_ : header_end + 1;
+  line_ = 2;
+}
+
+std::size_t CsvParser::EstimateRowCount() const {
+  // Counting every line end would cost a pass over the whole file, so the count is
+  // extrapolated from the first lines and rounded up generously: reserved but untouched
+  // capacity costs address space, not memory, while a regrowth would copy every sample.
+  constexpr std::size_t kSampledLines = 4096;
+  const char* sample_end = cursor_;
+  std::size_t sampled_lines = 0;
+  while (sampled_lines < kSampledLines && sample_end != end_) {
+    const void* newline =
+        std::memchr(sample_end, '\n', static_cast<std::size_t>(end_ - sample_end));
+    sample_end = newline == nullptr ? end_ : static_cast<const char*>(newline) + 1;
+    ++sampled_lines;
+  }
+  if (sample_end == end_) return sampled_lines;
+  const auto sampled_bytes = static_cast<double>(sample_end - cursor_);
+  const auto total_bytes = static_cast<double>(end_ - cursor_);
+  return static_cast<std::size_t>(1.25 * total_bytes / sampled_bytes *
+                                  static_cast<double>(sampled_lines)) + 1024;
+}
+
+bool CsvParser::OnlyBlankLinesFrom(const char* from) const {
+  return std::all_of(from, end_, [](char c) {
+    return IsBlank(c) || c == '\r' || c == '\n';
+  });
+}
+
+const char* CsvParser::ParseNumber(const char* field, std::size_t column,
+                                   double* value) const {
+  const char* p = field;
+  while (p != end_ && IsBlank(*p)) ++p;
+  const char* number_start = p;
+  // std::from_chars refuses a leading '+', which some loggers write.
+  if (p != end_ && *p == '+' && p + 1 != end_ &&
+      (std::isdigit(static_cast<unsigned char>(p[1])) || p[1] == '.')) {
+    ++p;
+  }
+  const std::from_chars_result parsed = std::from_chars(p, end_, *value);
+  const char* after = parsed.ptr;
+  if (parsed.ec == std::errc()) {
+    while (after != end_ && IsBlank(*after)) ++after;
+  }
+  const bool at_field_end =
+      after == end_ || *after == ',' || *after == '\n' || *after == '\r';
+  if (parsed.ec == std::errc() && at_field_end) {
+    if (!std::isfinite(*value)) {
+      Fail(line_, names_[column],
+           "'" + Printable(std::string_view(number_start,
+                                            static_cast<std::size_t>(after - number_start))) +
+               "' is not a finite number");
+    }
+    return after;
+  }
+
+  // Something is wrong with this field: say what, quoting it.
+  const char* field_end = number_start;
+  while (field_end != end_ && *field_end != ',' && *field_end != '\n' && *field_end != '\r') {
+    ++field_end;
+  }
+  const std::string_view field_text = TrimBlanks(
+      std::string_view(number_start, static_cast<std::size_t>(field_end - number_start)));
+  if (field_text.empty()) Fail(line_, names_[column], "empty field");
+  if (parsed.ec == std::errc::result_out_of_range) {
+    Fail(line_, names_[column], "'" + Printable(field_text) + "' is out of range for a double");
+  }
+  Fail(line_, names_[column], "'" + Printable(field_text) + "' is not a number");
+}
+
+std::size_t CsvParser::CountFields(const char* line_start) const {
+  const char* line_end = std::find(line_start, end_, '\n');
+  return 1 + static_cast<std::size_t>(std::count(line_start, line_end, ','));
+}
+
+void CsvParser::FailRowLength(std::size_t found_fields) const {
+  const std::string expected = std::to_string(names_.size());
+  if (found_fields > names_.size()) {
+    Fail(line_, "", "too many fields: the header has " + expected + " columns, this row has " +
+                        std::to_string(found_fields));
+  }
+  Fail(line_, names_[found_fields],
+       "too few fields: the header has " + expected + " columns, this row has " +
+           std::to_string(found_fields));
+}
+
+Recording CsvParser::Parse() {
+  cursor_ = text_.data();
+  end_ = text_.data() + text_.size();
+  if (text_.empty()) Fail(0, "", "empty file");
+  RefuseNonText();
+  if (text_.substr(0, 3) == "\xEF\xBB\xBF") cursor_ += 3;  // UTF-8 byte-order mark
+  if (OnlyBlankLinesFrom(cursor_)) Fail(0, "", "empty file");
+
+  ParseHeader();
+  if (OnlyBlankLinesFrom(cursor_)) Fail(0, "", "no data rows (the file holds only a header)");
+
+  Recording recording;
+  recording.source = name_;
+  const std::size_t row_capacity = EstimateRowCount();
+  ReserveLarge(recording.t_s, row_capacity);
+  ReserveLarge(recording.gyro_rad_s, row_capacity);
+  if (has_accel_) ReserveLarge(recording.accel_m_s2, row_capacity);
+
+  const std::size_t column_count = roles_.size();
+  const Role* roles = roles_.data();
+  std::array<double, kRoleCount> row{};
+  // Local copies, so the loop does not reload them through the options reference.
+  const Eigen::Matrix3d sensor_from_file = options_.axes.sensor_from_file();
+  const bool in_deg_s = options_.gyro_unit == GyroUnit::kDegPerSecond;
+  const Eigen::Matrix3d gyro_rad_s_from_file =
+      sensor_from_file * (in_deg_s ? kRadPerDeg : 1.0);
+
+  // Tracked in the file's unit and axes, so the message can name the file's column.
+  double largest_gyro_abs = 0.0;
+  std::size_t largest_gyro_line = 0;
+  Role largest_gyro_role = kGx;
+  double previous_t_s = -std::numeric_limits<double>::infinity();
+
+  while (cursor_ != end_) {
+    const char* line_start = cursor_;
+    // A blank line ends the data if nothing but blank lines follows; inside the data it
+    // is a broken row.
+    const char* first_visible = line_start;
+    while (first_visible != end_ && (IsBlank(*first_visible) || *first_visible == '\r')) {
+      ++first_visible;
+    }
+    if (first_visible == end_ || *first_visible == '\n') {
+      if (OnlyBlankLinesFrom(line_start)) break;
+      Fail(line_, "", "empty line inside the data");
+    }
+
+    const char* p = line_start;
+    for (std::size_t column = 0; column < column_count; ++column) {
+      if (column > 0) {
+        if (p == end_ || *p != ',') FailRowLength(column);
+        ++p;
+      }
+      const Role role = roles[column];
+      if (role == kIgnored) {
+        while (p != end_ && *p != ',' && *p != '\n' && *p != '\r') ++p;
+      } else {
+        p = ParseNumber(p, column, &row[role]);
+      }
+    }
+    if (p != end_ && *p == ',') FailRowLength(CountFields(line_start));
+    if (p != end_ && *p == '\r') ++p;
+    if (p != end_) {
+      if (*p != '\n') {
+        Fail(line_, "", "stray carriage return inside the row (old Mac line ends?)");
+      }
+      ++p;
+    }
+
+    if (!(row[kT] > previous_t_s)) {
+      Fail(line_, kRoleNames[kT],
+           "t = " + FormatNumber(row[kT]) +
+               (row[kT] == previous_t_s ? " repeats" : " goes back from") +
+               " the previous row's t = " + FormatNumber(previous_t_s) +
+               "; timestamps must be strictly increasing");
+    }
+    previous_t_s = row[kT];
+
+    for (const Role gyro : {kGx, kGy, kGz}) {
+      if (std::abs(row[gyro]) > largest_gyro_abs) {
+        largest_gyro_abs = std::abs(row[gyro]);
+        largest_gyro_line = line_;
+        largest_gyro_role = gyro;
+      }
+    }
+
+    recording.t_s.push_back(row[kT]);
+    recording.gyro_rad_s.push_back(gyro_rad_s_from_file *
+                                   Eigen::Vector3d(row[kGx], row[kGy], row[kGz]));
+    if (has_accel_) {
+      recording.accel_m_s2.push_back(sensor_from_file *
+                                     Eigen::Vector3d(row[kAx], row[kAy], row[kAz]));
+    }
+    cursor_ = p;
+    ++line_;
+  }
+
+  const double largest_gyro_rad_s = largest_gyro_abs * (in_deg_s ? kRadPerDeg : 1.0);
+  if (largest_gyro_rad_s > kMaxPlausibleGyroRadS) {
+    const std::string column = kRoleNames[largest_gyro_role];
+    const std::string reading =
+        "|" + column + "| = " + FormatNumber(largest_gyro_abs) + (in_deg_s ? " deg/s" : "");
+    if (in_deg_s) {
+      Fail(largest_gyro_line, column,
+           reading + " is " + FormatNumber(largest_gyro_rad_s) +
+               " rad/s, more than any body-worn gyro measures (" +
+               FormatNumber(kMaxPlausibleGyroRadS) +
+               " rad/s); check the gyro unit and the columns");
+    }
+    Fail(largest_gyro_line, column,
+         reading + " exceeds " + FormatNumber(kMaxPlausibleGyroRadS) +
+             " rad/s, more than any body-worn gyro measures: the values look like deg/s; "
+             "if so, pass --gyro-unit deg/s");
+  }
+  return recording;
+}
+
+// The bytes of a whole file. A regular file is mapped rather than read: a read copies
+// 200 MB into fresh pages, which costs more than the parse on some machines, while a
+// populated mapping hands over the page cache directly. Other files (pipes, /dev/stdin)
+// are read. A file truncated by another process while mapped would raise SIGBUS; a
+// recording being appended to is safe, since only its current length is mapped.
+class FileBytes {
+ public:
+  explicit FileBytes(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) FailToOpen(path, errno);
+    struct FdCloser {
+      int fd;
+      ~FdCloser() { ::close(fd); }
+    } closer{fd};
+
+    struct stat info {};
+    if (::fstat(fd, &info) != 0) FailToOpen(path, errno);
+    if (S_ISDIR(info.st_mode)) FailToOpen(path, EISDIR);
+    if (S_ISREG(info.st_mode) && info.st_size > 0) {
+      const auto size = static_cast<std::size_t>(info.st_size);
+      void* mapped = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | kPopulateFlag, fd, 0);
+      if (mapped != MAP_FAILED) {
+        mapped_ = static_cast<const char*>(mapped);
+        mapped_size_ = size;
+        return;
+      }
+      // Some file systems cannot map; reading still works.
+    }
+    ReadAll(path, fd);
+  }
+  ~FileBytes() {
+    if (mapped_ != nullptr) ::munmap(const_cast<char*>(mapped_), mapped_size_);
+  }
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+
+  std::string_view view() const {
+    return mapped_ != nullptr ? std::string_view(mapped_, mapped_size_) : read_;
+  }
+
+ private:
+#ifdef MAP_POPULATE
+  static constexpr int kPopulateFlag = MAP_POPULATE;  // map all pages now, not one by one
+#else
+  static constexpr int kPopulateFlag = 0;
+#endif
+
+  [[noreturn]] static void FailToOpen(const std::string& path, int error_number) {
+    throw InputError(path, 0, "", std::string("cannot open: ") + std::strerror(error_number));
+  }
+
+  void ReadAll(const std::string& path, int fd) {
+    char chunk[1 << 16];
+    while (true) {
+      const ssize_t got = ::read(fd, chunk, sizeof chunk);
+      if (got == 0) return;
+      if (got < 0) {
+        if (errno == EINTR) continue;
+        throw InputError(path, 0, "", std::string("cannot read: ") + std::strerror(errno));
+      }
+      read_.append(chunk, static_cast<std::size_t>(got));
+    }
+  }
+
+  const char* mapped_ = nullptr;
+  std::size_t mapped_size_ = 0;
+  std::string read_;
+};
+
+}  // namespace
+
+GyroUnit ParseGyroUnit(std::string_view text) {
+  if (text == "rad/s" || text == "rad_s") return GyroUnit::kRadPerSecond;
+  if (text == "deg/s" || text == "deg_s") return GyroUnit::kDegPerSecond;
+  throw UsageError("--gyro-unit: '" + Printable(text) +
+                   "' is not a known unit; use rad/s or deg/s");
+}
+
+Recording ParseRecordingCsv(std::string_view text, const std::string& name,
+                            const CsvReadOptions& options) {
+  return CsvParser(text, name, options).Parse();
+}
+
+Recording ReadRecordingCsv(const std::string& path, const CsvReadOptions& options) {
+  const FileBytes file(path);
+  return ParseRecordingCsv(file.view(), path, options);
+}
+
+}  // namespace shankcal
