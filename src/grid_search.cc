@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <string>
-#include <thread>
 
 #include "shankcal/errors.h"
 #include "shankcal/stl.h"
+#include "parallel_for.h"
 
 namespace shankcal {
 
@@ -94,8 +94,7 @@ std::vector<GridWindowResult> RunGridSearch(const Recording& recording,
   const std::vector<Window>& windows = segmentation.windows;
   std::vector<GridWindowResult> results(windows.size());
 
-  // Each thread owns a contiguous block of windows and writes only its own results, so
-  // the output is identical for any thread count.
+  // Each window's result depends on that window alone: identical for any thread count.
   auto work = [&](std::size_t begin, std::size_t end) {
     std::vector<StepHalfChord> steps;
     std::vector<double> stl_rad;
@@ -104,21 +103,7 @@ std::vector<GridWindowResult> RunGridSearch(const Recording& recording,
       results[w] = Summarize(windows[w], table, stl_rad);
     }
   };
-  const std::size_t thread_count =
-      std::min<std::size_t>(static_cast<std::size_t>(options.threads),
-                            std::max<std::size_t>(1, windows.size()));
-  if (thread_count <= 1) {
-    work(0, windows.size());
-    return results;
-  }
-  std::vector<std::thread> workers;
-  const std::size_t block = (windows.size() + thread_count - 1) / thread_count;
-  for (std::size_t t = 0; t < thread_count; ++t) {
-    const std::size_t begin = std::min(windows.size(), t * block);
-    const std::size_t end = std::min(windows.size(), begin + block);
-    workers.emplace_back(work, begin, end);
-  }
-  for (std::thread& worker : workers) worker.join();
+  internal::ParallelForBlocks(windows.size(), options.threads, work);
   return results;
 }
 

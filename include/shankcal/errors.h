@@ -49,6 +49,12 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An output file could not be written (missing directory, no permission, disk full).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // The offset is not observable from this recording (no walking).
 class UnobservableError : public std::runtime_error {
  public:

@@ -1,0 +1,42 @@
+// Writing shankcal's files (DESIGN.md, "File contract"). Every writer is atomic
+// (output_files.h) and throws OutputError when it cannot write.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "shankcal/calibration.h"
+#include "shankcal/grid_search.h"
+#include "shankcal/recording.h"
+#include "shankcal/simulator.h"
+
+namespace shankcal {
+
+// t,gx,gy,gz[,ax,ay,az]: rad/s and m/s^2, sensor frame.
+void WriteRecordingCsv(const std::string& path, const Recording& recording);
+
+// t,offset_deg,bx,by,bz,activity.
+void WriteTruthCsv(const std::string& path, const SimulationTruth& truth);
+
+// t,grid_deg,stl_min_rad,stl_mean_rad: one row per window.
+void WriteGridCsv(const std::string& path, const std::vector<GridWindowResult>& grid);
+
+// What produced a result, for reproducing it.
+struct RunInfo {
+  std::string input_path;
+  std::string gyro_unit = "rad/s";
+  std::string axes = "x,y,z";
+  std::string command_line;
+};
+
+// The calibration JSON (README, "OUT.json"). Its text is a function of the inputs alone,
+// except solver.time_s.
+std::string CalibrationJson(const CalibrationResult& result, const CalibrationOptions& options,
+                            const RunInfo& run);
+void WriteCalibrationJson(const std::string& path, const CalibrationResult& result,
+                          const CalibrationOptions& options, const RunInfo& run);
+
+// One row per window: t,offset_deg,sigma_deg,grid_deg,weight,used,role,bx,by,bz.
+void WriteOffsetCsv(const std::string& path, const CalibrationResult& result);
+
+}  // namespace shankcal

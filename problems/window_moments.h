@@ -1,0 +1,101 @@
+// Per-window weighted rate moments: everything the calibration's window residual needs,
+// so that a solver iteration touches each sample once per reweighting, not once per
+// evaluation.
+//
+// The window's smoothed STL (rate form, pseudo-Huber with scale eps):
+//
+//   S(theta, b) = sum_k dt_k ( sqrt(|P_u (g_k - b)|^2 + eps^2) - eps ),
+//   P_u = I - u u^T,  u = u(theta),  so |P_u w| = |w x u|.
+//
+// sqrt(x + eps^2) is concave in x, so at the current (theta0, b0) it lies below its tangent:
+//
+//   sqrt(x + eps^2) <= sqrt(x0 + eps^2) + (x - x0) c,   c = 1 / (2 sqrt(x0 + eps^2)).
+//
+// Minimising the tangent bound (a majorizer) never increases S. The bound is a weighted
+// quadratic form, sum_k c_k dt_k |P_u (g_k - b)|^2 = tr(P_u C(b)), with
+//
+//   C(b) = sum_k c_k dt_k (g_k - b)(g_k - b)^T = C0 + m0 (b - m)(b - m)^T,
+//   m0 = sum c_k dt_k,  m = sum c_k dt_k g_k / m0,  C0 = sum c_k dt_k (g_k - m)(g_k - m)^T.
+//
+// The moments (m0, m, C0) are all a window contributes.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+#include "shankcal/recording.h"
+#include "shankcal/stl.h"
+#include "shankcal/windows.h"
+
+namespace shankcal::problems {
+
+struct WindowMoments {
+  double m0 = 0.0;                                  // s^2/rad (sum of c dt)
+  Eigen::Vector3d mean_rate_rad_s = Eigen::Vector3d::Zero();  // m
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();          // C0, rad/s
+  double smoothed_stl_rad = 0.0;                    // S at (theta0, b0)
+};
+
+// One pass over the window's samples at the current estimate (theta0, b0).
+inline WindowMoments ReweightedMoments(const Recording& recording, const Window& window,
+                                       double theta_rad, const Eigen::Vector3d& bias_rad_s,
+                                       double epsilon_rad_s) {
+  const Eigen::Vector3d u = FlexionAxis(theta_rad);
+  const double eps2 = epsilon_rad_s * epsilon_rad_s;
+  double m0 = 0.0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  double stl = 0.0;
+  // Moments about the window's first rate keep the scatter free of cancellation.
+  const Eigen::Vector3d pivot = recording.gyro_rad_s[window.first_step];
+  for (std::size_t k = window.first_step; k < window.end_step; ++k) {
+    const double dt_s = recording.t_s[k + 1] - recording.t_s[k];
+    const Eigen::Vector3d rate = recording.gyro_rad_s[k] - bias_rad_s;
+    const double x0 = rate.squaredNorm() - std::pow(rate.dot(u), 2);
+    const double root = std::sqrt(std::max(0.0, x0) + eps2);
+    stl += dt_s * (root - epsilon_rad_s);
+    const double weight = dt_s / (2.0 * root);
+    const Eigen::Vector3d centred = recording.gyro_rad_s[k] - pivot;
+    m0 += weight;
+    first += weight * centred;
+    second.noalias() += weight * centred * centred.transpose();
+  }
+  WindowMoments moments;
+  moments.m0 = m0;
+  moments.smoothed_stl_rad = stl;
+  if (m0 <= 0.0) return moments;
+  const Eigen::Vector3d mean_centred = first / m0;
+  moments.mean_rate_rad_s = pivot + mean_centred;
+  moments.scatter = second - m0 * mean_centred * mean_centred.transpose();
+  return moments;
+}
+
+// A symmetric square root L with L L^T = C0 (C0 is positive semi-definite up to rounding).
+inline Eigen::Matrix3d SymmetricSquareRoot(const Eigen::Matrix3d& c0) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(0.5 * (c0 + c0.transpose()));
+  const Eigen::Vector3d roots = solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  return solver.eigenvectors() * roots.asDiagonal() * solver.eigenvectors().transpose();
+}
+
+// The window's own optimum of the quadratic bound at bias b. With
+// f(theta) = u^T C(b) u = mean + A cos(2 theta - phi), the bound tr(C) - f has its minimum
+// at theta* = phi / 2 with curvature 4 A.
+struct WindowAxisFit {
+  double theta_rad = 0.0;
+  double curvature = 0.0;  // d^2 bound / d theta^2 at theta*
+};
+inline WindowAxisFit FitWindowAxis(const WindowMoments& moments, const Eigen::Vector3d& bias) {
+  const Eigen::Vector3d offset = bias - moments.mean_rate_rad_s;
+  const Eigen::Matrix3d c = moments.scatter + moments.m0 * offset * offset.transpose();
+  const double half_difference = 0.5 * (c(2, 2) - c(0, 0));
+  const double cross = c(0, 2);
+  WindowAxisFit fit;
+  fit.theta_rad = 0.5 * std::atan2(cross, half_difference);
+  fit.curvature = 4.0 * std::hypot(half_difference, cross);
+  return fit;
+}
+
+}  // namespace shankcal::problems

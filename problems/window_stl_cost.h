@@ -1,0 +1,100 @@
+// The data term: one window's majorized, smoothed STL (problems/window_moments.h) as an
+// 8-vector whose squared norm is the bound tr(P_u C(b)), scaled by the window's weight.
+//
+// Parameters: the four offset knots that touch the window's centre (1 double each, rad),
+// then the bias blocks that touch it (3 doubles each, rad/s; one block for a constant bias,
+// four for a bias spline). With knot weights alpha_i, beta_j:
+//
+//   theta = sum_i alpha_i theta_i,        b = sum_j beta_j b_j,
+//   e1 = (cos theta, 0, -sin theta),      e2 = (0, 1, 0)     (an orthonormal basis of u's
+//                                                             normal plane, so P_u = E E^T)
+//
+//   residual = sqrt(weight) [ L0^T e1 ; L0^T e2 ; sqrt(m0) e1^T (b - m) ; sqrt(m0) e2^T (b - m) ]
+//
+// where L0 L0^T = C0. Its squared norm is e1^T C0 e1 + e2^T C0 e2 + m0 |P_u (b - m)|^2,
+// the bound. Derivatives: d e1 / d theta = -u, and e2 is constant.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/cost_function.h>
+
+#include "shankcal/stl.h"
+
+namespace shankcal::problems {
+
+struct WindowStlModel {
+  double weight = 0.0;  // window weight over the variance factor
+  Eigen::Matrix3d scatter_root = Eigen::Matrix3d::Zero();  // L0
+  double m0 = 0.0;
+  Eigen::Vector3d mean_rate_rad_s = Eigen::Vector3d::Zero();
+};
+
+class WindowStlCost : public ceres::CostFunction {
+ public:
+  static constexpr int kResiduals = 8;
+
+  // `model` is read at each evaluation, so the caller can reweight between solves.
+  WindowStlCost(const WindowStlModel* model, const Eigen::Vector4d& theta_knot_weights,
+                std::vector<double> bias_knot_weights)
+      : model_(model), theta_weights_(theta_knot_weights),
+        bias_weights_(std::move(bias_knot_weights)) {
+    set_num_residuals(kResiduals);
+    for (int i = 0; i < 4; ++i) mutable_parameter_block_sizes()->push_back(1);
+    for (std::size_t j = 0; j < bias_weights_.size(); ++j) {
+      mutable_parameter_block_sizes()->push_back(3);
+    }
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    double theta = 0.0;
+    for (int i = 0; i < 4; ++i) theta += theta_weights_[i] * parameters[i][0];
+    Eigen::Vector3d bias = Eigen::Vector3d::Zero();
+    for (std::size_t j = 0; j < bias_weights_.size(); ++j) {
+      bias += bias_weights_[j] * Eigen::Map<const Eigen::Vector3d>(parameters[4 + j]);
+    }
+    const double scale = std::sqrt(model_->weight);
+    const double root_m0 = std::sqrt(model_->m0);
+    const Eigen::Vector3d u = FlexionAxis(theta);
+    const Eigen::Vector3d e1(std::cos(theta), 0.0, -std::sin(theta));
+    const Eigen::Matrix3d& l0 = model_->scatter_root;
+    const Eigen::Vector3d offset = bias - model_->mean_rate_rad_s;
+
+    Eigen::Map<Eigen::Matrix<double, kResiduals, 1>> r(residuals);
+    r.segment<3>(0) = scale * (l0.transpose() * e1);
+    r.segment<3>(3) = scale * l0.row(1).transpose();
+    r[6] = scale * root_m0 * e1.dot(offset);
+    r[7] = scale * root_m0 * offset.y();
+    if (jacobians == nullptr) return true;
+
+    // d r / d theta; each theta knot's column is this times its weight.
+    Eigen::Matrix<double, kResiduals, 1> d_theta = Eigen::Matrix<double, kResiduals, 1>::Zero();
+    d_theta.segment<3>(0) = -scale * (l0.transpose() * u);
+    d_theta[6] = -scale * root_m0 * u.dot(offset);
+    for (int i = 0; i < 4; ++i) {
+      if (jacobians[i] == nullptr) continue;
+      Eigen::Map<Eigen::Matrix<double, kResiduals, 1>> jacobian(jacobians[i]);
+      jacobian = theta_weights_[i] * d_theta;
+    }
+    // d r / d b: only the last two rows depend on the bias.
+    Eigen::Matrix<double, kResiduals, 3> d_bias = Eigen::Matrix<double, kResiduals, 3>::Zero();
+    d_bias.row(6) = scale * root_m0 * e1.transpose();
+    d_bias.row(7) = scale * root_m0 * Eigen::RowVector3d::UnitY();
+    for (std::size_t j = 0; j < bias_weights_.size(); ++j) {
+      if (jacobians[4 + j] == nullptr) continue;
+      Eigen::Map<Eigen::Matrix<double, kResiduals, 3, Eigen::RowMajor>> jacobian(jacobians[4 + j]);
+      jacobian = bias_weights_[j] * d_bias;
+    }
+    return true;
+  }
+
+ private:
+  const WindowStlModel* model_;
+  Eigen::Vector4d theta_weights_;
+  std::vector<double> bias_weights_;
+};
+
+}  // namespace shankcal::problems

@@ -1,0 +1,974 @@
+// The whole-day calibration (include/shankcal/calibration.h).
+//
+// Objective. For the informative windows w, with theta_w = theta(t_w) and b_w = b(t_w),
+//
+//   J = 1/2 sum_w (rho_w / s0^2) S_w(theta_w, b_w) + rest terms + priors,
+//
+// S_w the window's pseudo-Huber-smoothed STL (problems/window_moments.h), rho_w a robust
+// weight and s0^2 the data term's a-posteriori variance factor. S is a sum of norms, which
+// Gauss-Newton handles badly (a kink at w || u, and a rank-one Hessian per window). Each
+// outer iteration therefore replaces S_w by its tangent majorizer at the current estimate:
+// a weighted quadratic form that only needs the window's weighted rate moments, so one
+// Ceres least-squares problem (8 residuals per window) is solved per reweighting and each
+// reweighting reads the samples once. With the weights fixed, every outer iteration
+// decreases J (majorize-minimize), and its fixed points are the stationary points of J.
+//
+// Weights. Each window's bound has its own closed-form optimum theta*_w with curvature h_w.
+// Under a Gaussian reading of the bound, theta*_w ~ N(theta_w, 2 s0^2 / h_w). s0^2 comes from
+// the median of h_w (theta*_w - theta_w)^2 / 2, and Tukey's biweight of the standardised
+// residual gives rho_w: stairs and sharp turns, whose swing axis is not the level one, are
+// rejected (rho = 0) instead of dragging the spline. Scaling by s0^2 makes the data term a
+// log-likelihood in theta, so the random-walk prior in deg/sqrt(h) means what it says.
+#include "shankcal/calibration.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <numeric>
+#include <sstream>
+
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+
+#include "parallel_for.h"
+#include "problems/priors.h"
+#include "problems/window_moments.h"
+#include "problems/window_stl_cost.h"
+#include "shankcal/errors.h"
+
+namespace shankcal {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegToRad = kPi / 180.0;
+constexpr double kRadToDeg = 180.0 / kPi;
+// Median of a chi-square variable with one and two degrees of freedom.
+constexpr double kChi2Median1 = 0.454936;
+
+double WrapHalfTurnRad(double angle_rad) {
+  double wrapped = std::fmod(angle_rad, kPi);
+  if (wrapped > 0.5 * kPi) wrapped -= kPi;
+  if (wrapped <= -0.5 * kPi) wrapped += kPi;
+  return wrapped;
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const std::size_t middle = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(middle),
+                   values.end());
+  double upper = values[middle];
+  if (values.size() % 2 == 1) return upper;
+  const double lower = *std::max_element(values.begin(),
+                                         values.begin() + static_cast<std::ptrdiff_t>(middle));
+  return 0.5 * (lower + upper);
+}
+
+// Median of angles defined modulo 180 degrees, returned near `reference_rad`.
+double HalfTurnMedianRad(const std::vector<double>& angles_rad, double reference_rad) {
+  std::vector<double> near;
+  near.reserve(angles_rad.size());
+  for (double a : angles_rad) near.push_back(reference_rad + WrapHalfTurnRad(a - reference_rad));
+  return Median(near);
+}
+
+// Circular mean of doubled angles: a reference that a half-turn median can unwrap around.
+double HalfTurnMeanRad(const std::vector<double>& angles_rad) {
+  double c = 0.0, s = 0.0;
+  for (double a : angles_rad) {
+    c += std::cos(2.0 * a);
+    s += std::sin(2.0 * a);
+  }
+  return 0.5 * std::atan2(s, c);
+}
+
+double TukeyWeight(double z, double threshold) {
+  if (!(std::abs(z) < threshold)) return 0.0;
+  const double r = z / threshold;
+  return (1.0 - r * r) * (1.0 - r * r);
+}
+
+struct WindowFeature {
+  Eigen::Vector3d mean_rate_rad_s = Eigen::Vector3d::Zero();
+  double spread_rad_s = 0.0;  // rms deviation of |g - mean| over the window
+};
+
+WindowFeature ComputeFeature(const Recording& recording, const Window& window) {
+  WindowFeature feature;
+  double duration_s = 0.0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t k = window.first_step; k < window.end_step; ++k) {
+    const double dt_s = recording.t_s[k + 1] - recording.t_s[k];
+    sum += dt_s * recording.gyro_rad_s[k];
+    duration_s += dt_s;
+  }
+  feature.mean_rate_rad_s = sum / duration_s;
+  double deviation2 = 0.0;
+  for (std::size_t k = window.first_step; k < window.end_step; ++k) {
+    const double dt_s = recording.t_s[k + 1] - recording.t_s[k];
+    deviation2 += dt_s * (recording.gyro_rad_s[k] - feature.mean_rate_rad_s).squaredNorm();
+  }
+  feature.spread_rad_s = std::sqrt(deviation2 / duration_s);
+  return feature;
+}
+
+// How one informative window ties into the parameters.
+struct WindowLink {
+  std::size_t window = 0;  // index into the segmentation
+  int piece = 0;
+  SplineWeights theta;
+  std::vector<int> bias_knots;
+  std::vector<double> bias_weights;
+};
+
+// Bias: one block for a constant, or the knots of a coarse spline.
+struct BiasState {
+  BiasModel model = BiasModel::kConstant;
+  Eigen::Vector3d constant = Eigen::Vector3d::Zero();
+  UniformCubicBSpline<3> spline;
+
+  void Link(double t_s, std::vector<int>& knots, std::vector<double>& weights) const {
+    knots.clear();
+    weights.clear();
+    if (model == BiasModel::kConstant) {
+      knots.push_back(0);
+      weights.push_back(1.0);
+      return;
+    }
+    const std::int64_t t_ns = std::clamp(SecondsToNs(t_s), spline.start_ns(), spline.end_ns() - 1);
+    const SplineWeights w = spline.Weights(t_ns);
+    for (int i = 0; i < 4; ++i) {
+      knots.push_back(w.first_knot + i);
+      weights.push_back(w.weights[i]);
+    }
+  }
+  double* Block(int knot) {
+    return model == BiasModel::kConstant ? constant.data() : spline.mutable_knots()[knot].data();
+  }
+  Eigen::Vector3d At(const std::vector<int>& knots, const std::vector<double>& weights) const {
+    if (model == BiasModel::kConstant) return constant;
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < knots.size(); ++i) b += weights[i] * spline.knots()[knots[i]];
+    return b;
+  }
+  int BlockCount() const {
+    return model == BiasModel::kConstant ? 1 : spline.knot_count();
+  }
+};
+
+struct Piece {
+  double t_begin_s = 0.0, t_end_s = 0.0;
+  UniformCubicBSpline<1> spline;
+};
+
+// Everything the solve shares.
+struct Context {
+  const Recording& recording;
+  const Segmentation& segmentation;
+  const std::vector<GridWindowResult>& grid;
+  const CalibrationOptions& options;
+  std::vector<WindowRole> roles;
+  std::vector<std::size_t> informative;  // window indices, in time order
+  std::vector<std::size_t> rest;
+  std::vector<WindowFeature> features;
+  double rest_noise_rad_s = 0.0;  // per-axis white noise, from rest windows
+};
+
+// One solve with the offset broken at `step_times_s`.
+class PiecewiseSolve {
+ public:
+  // `consistency_gate`: reject stretches that disagree with the spline as a whole. Off
+  // for the first fit, where an undetected re-seat step would look like one.
+  PiecewiseSolve(const Context& context, std::vector<double> step_times_s, bool consistency_gate)
+      : ctx_(context), step_times_s_(std::move(step_times_s)), consistency_gate_(consistency_gate) {}
+
+  void Run();
+
+  std::vector<Piece> pieces;
+  BiasState bias;
+  std::vector<WindowLink> links;  // parallel to ctx_.informative
+  std::vector<problems::WindowStlModel> models;
+  std::vector<double> window_theta_star_rad;  // each window's own optimum, unwrapped
+  std::vector<double> window_curvature;
+  std::vector<double> robust_weight;
+  // Information of each window's own optimum about theta, rad^-2 (0 when rejected).
+  std::vector<double> window_information;
+  double variance_factor = 1.0;
+  double information_exponent = 0.5;
+  SolverReport report;
+  // Per piece, per knot j: cov(knot j, knot j + d), d = 0..3, rad^2. Empty on failure.
+  std::vector<std::vector<std::array<double, 4>>> knot_covariance_rad2;
+
+ private:
+  void LayOutParameters();
+  void InitialiseFromGrid();
+  void BuildProblem();
+  void Reweight();
+  double Objective();
+  void ComputeCovariance();
+  double ThetaAt(const WindowLink& link) const {
+    return pieces[link.piece].spline.Blend(link.theta)[0];
+  }
+
+  const Context& ctx_;
+  std::vector<double> step_times_s_;
+  bool consistency_gate_;
+  std::unique_ptr<ceres::Problem> problem_;
+  std::vector<ceres::ResidualBlockId> auxiliary_blocks_;
+  double epsilon_rad_s_ = 0.0;
+};
+
+void PiecewiseSolve::LayOutParameters() {
+  const auto& windows = ctx_.segmentation.windows;
+  const double t_first = windows[ctx_.informative.front()].t_center_s();
+  const double t_last = windows[ctx_.informative.back()].t_center_s();
+  std::vector<double> bounds = {t_first};
+  for (double t : step_times_s_) bounds.push_back(t);
+  bounds.push_back(t_last);
+  const auto spacing_ns = SecondsToNs(ctx_.options.knot_spacing_s);
+  pieces.clear();
+  for (std::size_t p = 0; p + 1 < bounds.size(); ++p) {
+    Piece piece;
+    piece.t_begin_s = bounds[p];
+    piece.t_end_s = bounds[p + 1];
+    const std::int64_t begin_ns = SecondsToNs(piece.t_begin_s);
+    const int knot_count = UniformCubicBSpline<1>::KnotCountToCover(
+        begin_ns, SecondsToNs(piece.t_end_s), spacing_ns);
+    piece.spline = UniformCubicBSpline<1>(
+        begin_ns, spacing_ns,
+        std::vector<Eigen::Matrix<double, 1, 1>>(knot_count, Eigen::Matrix<double, 1, 1>::Zero()));
+    pieces.push_back(std::move(piece));
+  }
+
+  bias = BiasState{};
+  bias.model = ctx_.options.bias_model;
+  if (bias.model == BiasModel::kSpline) {
+    const double t_begin = windows.front().t_center_s();
+    const double t_end = windows.back().t_center_s();
+    const auto bias_spacing_ns = SecondsToNs(ctx_.options.bias_knot_spacing_s);
+    const int count = UniformCubicBSpline<3>::KnotCountToCover(
+        SecondsToNs(t_begin), SecondsToNs(t_end), bias_spacing_ns);
+    bias.spline = UniformCubicBSpline<3>(SecondsToNs(t_begin), bias_spacing_ns,
+                                         std::vector<Eigen::Vector3d>(count, Eigen::Vector3d::Zero()));
+  }
+
+  links.clear();
+  for (std::size_t w : ctx_.informative) {
+    WindowLink link;
+    link.window = w;
+    const double t = windows[w].t_center_s();
+    // The piece whose span holds t; a window exactly at a step belongs to the later piece.
+    int p = 0;
+    while (p + 1 < static_cast<int>(pieces.size()) && t >= pieces[p + 1].t_begin_s) ++p;
+    link.piece = p;
+    const auto& spline = pieces[p].spline;
+    link.theta = spline.Weights(std::clamp(SecondsToNs(t), spline.start_ns(), spline.end_ns() - 1));
+    bias.Link(t, link.bias_knots, link.bias_weights);
+    links.push_back(std::move(link));
+  }
+}
+
+void PiecewiseSolve::InitialiseFromGrid() {
+  const auto& windows = ctx_.segmentation.windows;
+  // Offset: a half-turn median of the grid minimisers near each knot, then unwrapped
+  // along the knots so that the spline never jumps by 180 degrees.
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    auto& spline = pieces[p].spline;
+    const double spacing_s = NsToSeconds(spline.spacing_ns());
+    std::vector<double> piece_angles;
+    for (const WindowLink& link : links) {
+      if (link.piece == static_cast<int>(p)) piece_angles.push_back(ctx_.grid[link.window].grid_deg * kDegToRad);
+    }
+    double previous = HalfTurnMedianRad(piece_angles, HalfTurnMeanRad(piece_angles));
+    std::vector<bool> has_data(spline.knot_count(), false);
+    for (int j = 0; j < spline.knot_count(); ++j) {
+      const double knot_t = NsToSeconds(spline.knot_time_ns(j));
+      std::vector<double> near;
+      for (const WindowLink& link : links) {
+        if (link.piece != static_cast<int>(p)) continue;
+        if (std::abs(windows[link.window].t_center_s() - knot_t) <= 1.5 * spacing_s) {
+          near.push_back(ctx_.grid[link.window].grid_deg * kDegToRad);
+        }
+      }
+      if (!near.empty()) {
+        previous = HalfTurnMedianRad(near, previous);
+        has_data[j] = true;
+      }
+      spline.mutable_knots()[j][0] = previous;
+    }
+  }
+  // Bias: the mean rate of the rest windows, or zero.
+  Eigen::Vector3d rest_mean = Eigen::Vector3d::Zero();
+  if (!ctx_.rest.empty()) {
+    std::vector<double> x, y, z;
+    for (std::size_t w : ctx_.rest) {
+      x.push_back(ctx_.features[w].mean_rate_rad_s.x());
+      y.push_back(ctx_.features[w].mean_rate_rad_s.y());
+      z.push_back(ctx_.features[w].mean_rate_rad_s.z());
+    }
+    rest_mean = Eigen::Vector3d(Median(x), Median(y), Median(z));
+  }
+  bias.constant = rest_mean;
+  for (auto& knot : bias.spline.mutable_knots()) knot = rest_mean;
+  (void)windows;
+}
+
+void PiecewiseSolve::BuildProblem() {
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  problem_ = std::make_unique<ceres::Problem>(problem_options);
+  auxiliary_blocks_.clear();
+  const auto& windows = ctx_.segmentation.windows;
+
+  models.assign(links.size(), problems::WindowStlModel{});
+  window_information.assign(links.size(), 0.0);
+  robust_weight.clear();
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const WindowLink& link = links[i];
+    std::vector<double*> blocks;
+    auto& knots = pieces[link.piece].spline.mutable_knots();
+    for (int k = 0; k < 4; ++k) blocks.push_back(knots[link.theta.first_knot + k].data());
+    for (int knot : link.bias_knots) blocks.push_back(bias.Block(knot));
+    problem_->AddResidualBlock(
+        new problems::WindowStlCost(&models[i], link.theta.weights, link.bias_weights), nullptr,
+        blocks);
+  }
+
+  // Rest windows measure the bias; Huber keeps a misread rest window from pulling hard.
+  for (std::size_t w : ctx_.rest) {
+    std::vector<int> knots;
+    std::vector<double> weights;
+    bias.Link(windows[w].t_center_s(), knots, weights);
+    std::vector<double*> blocks;
+    for (int knot : knots) blocks.push_back(bias.Block(knot));
+    const double sigma_mean = ctx_.rest_noise_rad_s /
+                              std::sqrt(static_cast<double>(windows[w].step_count()));
+    auxiliary_blocks_.push_back(problem_->AddResidualBlock(
+        new problems::RestBiasCost(ctx_.features[w].mean_rate_rad_s, sigma_mean, weights),
+        new ceres::HuberLoss(2.0), blocks));
+  }
+
+  // Offset smoothness: a random walk between consecutive knots of each piece.
+  const double spacing_h = ctx_.options.knot_spacing_s / 3600.0;
+  const double sigma_step_rad =
+      ctx_.options.offset_random_walk_deg_sqrt_h * std::sqrt(spacing_h) * kDegToRad;
+  for (Piece& piece : pieces) {
+    auto& knots = piece.spline.mutable_knots();
+    for (std::size_t j = 0; j + 1 < knots.size(); ++j) {
+      auxiliary_blocks_.push_back(problem_->AddResidualBlock(
+          new problems::RandomWalkPrior<1>(sigma_step_rad), nullptr, knots[j].data(),
+          knots[j + 1].data()));
+    }
+  }
+
+  const double bias_prior_rad_s = ctx_.options.bias_prior_deg_s * kDegToRad;
+  for (int j = 0; j < bias.BlockCount(); ++j) {
+    auxiliary_blocks_.push_back(problem_->AddResidualBlock(
+        new problems::ZeroMeanPrior<3>(bias_prior_rad_s), nullptr, bias.Block(j)));
+  }
+  if (bias.model == BiasModel::kSpline) {
+    const double bias_spacing_h = ctx_.options.bias_knot_spacing_s / 3600.0;
+    const double sigma_bias_step = ctx_.options.bias_random_walk_deg_s_sqrt_h *
+                                   std::sqrt(bias_spacing_h) * kDegToRad;
+    for (int j = 0; j + 1 < bias.BlockCount(); ++j) {
+      auxiliary_blocks_.push_back(problem_->AddResidualBlock(
+          new problems::RandomWalkPrior<3>(sigma_bias_step), nullptr, bias.Block(j),
+          bias.Block(j + 1)));
+    }
+  }
+}
+
+// Majorizer refresh: one pass over the informative windows' samples, then the weights.
+void PiecewiseSolve::Reweight() {
+  const auto& windows = ctx_.segmentation.windows;
+  const std::size_t count = links.size();
+  std::vector<problems::WindowMoments> moments(count);
+  window_theta_star_rad.assign(count, 0.0);
+  window_curvature.assign(count, 0.0);
+  std::vector<double> deviation(count, 0.0);
+  internal::ParallelForBlocks(count, ctx_.options.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const WindowLink& link = links[i];
+      const double theta = ThetaAt(link);
+      const Eigen::Vector3d b = bias.At(link.bias_knots, link.bias_weights);
+      moments[i] = problems::ReweightedMoments(ctx_.recording, windows[link.window], theta, b,
+                                               epsilon_rad_s_);
+      const problems::WindowAxisFit fit = problems::FitWindowAxis(moments[i], b);
+      deviation[i] = WrapHalfTurnRad(fit.theta_rad - theta);
+      window_theta_star_rad[i] = theta + deviation[i];
+      window_curvature[i] = std::max(fit.curvature, 1e-12);
+    }
+  });
+
+  // The variance function: a window's own optimum scatters as h^-p about the truth. On
+  // synthetic and real gait p is near 0.9, not the 0.5 that reading the bound as a
+  // likelihood would give, so p is fitted (log |delta| against log h, over the windows the
+  // last pass kept) and clamped to [0.5, 1.5].
+  {
+    double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, n = 0.0;
+    for (std::size_t i = 0; i < count; ++i) {
+      if (!robust_weight.empty() && robust_weight[i] <= 0.0) continue;
+      const double x = std::log(window_curvature[i]);
+      const double y = std::log(std::abs(deviation[i]) + 1e-9);
+      sx += x; sy += y; sxx += x * x; sxy += x * y; n += 1.0;
+    }
+    const double denominator = n * sxx - sx * sx;
+    if (n >= 10.0 && denominator > 0.0) {
+      information_exponent = std::clamp(-(n * sxy - sx * sy) / denominator, 0.5, 1.5);
+    }
+  }
+  // Information of window i, up to the variance factor: h^(2p).
+  std::vector<double> information(count), scaled_residual2(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    information[i] = std::pow(window_curvature[i], 2.0 * information_exponent);
+    scaled_residual2[i] = 0.5 * information[i] * deviation[i] * deviation[i];
+  }
+  variance_factor = std::max(Median(scaled_residual2) / kChi2Median1, 1e-300);
+
+  robust_weight.assign(count, 0.0);
+  for (std::size_t i = 0; i < count; ++i) {
+    robust_weight[i] = TukeyWeight(std::sqrt(scaled_residual2[i] / variance_factor),
+                                   ctx_.options.outlier_threshold);
+  }
+  // Consistency: a stretch whose windows agree with each other but not with the spline
+  // (stairs, whose swing axis is not the level one) is rejected as a whole. One window
+  // cannot show this, since a stair window's minimum is broad.
+  if (consistency_gate_) {
+    const double half_span_s = ctx_.options.consistency_half_span_s;
+    const double limit_rad = ctx_.options.consistency_max_deg * kDegToRad;
+    std::vector<bool> inconsistent(count, false);
+    std::size_t first = 0, last = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      const double t = windows[links[i].window].t_center_s();
+      while (windows[links[first].window].t_center_s() < t - half_span_s) ++first;
+      while (last < count && windows[links[last].window].t_center_s() <= t + half_span_s) ++last;
+      const std::vector<double> local(deviation.begin() + static_cast<std::ptrdiff_t>(first),
+                                      deviation.begin() + static_cast<std::ptrdiff_t>(last));
+      inconsistent[i] = std::abs(Median(local)) > limit_rad;
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+      if (inconsistent[i]) robust_weight[i] = 0.0;
+    }
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    problems::WindowStlModel& model = models[i];
+    // Bound curvature h, wanted information h^(2p): the bound is scaled by h^(2p-1).
+    model.weight = robust_weight[i] * information[i] / (window_curvature[i] * variance_factor);
+    model.scatter_root = problems::SymmetricSquareRoot(moments[i].scatter);
+    model.m0 = moments[i].m0;
+    model.mean_rate_rad_s = moments[i].mean_rate_rad_s;
+    window_information[i] = robust_weight[i] * information[i] / (2.0 * variance_factor);
+  }
+}
+
+// J at the current parameters with the current weights (the smoothed STL itself, not its
+// bound), so that costs at different parameters compare.
+double PiecewiseSolve::Objective() {
+  const auto& windows = ctx_.segmentation.windows;
+  std::vector<double> data(links.size(), 0.0);
+  internal::ParallelForBlocks(links.size(), ctx_.options.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const WindowLink& link = links[i];
+      const auto m = problems::ReweightedMoments(
+          ctx_.recording, windows[link.window], ThetaAt(link),
+          bias.At(link.bias_knots, link.bias_weights), epsilon_rad_s_);
+      data[i] = 0.5 * models[i].weight * m.smoothed_stl_rad;
+    }
+  });
+  double auxiliary = 0.0;
+  ceres::Problem::EvaluateOptions evaluate_options;
+  evaluate_options.residual_blocks = auxiliary_blocks_;
+  evaluate_options.apply_loss_function = true;
+  problem_->Evaluate(evaluate_options, &auxiliary, nullptr, nullptr, nullptr);
+  // Summed in index order: the same for any thread count.
+  return std::accumulate(data.begin(), data.end(), 0.0) + auxiliary;
+}
+
+void PiecewiseSolve::Run() {
+  const auto start = std::chrono::steady_clock::now();
+  epsilon_rad_s_ = ctx_.options.smoothing_deg_s * kDegToRad;
+  LayOutParameters();
+  InitialiseFromGrid();
+  BuildProblem();
+
+  // Keep the initial parameters, to report the cost there with the final weights.
+  std::vector<double> initial_theta;
+  for (const Piece& piece : pieces) {
+    for (const auto& knot : piece.spline.knots()) initial_theta.push_back(knot[0]);
+  }
+  const BiasState initial_bias = bias;
+
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  solver_options.num_threads = ctx_.options.threads;
+  solver_options.max_num_iterations = 50;
+  solver_options.function_tolerance = 1e-12;
+  solver_options.parameter_tolerance = 1e-12;
+  solver_options.gradient_tolerance = 1e-14;
+  solver_options.minimizer_progress_to_stdout = ctx_.options.verbose;
+  solver_options.logging_type = ctx_.options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+
+  report = SolverReport{};
+  ceres::Solver::Summary summary;
+  for (int outer = 0; outer < ctx_.options.max_reweightings; ++outer) {
+    std::vector<double> before_theta;
+    for (const Piece& piece : pieces) {
+      for (const auto& knot : piece.spline.knots()) before_theta.push_back(knot[0]);
+    }
+    const BiasState before_bias = bias;
+    Reweight();
+    ceres::Solve(solver_options, problem_.get(), &summary);
+    if (ctx_.options.verbose) std::cout << summary.BriefReport() << "\n";
+    ++report.reweightings;
+    report.ceres_iterations += static_cast<int>(summary.iterations.size());
+    report.termination = ceres::TerminationTypeToString(summary.termination_type);
+    if (!summary.IsSolutionUsable()) {
+      throw SolverError("the Ceres solve failed (" + report.termination + "): " + summary.message);
+    }
+    double max_theta_change = 0.0;
+    std::size_t index = 0;
+    for (const Piece& piece : pieces) {
+      for (const auto& knot : piece.spline.knots()) {
+        max_theta_change = std::max(max_theta_change, std::abs(knot[0] - before_theta[index++]));
+      }
+    }
+    double max_bias_change = 0.0;
+    for (int j = 0; j < bias.BlockCount(); ++j) {
+      const Eigen::Vector3d now = Eigen::Map<const Eigen::Vector3d>(bias.Block(j));
+      const Eigen::Vector3d was = Eigen::Map<const Eigen::Vector3d>(
+          const_cast<BiasState&>(before_bias).Block(j));
+      max_bias_change = std::max(max_bias_change, (now - was).cwiseAbs().maxCoeff());
+    }
+    if (max_theta_change < 1e-4 * kDegToRad && max_bias_change < 1e-4 * kDegToRad) {
+      report.converged = true;
+      break;
+    }
+  }
+  // The final weights, for the costs and the covariance.
+  Reweight();
+  report.final_cost = Objective();
+  {
+    std::vector<double> final_theta;
+    for (const Piece& piece : pieces) {
+      for (const auto& knot : piece.spline.knots()) final_theta.push_back(knot[0]);
+    }
+    const BiasState final_bias = bias;
+    std::size_t index = 0;
+    for (Piece& piece : pieces) {
+      for (auto& knot : piece.spline.mutable_knots()) knot[0] = initial_theta[index++];
+    }
+    bias.constant = initial_bias.constant;
+    bias.spline = initial_bias.spline;
+    report.initial_cost = Objective();
+    index = 0;
+    for (Piece& piece : pieces) {
+      for (auto& knot : piece.spline.mutable_knots()) knot[0] = final_theta[index++];
+    }
+    bias.constant = final_bias.constant;
+    bias.spline = final_bias.spline;
+  }
+  report.variance_factor = variance_factor;
+  report.information_exponent = information_exponent;
+  if (ctx_.options.compute_covariance) ComputeCovariance();
+  report.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// sigma_theta at the knots from the local quadratic model of each used window (its exact
+// Hessian in theta, bias held at its estimate) and the smoothness prior.
+void PiecewiseSolve::ComputeCovariance() {
+  ceres::Problem::Options problem_options;
+  ceres::Problem problem(problem_options);
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (window_information[i] <= 0.0) continue;
+    const WindowLink& link = links[i];
+    auto& knots = pieces[link.piece].spline.mutable_knots();
+    problem.AddResidualBlock(
+        new problems::WindowAxisObservation(window_theta_star_rad[i], window_information[i],
+                                            link.theta.weights),
+        nullptr, knots[link.theta.first_knot].data(), knots[link.theta.first_knot + 1].data(),
+        knots[link.theta.first_knot + 2].data(), knots[link.theta.first_knot + 3].data());
+  }
+  const double spacing_h = ctx_.options.knot_spacing_s / 3600.0;
+  const double sigma_step_rad =
+      ctx_.options.offset_random_walk_deg_sqrt_h * std::sqrt(spacing_h) * kDegToRad;
+  for (Piece& piece : pieces) {
+    auto& knots = piece.spline.mutable_knots();
+    for (std::size_t j = 0; j < knots.size(); ++j) {
+      if (!problem.HasParameterBlock(knots[j].data())) problem.AddParameterBlock(knots[j].data(), 1);
+    }
+    for (std::size_t j = 0; j + 1 < knots.size(); ++j) {
+      problem.AddResidualBlock(new problems::RandomWalkPrior<1>(sigma_step_rad), nullptr,
+                               knots[j].data(), knots[j + 1].data());
+    }
+  }
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (Piece& piece : pieces) {
+    const auto& knots = piece.spline.knots();
+    for (std::size_t j = 0; j < knots.size(); ++j) {
+      for (std::size_t d = 0; d < 4 && j + d < knots.size(); ++d) {
+        pairs.emplace_back(knots[j].data(), knots[j + d].data());
+      }
+    }
+  }
+  ceres::Covariance::Options covariance_options;
+  covariance_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  covariance_options.algorithm_type = ceres::SPARSE_QR;
+  covariance_options.num_threads = ctx_.options.threads;
+  ceres::Covariance covariance(covariance_options);
+  knot_covariance_rad2.clear();
+  if (!covariance.Compute(pairs, &problem)) return;
+  for (const Piece& piece : pieces) {
+    const auto& knots = piece.spline.knots();
+    std::vector<std::array<double, 4>> band(knots.size(), std::array<double, 4>{0, 0, 0, 0});
+    for (std::size_t j = 0; j < knots.size(); ++j) {
+      for (std::size_t d = 0; d < 4 && j + d < knots.size(); ++d) {
+        covariance.GetCovarianceBlock(knots[j].data(), knots[j + d].data(), &band[j][d]);
+      }
+    }
+    knot_covariance_rad2.push_back(std::move(band));
+  }
+}
+
+// Re-seat steps: where the median of the windows' own optima changes by more than
+// min_step_deg (and by more than noise) between the n informative windows before and
+// after. A median of n = 120 windows stays put under a stairs bout of up to 40 windows.
+std::vector<double> DetectStepTimes(const Context& ctx, const PiecewiseSolve& solve) {
+  const auto& windows = ctx.segmentation.windows;
+  const int n = ctx.options.step_window_count;
+  std::vector<std::size_t> kept;  // indices into solve.links
+  for (std::size_t i = 0; i < solve.links.size(); ++i) kept.push_back(i);
+  const std::size_t count = kept.size();
+  std::vector<double> steps;
+  if (count < static_cast<std::size_t>(2 * n)) return steps;
+  std::vector<double> x(count), deviations(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t link = kept[i];
+    x[i] = solve.window_theta_star_rad[link];
+    deviations[i] = std::abs(
+        x[i] - solve.pieces[solve.links[link].piece].spline.Blend(solve.links[link].theta)[0]);
+  }
+  std::vector<double> jump(count, 0.0);
+  for (std::size_t i = static_cast<std::size_t>(n); i + n <= count; ++i) {
+    const std::vector<double> left(x.begin() + static_cast<std::ptrdiff_t>(i - n),
+                                   x.begin() + static_cast<std::ptrdiff_t>(i));
+    const std::vector<double> right(x.begin() + static_cast<std::ptrdiff_t>(i),
+                                    x.begin() + static_cast<std::ptrdiff_t>(i + n));
+    jump[i] = Median(right) - Median(left);
+  }
+  // The noise of a difference of two medians of n windows (a median's variance is pi/2
+  // times the mean's).
+  const double sigma = 1.4826 * Median(deviations);
+  const double threshold = std::max(ctx.options.min_step_deg * kDegToRad,
+                                    5.0 * 1.2533 * sigma * std::sqrt(2.0 / n));
+  for (std::size_t i = static_cast<std::size_t>(n); i + n <= count; ++i) {
+    if (std::abs(jump[i]) < threshold) continue;
+    bool is_peak = true;
+    for (std::size_t j = i - n; j < i + n && j < count; ++j) {
+      if (std::abs(jump[j]) > std::abs(jump[i]) || (std::abs(jump[j]) == std::abs(jump[i]) && j < i)) {
+        is_peak = false;
+        break;
+      }
+    }
+    if (!is_peak) continue;
+    const double t_before = windows[solve.links[kept[i - 1]].window].t_end_s;
+    const double t_after = windows[solve.links[kept[i]].window].t_start_s;
+    steps.push_back(0.5 * (t_before + t_after));
+  }
+  return steps;
+}
+
+void FillCrossCheck(const std::vector<WindowEstimate>& estimates, CrossCheck& check) {
+  std::vector<double> differences;
+  std::size_t within = 0;
+  struct Sample { double t, d; };
+  std::vector<Sample> samples;
+  for (const WindowEstimate& e : estimates) {
+    if (e.role != WindowRole::kInformative || !e.grid_deg) continue;
+    const double d = WrapHalfTurnDeg(*e.grid_deg - e.offset_deg);
+    differences.push_back(d);
+    samples.push_back({e.t_center_s, d});
+    if (std::abs(d) <= 5.0) ++within;
+  }
+  if (differences.empty()) return;
+  check.within_5deg_fraction = static_cast<double>(within) / static_cast<double>(differences.size());
+  check.median_difference_deg = Median(differences);
+  // Runs of disagreement, tolerating two agreeing windows inside a run.
+  std::size_t i = 0;
+  while (i < samples.size()) {
+    if (std::abs(samples[i].d) <= 5.0) {
+      ++i;
+      continue;
+    }
+    std::size_t last = i, agreeing = 0;
+    std::vector<double> run = {samples[i].d};
+    for (std::size_t j = i + 1; j < samples.size(); ++j) {
+      if (std::abs(samples[j].d) > 5.0) {
+        last = j;
+        agreeing = 0;
+        run.push_back(samples[j].d);
+      } else if (++agreeing > 2) {
+        break;
+      }
+    }
+    if (samples[last].t - samples[i].t >= 30.0) {
+      check.disagreeing_spans.push_back({samples[i].t, samples[last].t, Median(run)});
+    }
+    i = last + 1;
+  }
+  check.systematic_disagreement =
+      std::abs(check.median_difference_deg) > 2.0 || check.within_5deg_fraction < 0.7;
+  if (check.systematic_disagreement) {
+    std::ostringstream message;
+    message << "the grid and the calibration disagree systematically: median difference "
+            << check.median_difference_deg << " deg, " << 100.0 * check.within_5deg_fraction
+            << "% of informative windows within 5 deg";
+    check.warning = message.str();
+  }
+}
+
+}  // namespace
+
+double WrapHalfTurnDeg(double angle_deg) {
+  double wrapped = std::fmod(angle_deg, 180.0);
+  if (wrapped > 90.0) wrapped -= 180.0;
+  if (wrapped <= -90.0) wrapped += 180.0;
+  return wrapped;
+}
+
+const char* WindowRoleLabel(WindowRole role) {
+  switch (role) {
+    case WindowRole::kRest: return "rest";
+    case WindowRole::kInformative: return "informative";
+    case WindowRole::kUninformative: return "uninformative";
+  }
+  return "unknown";
+}
+
+void CalibrationOptions::Validate() const {
+  windows.Validate();
+  auto require_positive = [](double value, const char* option) {
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      throw UsageError(std::string(option) + " must be a positive number, got " +
+                       std::to_string(value));
+    }
+  };
+  require_positive(knot_spacing_s, "--knot-spacing");
+  require_positive(offset_random_walk_deg_sqrt_h, "--offset-random-walk");
+  require_positive(bias_knot_spacing_s, "--bias-knot-spacing");
+  require_positive(bias_random_walk_deg_s_sqrt_h, "--bias-random-walk");
+  require_positive(bias_prior_deg_s, "--bias-prior");
+  require_positive(smoothing_deg_s, "--smoothing");
+  require_positive(rest_spread_max_deg_s, "--rest-spread-max");
+  require_positive(rest_mean_max_deg_s, "--rest-mean-max");
+  require_positive(outlier_threshold, "--outlier-threshold");
+  require_positive(min_step_deg, "--min-step");
+  if (knot_spacing_s < 2.0 * windows.length_s) {
+    throw UsageError("--knot-spacing must be at least two windows long");
+  }
+  if (min_single_axis_score < 0.0 || min_single_axis_score >= 1.0) {
+    throw UsageError("--min-single-axis-score must be in [0, 1)");
+  }
+  if (step_window_count < 5) throw UsageError("--step-windows must be at least 5");
+  if (max_reweightings < 1) throw UsageError("--max-reweightings must be at least 1");
+  if (threads < 1) throw UsageError("--threads must be at least 1");
+}
+
+double OffsetSegment::SigmaDeg(double t_s) const {
+  if (knot_covariance_deg2.empty()) return 0.0;
+  const SplineWeights w = spline_rad.Weights(
+      std::clamp(SecondsToNs(t_s), spline_rad.start_ns(), spline_rad.end_ns() - 1));
+  double variance = 0.0;
+  for (int a = 0; a < 4; ++a) {
+    for (int b = 0; b < 4; ++b) {
+      const int low = std::min(a, b);
+      const int d = std::abs(a - b);
+      variance += w.weights[a] * w.weights[b] * knot_covariance_deg2[w.first_knot + low][d];
+    }
+  }
+  return std::sqrt(std::max(0.0, variance));
+}
+
+const OffsetSegment* CalibrationResult::SegmentAt(double t_s) const {
+  if (offset.empty()) return nullptr;
+  std::size_t p = 0;
+  while (p + 1 < offset.size() && t_s >= offset[p + 1].t_begin_s) ++p;
+  return &offset[p];
+}
+
+double CalibrationResult::OffsetDeg(double t_s) const {
+  const OffsetSegment* segment = SegmentAt(t_s);
+  if (segment == nullptr) return 0.0;
+  const auto& spline = segment->spline_rad;
+  const std::int64_t t_ns = std::clamp(SecondsToNs(t_s), spline.start_ns(), spline.end_ns() - 1);
+  return spline.Evaluate(t_ns)[0] * kRadToDeg;
+}
+
+double CalibrationResult::OffsetSigmaDeg(double t_s) const {
+  const OffsetSegment* segment = SegmentAt(t_s);
+  return segment == nullptr ? 0.0 : segment->SigmaDeg(t_s);
+}
+
+Eigen::Vector3d CalibrationResult::BiasRadS(double t_s) const {
+  if (bias_model == BiasModel::kConstant) return bias_constant_rad_s;
+  const std::int64_t t_ns = std::clamp(SecondsToNs(t_s), bias_spline_rad_s.start_ns(),
+                                       bias_spline_rad_s.end_ns() - 1);
+  return bias_spline_rad_s.Evaluate(t_ns);
+}
+
+CalibrationResult Calibrate(const Recording& recording, const CalibrationOptions& options) {
+  options.Validate();
+  const Segmentation segmentation = SegmentIntoWindows(recording.t_s, options.windows);
+  GridOptions grid_options;
+  grid_options.threads = options.threads;
+  const std::vector<GridWindowResult> grid = RunGridSearch(recording, segmentation, grid_options);
+  return Calibrate(recording, segmentation, grid, options);
+}
+
+CalibrationResult Calibrate(const Recording& recording, const Segmentation& segmentation,
+                            const std::vector<GridWindowResult>& grid,
+                            const CalibrationOptions& options) {
+  options.Validate();
+  if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+    throw SolverError("this Ceres build has no SuiteSparse; install libsuitesparse-dev and "
+                      "a Ceres built with it (Debian's libceres-dev is)");
+  }
+  if (grid.size() != segmentation.windows.size()) {
+    throw std::invalid_argument("grid and segmentation differ in length");
+  }
+  Context ctx{recording, segmentation, grid, options, {}, {}, {}, {}, 0.0};
+  const auto& windows = segmentation.windows;
+  ctx.features.resize(windows.size());
+  ctx.roles.assign(windows.size(), WindowRole::kUninformative);
+  internal::ParallelForBlocks(windows.size(), options.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t w = begin; w < end; ++w) ctx.features[w] = ComputeFeature(recording, windows[w]);
+  });
+  std::vector<double> rest_spreads;
+  for (std::size_t w = 0; w < windows.size(); ++w) {
+    const WindowFeature& f = ctx.features[w];
+    if (f.spread_rad_s < options.rest_spread_max_deg_s * kDegToRad &&
+        f.mean_rate_rad_s.norm() < options.rest_mean_max_deg_s * kDegToRad) {
+      ctx.roles[w] = WindowRole::kRest;
+      ctx.rest.push_back(w);
+      rest_spreads.push_back(f.spread_rad_s / std::sqrt(3.0));
+    } else if (grid[w].single_axis_score() >= options.min_single_axis_score &&
+               grid[w].stl_mean_rad >= options.min_motion_deg * kDegToRad) {
+      ctx.roles[w] = WindowRole::kInformative;
+      ctx.informative.push_back(w);
+    }
+  }
+  // A floor keeps an ideal, noise-free rest from weighing infinitely.
+  ctx.rest_noise_rad_s = std::max(Median(rest_spreads), 1e-4 * kDegToRad);
+
+  CalibrationResult result;
+  result.bias_model = options.bias_model;
+  result.gap_count = segmentation.gap_count;
+  result.rest_windows = ctx.rest.size();
+  result.informative_windows = ctx.informative.size();
+  result.bias_axis_from_rest = ctx.rest.size() >= 10;
+  result.windows.resize(windows.size());
+  for (std::size_t w = 0; w < windows.size(); ++w) {
+    WindowEstimate& e = result.windows[w];
+    e.t_center_s = windows[w].t_center_s();
+    e.role = ctx.roles[w];
+    if (grid[w].stl_mean_rad > 0.0) e.grid_deg = static_cast<int>(grid[w].grid_deg);
+  }
+  if (ctx.informative.size() < static_cast<std::size_t>(options.min_informative_windows)) {
+    result.offset_observable = false;
+    std::ostringstream reason;
+    reason << "the offset is unobservable: " << ctx.informative.size()
+           << " informative (walking) windows, fewer than the " << options.min_informative_windows
+           << " needed";
+    result.unobservable_reason = reason.str();
+    return result;
+  }
+  result.offset_observable = true;
+
+  // First fit: one spline, per-window weights only. Its windows show any re-seat steps.
+  auto solve = std::make_unique<PiecewiseSolve>(ctx, std::vector<double>{}, false);
+  solve->Run();
+  std::vector<double> step_times;
+  if (options.detect_steps) step_times = DetectStepTimes(ctx, *solve);
+  // Final fit: broken at the steps, with the consistency gate. A step that it shrinks
+  // below half the threshold was drift or noise, and is taken out again.
+  for (int round = 0; round < 3; ++round) {
+    const SolverReport previous = solve->report;
+    solve = std::make_unique<PiecewiseSolve>(ctx, step_times, true);
+    solve->Run();
+    solve->report.reweightings += previous.reweightings;
+    solve->report.ceres_iterations += previous.ceres_iterations;
+    solve->report.time_s += previous.time_s;
+    std::vector<double> kept;
+    for (std::size_t p = 1; p < solve->pieces.size(); ++p) {
+      const auto& before = solve->pieces[p - 1].spline;
+      const auto& after = solve->pieces[p].spline;
+      const double size_rad =
+          after.Evaluate(after.start_ns())[0] - before.Evaluate(before.end_ns() - 1)[0];
+      if (std::abs(size_rad) >= 0.5 * options.min_step_deg * kDegToRad) {
+        kept.push_back(step_times[p - 1]);
+      }
+    }
+    if (kept.size() == step_times.size()) break;
+    step_times = kept;
+  }
+
+  // Results.
+  result.solver = solve->report;
+  for (std::size_t p = 0; p < solve->pieces.size(); ++p) {
+    OffsetSegment segment;
+    segment.t_begin_s = solve->pieces[p].t_begin_s;
+    segment.t_end_s = solve->pieces[p].t_end_s;
+    segment.spline_rad = solve->pieces[p].spline;
+    if (p < solve->knot_covariance_rad2.size()) {
+      for (const auto& band : solve->knot_covariance_rad2[p]) {
+        std::array<double, 4> band_deg2{};
+        for (int d = 0; d < 4; ++d) band_deg2[d] = band[d] * kRadToDeg * kRadToDeg;
+        segment.knot_covariance_deg2.push_back(band_deg2);
+        segment.knot_sigma_deg.push_back(std::sqrt(std::max(0.0, band_deg2[0])));
+      }
+    }
+    result.offset.push_back(std::move(segment));
+  }
+  // Report theta in (-90, 90] at the start; the spline stays continuous from there.
+  const double shift_rad =
+      WrapHalfTurnRad(result.offset.front().spline_rad.knots()[1][0]) -
+      result.offset.front().spline_rad.knots()[1][0];
+  for (OffsetSegment& segment : result.offset) {
+    for (auto& knot : segment.spline_rad.mutable_knots()) knot[0] += shift_rad;
+  }
+  for (std::size_t p = 1; p < result.offset.size(); ++p) {
+    const double t = result.offset[p].t_begin_s;
+    ReseatStep step;
+    step.t_s = t;
+    const double before = result.offset[p - 1].spline_rad.Evaluate(
+        result.offset[p - 1].spline_rad.end_ns() - 1)[0];
+    const double after = result.offset[p].spline_rad.Evaluate(result.offset[p].spline_rad.start_ns())[0];
+    step.size_deg = WrapHalfTurnDeg((after - before) * kRadToDeg);
+    result.steps.push_back(step);
+  }
+  result.bias_constant_rad_s = solve->bias.constant;
+  result.bias_spline_rad_s = solve->bias.spline;
+
+  std::vector<double> link_weight(windows.size(), 0.0);
+  for (std::size_t i = 0; i < solve->links.size(); ++i) {
+    link_weight[solve->links[i].window] = solve->robust_weight[i];
+  }
+  Eigen::Vector3d bias_sum = Eigen::Vector3d::Zero();
+  for (std::size_t w = 0; w < windows.size(); ++w) {
+    WindowEstimate& e = result.windows[w];
+    e.offset_deg = result.OffsetDeg(e.t_center_s);
+    e.sigma_deg = result.OffsetSigmaDeg(e.t_center_s);
+    e.bias_rad_s = result.BiasRadS(e.t_center_s);
+    e.weight = link_weight[w];
+    bias_sum += e.bias_rad_s;
+    if (e.weight > 0.0) ++result.used_windows;
+  }
+  result.bias_mean_rad_s = windows.empty() ? Eigen::Vector3d::Zero().eval()
+                                           : (bias_sum / static_cast<double>(windows.size())).eval();
+  FillCrossCheck(result.windows, result.cross_check);
+  return result;
+}
+
+}  // namespace shankcal

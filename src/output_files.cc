@@ -1,0 +1,116 @@
+#include "shankcal/output_files.h"
+
+#include <cerrno>
+#include <charconv>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "shankcal/errors.h"
+
+namespace shankcal {
+namespace {
+
+std::string DirectoryOf(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return parent.empty() ? std::string(".") : parent.string();
+}
+
+bool SameFile(const std::string& a, const std::string& b) {
+  struct stat sa {}, sb {};
+  if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+}  // namespace
+
+void CheckOutputPath(const std::string& path, const std::string& option,
+                     const std::vector<std::string>& inputs) {
+  if (path.empty()) throw OutputError(option + ": empty output path");
+  const std::string directory = DirectoryOf(path);
+  struct stat info {};
+  if (::stat(directory.c_str(), &info) != 0 || !S_ISDIR(info.st_mode)) {
+    throw OutputError(option + " " + path + ": directory '" + directory + "' does not exist");
+  }
+  if (::access(directory.c_str(), W_OK) != 0) {
+    throw OutputError(option + " " + path + ": directory '" + directory + "' is not writable");
+  }
+  if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
+    throw OutputError(option + " " + path + ": is a directory");
+  }
+  for (const std::string& input : inputs) {
+    if (SameFile(path, input)) {
+      throw OutputError(option + " " + path + ": is the input file; refusing to overwrite it");
+    }
+  }
+}
+
+AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
+  std::string pattern = DirectoryOf(path_) + "/." +
+                        std::filesystem::path(path_).filename().string() + ".tmp.XXXXXX";
+  fd_ = ::mkstemp(pattern.data());
+  if (fd_ < 0) throw OutputError(path_ + ": cannot create a temporary file: " + std::strerror(errno));
+  temporary_path_ = pattern;
+  buffer_.reserve(1 << 20);
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!committed_ && !temporary_path_.empty()) ::unlink(temporary_path_.c_str());
+}
+
+void AtomicFileWriter::Write(std::string_view text) {
+  buffer_.append(text);
+  if (buffer_.size() >= (1 << 20)) Flush();
+}
+
+void AtomicFileWriter::Flush() {
+  std::size_t written = 0;
+  while (written < buffer_.size()) {
+    const ssize_t n = ::write(fd_, buffer_.data() + written, buffer_.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw OutputError(path_ + ": write failed: " + std::strerror(errno));
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  buffer_.clear();
+}
+
+void AtomicFileWriter::Commit() {
+  Flush();
+  // Files from mkstemp are 0600; outputs get the usual permissions.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd_, 0666 & ~mask);
+  if (::fsync(fd_) != 0) throw OutputError(path_ + ": fsync failed: " + std::strerror(errno));
+  ::close(fd_);
+  fd_ = -1;
+  if (std::rename(temporary_path_.c_str(), path_.c_str()) != 0) {
+    throw OutputError(path_ + ": cannot rename the finished file into place: " +
+                      std::strerror(errno));
+  }
+  committed_ = true;
+}
+
+void AppendFixed(std::string& out, double value, int decimals) {
+  char buffer[64];
+  const auto result =
+      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::fixed, decimals);
+  if (result.ec != std::errc()) {
+    out.append("nan");
+    return;
+  }
+  // "-0.000" reads as a sign error in a table; print it as zero.
+  std::string_view text(buffer, static_cast<std::size_t>(result.ptr - buffer));
+  if (text.size() > 1 && text[0] == '-' && text.find_first_not_of("-0.") == std::string_view::npos) {
+    text.remove_prefix(1);
+  }
+  out.append(text);
+}
+
+}  // namespace shankcal
