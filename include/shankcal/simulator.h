@@ -22,7 +22,8 @@ struct ActivityBout {
   double duration_s = 60.0;
   // Walking speed for gait activities, m/s. Sets cadence and swing amplitude.
   double speed_m_s = 1.3;
-  // Path radius for kCurve, m (the paper's Fig. 3 curve: about 65 m).
+  // Path radius for kCurve, m (the paper's Fig. 3 curve: about 65 m). Positive curves to
+  // the left (counter-clockwise seen from above), negative to the right.
   double curve_radius_m = 65.0;
 };
 
@@ -30,6 +31,8 @@ struct ActivityBout {
 // give a healthy adult walking on level ground with a 100 Hz IMU.
 struct GaitScenario {
   std::string name = "default";
+  // Free text saying what the scenario reproduces (datasets/README.md). Default: empty.
+  std::string description;
   double sample_rate_hz = 100.0;
   // The schedule, played in order. When `hours` > 0 the simulator instead draws a
   // daily-life schedule of that length (walking, curves, turns, stairs, rest, fidget).
@@ -40,7 +43,7 @@ struct GaitScenario {
   double offset_initial_deg = 12.0;
   double offset_drift_deg_per_h = 10.0 / 14.0;
   int reseat_steps = 0;          // number of sudden re-seats, at random rest times
-  double reseat_step_deg = 4.0;  // typical magnitude (sign random)
+  double reseat_step_deg = 4.0;  // typical magnitude (0.75-1.25 times this, sign random)
 
   // Gyro error model, sensor frame.
   double bias_initial_deg_s = 0.1;       // magnitude of the initial bias vector
@@ -49,16 +52,31 @@ struct GaitScenario {
 
   // Gait realism.
   double stride_variability = 0.08;      // relative stride-to-stride variation
-  double off_axis_amplitude_deg_s = 25;  // ab/adduction and axial-rotation rate amplitude
+  // Amplitude of the off-axis (ab/adduction, axial rotation) rate vector; random phase
+  // relative to the swing, drawn per stride (see simulator.cc).
+  double off_axis_amplitude_deg_s = 25;
   double wobble_amplitude_deg_s = 8;     // soft-tissue wobble of the band
   double heel_strike_shock_deg_s = 40;   // peak of the heel-strike transient
   double stairs_axis_tilt_deg = 15;      // how far the stair swing axis leaves the level one
+
+  // Sharp turns (kTurn bouts): heading change drawn uniformly in [min, max] deg, random
+  // sign, while stepping. Defaults: 90 and 180 deg.
+  double turn_angle_min_deg = 90.0;
+  double turn_angle_max_deg = 180.0;
+  // Chance that a rest bout is spent sitting (shank inclined, leg rotated) rather than
+  // standing. Default: 0.6.
+  double sitting_probability = 0.6;
+  // Rate amplitude of each random-axis fidget component (0.5-3 Hz). Default: 30 deg/s.
+  double fidget_amplitude_deg_s = 30.0;
+  // Accelerometer white noise std per sample. Default: 0.02 m/s^2.
+  double accel_noise_m_s2 = 0.02;
 };
 
 // Truth sampled on a regular grid (TRUTH.csv rows).
 struct SimulationTruth {
   std::vector<double> t_s;
   // The offset that the STL criterion finds in level walking (see simulator.cc).
+  // Continuous in time, not wrapped into (-90, 90].
   std::vector<double> offset_deg;
   std::vector<Eigen::Vector3d> bias_rad_s;
   std::vector<Activity> activity;
