@@ -83,6 +83,23 @@ double HalfTurnMeanRad(const std::vector<double>& angles_rad) {
   return 0.5 * std::atan2(s, c);
 }
 
+// For each i, the median of the values whose times lie within t_i +- half_span_s; `t_s`
+// is sorted.
+std::vector<double> RollingMedian(const std::vector<double>& values, const std::vector<double>& t_s,
+                                  double half_span_s) {
+  std::vector<double> medians(values.size());
+  std::size_t first = 0, last = 0;
+  std::vector<double> local;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    while (t_s[first] < t_s[i] - half_span_s) ++first;
+    while (last < values.size() && t_s[last] <= t_s[i] + half_span_s) ++last;
+    local.assign(values.begin() + static_cast<std::ptrdiff_t>(first),
+                 values.begin() + static_cast<std::ptrdiff_t>(last));
+    medians[i] = Median(local);
+  }
+  return medians;
+}
+
 double TukeyWeight(double z, double threshold) {
   if (!(std::abs(z) < threshold)) return 0.0;
   const double r = z / threshold;
@@ -162,6 +179,14 @@ struct Piece {
   UniformCubicBSpline<1> spline;
 };
 
+// The jump between consecutive pieces, both evaluated at the step time.
+double StepSizeRad(const Piece& before, const Piece& after) {
+  auto at = [](const UniformCubicBSpline<1>& spline, double t_s) {
+    return spline.Evaluate(std::clamp(SecondsToNs(t_s), spline.start_ns(), spline.end_ns() - 1))[0];
+  };
+  return at(after.spline, after.t_begin_s) - at(before.spline, after.t_begin_s);
+}
+
 // Everything the solve shares.
 struct Context {
   const Recording& recording;
@@ -195,7 +220,7 @@ class PiecewiseSolve {
   // Information of each window's own optimum about theta, rad^-2 (0 when rejected).
   std::vector<double> window_information;
   double variance_factor = 1.0;
-  double information_exponent = 0.5;
+  double autocorrelation_inflation = 1.0;
   SolverReport report;
   // Per piece, per knot j: cov(knot j, knot j + d), d = 0..3, rad^2. Empty on failure.
   std::vector<std::vector<std::array<double, 4>>> knot_covariance_rad2;
@@ -402,28 +427,15 @@ void PiecewiseSolve::Reweight() {
     }
   });
 
-  // The variance function: a window's own optimum scatters as h^-p about the truth. On
-  // synthetic and real gait p is near 0.9, not the 0.5 that reading the bound as a
-  // likelihood would give, so p is fitted (log |delta| against log h, over the windows the
-  // last pass kept) and clamped to [0.5, 1.5].
-  {
-    double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, n = 0.0;
-    for (std::size_t i = 0; i < count; ++i) {
-      if (!robust_weight.empty() && robust_weight[i] <= 0.0) continue;
-      const double x = std::log(window_curvature[i]);
-      const double y = std::log(std::abs(deviation[i]) + 1e-9);
-      sx += x; sy += y; sxx += x * x; sxy += x * y; n += 1.0;
-    }
-    const double denominator = n * sxx - sx * sx;
-    if (n >= 10.0 && denominator > 0.0) {
-      information_exponent = std::clamp(-(n * sxy - sx * sy) / denominator, 0.5, 1.5);
-    }
-  }
-  // Information of window i, up to the variance factor: h^(2p).
-  std::vector<double> information(count), scaled_residual2(count);
+  std::vector<double> window_t(count);
+  for (std::size_t i = 0; i < count; ++i) window_t[i] = windows[links[i].window].t_center_s();
+
+  // Reading the bound as a log-likelihood, window i's optimum has information h_i / 2 up
+  // to the variance factor. (Weighting windows by a fitted power of h instead was
+  // measured, and was worse: benchmarks/README.md.)
+  std::vector<double> scaled_residual2(count);
   for (std::size_t i = 0; i < count; ++i) {
-    information[i] = std::pow(window_curvature[i], 2.0 * information_exponent);
-    scaled_residual2[i] = 0.5 * information[i] * deviation[i] * deviation[i];
+    scaled_residual2[i] = 0.5 * window_curvature[i] * deviation[i] * deviation[i];
   }
   variance_factor = std::max(Median(scaled_residual2) / kChi2Median1, 1e-300);
 
@@ -436,30 +448,20 @@ void PiecewiseSolve::Reweight() {
   // (stairs, whose swing axis is not the level one) is rejected as a whole. One window
   // cannot show this, since a stair window's minimum is broad.
   if (consistency_gate_) {
-    const double half_span_s = ctx_.options.consistency_half_span_s;
+    const std::vector<double> local = RollingMedian(deviation, window_t,
+                                                    ctx_.options.consistency_half_span_s);
     const double limit_rad = ctx_.options.consistency_max_deg * kDegToRad;
-    std::vector<bool> inconsistent(count, false);
-    std::size_t first = 0, last = 0;
     for (std::size_t i = 0; i < count; ++i) {
-      const double t = windows[links[i].window].t_center_s();
-      while (windows[links[first].window].t_center_s() < t - half_span_s) ++first;
-      while (last < count && windows[links[last].window].t_center_s() <= t + half_span_s) ++last;
-      const std::vector<double> local(deviation.begin() + static_cast<std::ptrdiff_t>(first),
-                                      deviation.begin() + static_cast<std::ptrdiff_t>(last));
-      inconsistent[i] = std::abs(Median(local)) > limit_rad;
-    }
-    for (std::size_t i = 0; i < count; ++i) {
-      if (inconsistent[i]) robust_weight[i] = 0.0;
+      if (std::abs(local[i]) > limit_rad) robust_weight[i] = 0.0;
     }
   }
   for (std::size_t i = 0; i < count; ++i) {
     problems::WindowStlModel& model = models[i];
-    // Bound curvature h, wanted information h^(2p): the bound is scaled by h^(2p-1).
-    model.weight = robust_weight[i] * information[i] / (window_curvature[i] * variance_factor);
+    model.weight = robust_weight[i] / variance_factor;
     model.scatter_root = problems::SymmetricSquareRoot(moments[i].scatter);
     model.m0 = moments[i].m0;
     model.mean_rate_rad_s = moments[i].mean_rate_rad_s;
-    window_information[i] = robust_weight[i] * information[i] / (2.0 * variance_factor);
+    window_information[i] = robust_weight[i] * window_curvature[i] / (2.0 * variance_factor);
   }
 }
 
@@ -571,8 +573,8 @@ void PiecewiseSolve::Run() {
     bias.spline = final_bias.spline;
   }
   report.variance_factor = variance_factor;
-  report.information_exponent = information_exponent;
   if (ctx_.options.compute_covariance) ComputeCovariance();
+  report.covariance_inflation = autocorrelation_inflation;
   report.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -613,6 +615,29 @@ void PiecewiseSolve::ComputeCovariance() {
       }
     }
   }
+  // The windows' errors are serially correlated (a stride pattern or a bout's character
+  // lasts beyond one window), so the independent-window covariance is inflated by the
+  // integrated autocorrelation of the standardised residuals (the initial positive
+  // sequence, at most 300 lags).
+  std::vector<double> standardised;
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (window_information[i] <= 0.0) continue;
+    standardised.push_back(std::sqrt(window_information[i]) *
+                           (window_theta_star_rad[i] - ThetaAt(links[i])));
+  }
+  double zero_lag = 0.0;
+  for (double e : standardised) zero_lag += e * e;
+  autocorrelation_inflation = 1.0;
+  for (std::size_t lag = 1; lag <= 300 && lag < standardised.size() && zero_lag > 0.0; ++lag) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i + lag < standardised.size(); ++i) {
+      sum += standardised[i] * standardised[i + lag];
+    }
+    const double rho = sum / zero_lag;
+    if (rho <= 0.0) break;
+    autocorrelation_inflation += 2.0 * rho;
+  }
+
   ceres::Covariance::Options covariance_options;
   covariance_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   covariance_options.algorithm_type = ceres::SPARSE_QR;
@@ -626,6 +651,7 @@ void PiecewiseSolve::ComputeCovariance() {
     for (std::size_t j = 0; j < knots.size(); ++j) {
       for (std::size_t d = 0; d < 4 && j + d < knots.size(); ++d) {
         covariance.GetCovarianceBlock(knots[j].data(), knots[j + d].data(), &band[j][d]);
+        band[j][d] *= autocorrelation_inflation;
       }
     }
     knot_covariance_rad2.push_back(std::move(band));
@@ -650,31 +676,58 @@ std::vector<double> DetectStepTimes(const Context& ctx, const PiecewiseSolve& so
     deviations[i] = std::abs(
         x[i] - solve.pieces[solve.links[link].piece].spline.Blend(solve.links[link].theta)[0]);
   }
-  std::vector<double> jump(count, 0.0);
-  for (std::size_t i = static_cast<std::size_t>(n); i + n <= count; ++i) {
-    const std::vector<double> left(x.begin() + static_cast<std::ptrdiff_t>(i - n),
+  // The jump of the medians over `side` windows on each side (fewer at the ends).
+  auto median_jump = [&](std::size_t i, std::size_t side) {
+    const std::size_t begin = i >= side ? i - side : 0;
+    const std::size_t end = std::min(count, i + side);
+    const std::vector<double> left(x.begin() + static_cast<std::ptrdiff_t>(begin),
                                    x.begin() + static_cast<std::ptrdiff_t>(i));
     const std::vector<double> right(x.begin() + static_cast<std::ptrdiff_t>(i),
-                                    x.begin() + static_cast<std::ptrdiff_t>(i + n));
-    jump[i] = Median(right) - Median(left);
+                                    x.begin() + static_cast<std::ptrdiff_t>(end));
+    return Median(right) - Median(left);
+  };
+  // A re-seat persists: the jump must hold over n and over 2n windows, which an excursion
+  // such as a stairs bout between two stretches of walking does not.
+  // Near the ends of the recording a side may hold as few as n / 2 windows.
+  const std::size_t min_side = static_cast<std::size_t>(n) / 2;
+  std::vector<double> jump(count, 0.0);
+  for (std::size_t i = min_side; i + min_side <= count; ++i) {
+    const double near = median_jump(i, static_cast<std::size_t>(n));
+    const double far = median_jump(i, static_cast<std::size_t>(2 * n));
+    jump[i] = (near * far > 0.0) ? std::copysign(std::min(std::abs(near), std::abs(far)), near) : 0.0;
   }
-  // The noise of a difference of two medians of n windows (a median's variance is pi/2
-  // times the mean's).
+  // The noise of a difference of two medians (a median's variance is pi/2 times the
+  // mean's), for the windows actually on each side.
   const double sigma = 1.4826 * Median(deviations);
-  const double threshold = std::max(ctx.options.min_step_deg * kDegToRad,
-                                    5.0 * 1.2533 * sigma * std::sqrt(2.0 / n));
-  for (std::size_t i = static_cast<std::size_t>(n); i + n <= count; ++i) {
+  for (std::size_t i = min_side; i + min_side <= count; ++i) {
+    const double left = static_cast<double>(std::min<std::size_t>(i, n));
+    const double right = static_cast<double>(std::min<std::size_t>(count - i, n));
+    const double threshold = std::max(ctx.options.min_step_deg * kDegToRad,
+                                      5.0 * 1.2533 * sigma * std::sqrt(1.0 / left + 1.0 / right));
     if (std::abs(jump[i]) < threshold) continue;
     bool is_peak = true;
-    for (std::size_t j = i - n; j < i + n && j < count; ++j) {
+    for (std::size_t j = i >= static_cast<std::size_t>(n) ? i - n : 0; j < i + n && j < count; ++j) {
       if (std::abs(jump[j]) > std::abs(jump[i]) || (std::abs(jump[j]) == std::abs(jump[i]) && j < i)) {
         is_peak = false;
         break;
       }
     }
     if (!is_peak) continue;
-    const double t_before = windows[solve.links[kept[i - 1]].window].t_end_s;
-    const double t_after = windows[solve.links[kept[i]].window].t_start_s;
+    // The medians place the jump to within a few windows; a band is re-seated when the
+    // leg is not swinging, so the step goes into the longest pause among them.
+    std::size_t best = i;
+    double longest_pause_s = -1.0;
+    for (std::size_t j = std::max<std::size_t>(1, i - std::min<std::size_t>(i, 5));
+         j <= std::min(count - 1, i + 5); ++j) {
+      const double pause_s = windows[solve.links[kept[j]].window].t_start_s -
+                             windows[solve.links[kept[j - 1]].window].t_end_s;
+      if (pause_s > longest_pause_s) {
+        longest_pause_s = pause_s;
+        best = j;
+      }
+    }
+    const double t_before = windows[solve.links[kept[best - 1]].window].t_end_s;
+    const double t_after = windows[solve.links[kept[best]].window].t_start_s;
     steps.push_back(0.5 * (t_before + t_after));
   }
   return steps;
@@ -818,6 +871,30 @@ Eigen::Vector3d CalibrationResult::BiasRadS(double t_s) const {
   return bias_spline_rad_s.Evaluate(t_ns);
 }
 
+double OffsetObjective(const Recording& recording, const Segmentation& segmentation,
+                       const CalibrationResult& result, const CalibrationOptions& options) {
+  const double epsilon_rad_s = options.smoothing_deg_s * kDegToRad;
+  double data = 0.0;
+  for (std::size_t w = 0; w < result.windows.size(); ++w) {
+    const WindowEstimate& e = result.windows[w];
+    if (e.objective_weight <= 0.0) continue;
+    const auto moments = problems::ReweightedMoments(
+        recording, segmentation.windows[w], result.OffsetDeg(e.t_center_s) * kDegToRad,
+        result.BiasRadS(e.t_center_s), epsilon_rad_s);
+    data += 0.5 * e.objective_weight * moments.smoothed_stl_rad;
+  }
+  const double sigma_step_rad = options.offset_random_walk_deg_sqrt_h *
+                                std::sqrt(options.knot_spacing_s / 3600.0) * kDegToRad;
+  double prior = 0.0;
+  for (const OffsetSegment& segment : result.offset) {
+    const auto& knots = segment.spline_rad.knots();
+    for (std::size_t j = 0; j + 1 < knots.size(); ++j) {
+      prior += 0.5 * std::pow((knots[j + 1][0] - knots[j][0]) / sigma_step_rad, 2);
+    }
+  }
+  return data + prior;
+}
+
 CalibrationResult Calibrate(const Recording& recording, const CalibrationOptions& options) {
   options.Validate();
   const Segmentation segmentation = SegmentIntoWindows(recording.t_s, options.windows);
@@ -891,8 +968,8 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   solve->Run();
   std::vector<double> step_times;
   if (options.detect_steps) step_times = DetectStepTimes(ctx, *solve);
-  // Final fit: broken at the steps, with the consistency gate. A step that it shrinks
-  // below half the threshold was drift or noise, and is taken out again.
+  // Final fit: broken at the steps, with the consistency gate. The medians only propose
+  // steps: one that the refit finds smaller than min_step_deg is taken out again.
   for (int round = 0; round < 3; ++round) {
     const SolverReport previous = solve->report;
     solve = std::make_unique<PiecewiseSolve>(ctx, step_times, true);
@@ -902,11 +979,8 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
     solve->report.time_s += previous.time_s;
     std::vector<double> kept;
     for (std::size_t p = 1; p < solve->pieces.size(); ++p) {
-      const auto& before = solve->pieces[p - 1].spline;
-      const auto& after = solve->pieces[p].spline;
-      const double size_rad =
-          after.Evaluate(after.start_ns())[0] - before.Evaluate(before.end_ns() - 1)[0];
-      if (std::abs(size_rad) >= 0.5 * options.min_step_deg * kDegToRad) {
+      const double size_rad = StepSizeRad(solve->pieces[p - 1], solve->pieces[p]);
+      if (std::abs(size_rad) >= options.min_step_deg * kDegToRad) {
         kept.push_back(step_times[p - 1]);
       }
     }
@@ -942,18 +1016,16 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
     const double t = result.offset[p].t_begin_s;
     ReseatStep step;
     step.t_s = t;
-    const double before = result.offset[p - 1].spline_rad.Evaluate(
-        result.offset[p - 1].spline_rad.end_ns() - 1)[0];
-    const double after = result.offset[p].spline_rad.Evaluate(result.offset[p].spline_rad.start_ns())[0];
-    step.size_deg = WrapHalfTurnDeg((after - before) * kRadToDeg);
+    step.size_deg = WrapHalfTurnDeg(StepSizeRad(solve->pieces[p - 1], solve->pieces[p]) * kRadToDeg);
     result.steps.push_back(step);
   }
   result.bias_constant_rad_s = solve->bias.constant;
   result.bias_spline_rad_s = solve->bias.spline;
 
-  std::vector<double> link_weight(windows.size(), 0.0);
+  std::vector<double> link_weight(windows.size(), 0.0), objective_weight(windows.size(), 0.0);
   for (std::size_t i = 0; i < solve->links.size(); ++i) {
     link_weight[solve->links[i].window] = solve->robust_weight[i];
+    objective_weight[solve->links[i].window] = solve->models[i].weight;
   }
   Eigen::Vector3d bias_sum = Eigen::Vector3d::Zero();
   for (std::size_t w = 0; w < windows.size(); ++w) {
@@ -962,6 +1034,7 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
     e.sigma_deg = result.OffsetSigmaDeg(e.t_center_s);
     e.bias_rad_s = result.BiasRadS(e.t_center_s);
     e.weight = link_weight[w];
+    e.objective_weight = objective_weight[w];
     bias_sum += e.bias_rad_s;
     if (e.weight > 0.0) ++result.used_windows;
   }

@@ -167,7 +167,7 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
                    {"termination", solver.termination},
                    {"converged", solver.converged},
                    {"variance_factor", solver.variance_factor},
-                   {"information_exponent", solver.information_exponent},
+                   {"covariance_inflation", solver.covariance_inflation},
                    {"time_s", solver.time_s}};
   return out.dump(2) + "\n";
 }

@@ -24,8 +24,8 @@ struct CalibrationOptions {
 
   // Offset spline knot spacing, s. Default: 120 s (README, "Choosing the defaults").
   double knot_spacing_s = 120.0;
-  // Random-walk smoothness prior of the offset, deg/sqrt(h). Default: 3.
-  double offset_random_walk_deg_sqrt_h = 3.0;
+  // Random-walk smoothness prior of the offset, deg/sqrt(h). Default: 2.
+  double offset_random_walk_deg_sqrt_h = 2.0;
 
   // Bias model. Default: constant.
   BiasModel bias_model = BiasModel::kConstant;
@@ -85,6 +85,7 @@ struct WindowEstimate {
   double sigma_deg = 0.0;    // 1-sigma of the spline at this time
   std::optional<int> grid_deg;  // the window's own 1-degree grid minimiser
   double weight = 0.0;       // robust weight in the fit, 0 = rejected
+  double objective_weight = 0.0;  // lambda_w: the window's smoothed STL's weight in J
   WindowRole role = WindowRole::kUninformative;
   bool used() const { return weight > 0.0; }
   Eigen::Vector3d bias_rad_s = Eigen::Vector3d::Zero();
@@ -125,7 +126,7 @@ struct SolverReport {
   bool converged = false;
   double time_s = 0.0;
   double variance_factor = 0.0;       // a-posteriori, of the data term
-  double information_exponent = 0.0;  // p of the fitted variance function h^-p
+  double covariance_inflation = 1.0;  // for serially correlated window errors
 };
 
 struct CalibrationResult {
@@ -161,6 +162,12 @@ CalibrationResult Calibrate(const Recording& recording, const CalibrationOptions
 CalibrationResult Calibrate(const Recording& recording, const Segmentation& segmentation,
                             const std::vector<GridWindowResult>& grid,
                             const CalibrationOptions& options);
+
+// The offset part of the objective J at `result`'s spline, with the weights of its last
+// reweighting: 1/2 sum_w lambda_w S_w(theta(t_w), b(t_w)) plus the offset random-walk
+// prior. For checking that a solution is stationary; `result` may be edited first.
+double OffsetObjective(const Recording& recording, const Segmentation& segmentation,
+                       const CalibrationResult& result, const CalibrationOptions& options);
 
 // Wraps an angle difference into (-90, 90] degrees (theta is defined modulo 180).
 double WrapHalfTurnDeg(double angle_deg);
