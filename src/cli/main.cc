@@ -123,7 +123,7 @@ struct SimulateCommand {
 // ---- grid -------------------------------------------------------------------------------
 struct GridCommand {
   InputOptions input;
-  std::string out_path;
+  std::string out_path, sweep_csv_path;
   double window_s = 1.0;
   int step_deg = 1;
   int threads = 2;
@@ -135,10 +135,14 @@ struct GridCommand {
     app.add_option("--window", window_s, "Window length, s")->capture_default_str();
     app.add_option("--step", step_deg, "Sweep step, deg (divides 180)")->capture_default_str();
     app.add_option("--threads", threads, "Worker threads")->capture_default_str();
+    app.add_option("--sweep-csv", sweep_csv_path,
+                   "Also write the STL summed over all windows at each sweep angle "
+                   "(theta_deg,stl_sum_rad): the paper's Fig. 2");
   }
 
   int Run() const {
     CheckOutputPath(out_path, "--out", {input.path});
+    if (!sweep_csv_path.empty()) CheckOutputPath(sweep_csv_path, "--sweep-csv", {input.path});
     WindowOptions window_options;
     window_options.length_s = window_s;
     window_options.Validate();
@@ -154,6 +158,7 @@ struct GridCommand {
     }
     const std::vector<GridWindowResult> grid = RunGridSearch(recording, segmentation, grid_options);
     WriteGridCsv(out_path, grid);
+    if (!sweep_csv_path.empty()) WriteSweep(recording, segmentation, grid_options);
     std::vector<double> moving;
     for (const auto& window : grid) {
       if (window.single_axis_score() >= 0.3 && window.stl_mean_rad * kRadToDeg >= 20.0) {
@@ -171,6 +176,28 @@ struct GridCommand {
     }
     std::printf("wrote %s\n", out_path.c_str());
     return 0;
+  }
+
+  void WriteSweep(const Recording& recording, const Segmentation& segmentation,
+                  const GridOptions& grid_options) const {
+    const std::vector<int> angles_deg = SweepAnglesDeg(grid_options.step_deg);
+    std::vector<double> total_rad(angles_deg.size(), 0.0);
+    for (const Window& window : segmentation.windows) {
+      const std::vector<double> curve = WindowStlCurveRad(recording, window, grid_options);
+      for (std::size_t i = 0; i < curve.size(); ++i) total_rad[i] += curve[i];
+    }
+    AtomicFileWriter file(sweep_csv_path);
+    file.Write("theta_deg,stl_sum_rad\n");
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < angles_deg.size(); ++i) {
+      std::string row = std::to_string(angles_deg[i]) + ",";
+      AppendFixed(row, total_rad[i], 6);
+      file.Write(row + "\n");
+      if (total_rad[i] < total_rad[best]) best = i;
+    }
+    file.Commit();
+    std::printf("sweep: summed STL lowest at %d deg (%d-degree steps); wrote %s\n",
+                angles_deg[best], grid_options.step_deg, sweep_csv_path.c_str());
   }
 };
 
