@@ -206,7 +206,7 @@ struct CalibrateCommand {
   InputOptions input;
   std::string out_path, offset_csv_path;
   CalibrationOptions options;
-  std::string bias_model = "constant";
+  std::string bias_model = "spline";
   bool quiet = false;
 
   void AddTo(CLI::App& app) {
