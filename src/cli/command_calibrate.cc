@@ -1,0 +1,135 @@
+#include "cli_common.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "shankcal/errors.h"
+#include "shankcal/output_files.h"
+#include "shankcal/result_io.h"
+#include "shankcal/calibration.h"
+#include "shankcal/grid_search.h"
+
+namespace shankcal::cli {
+namespace {
+
+struct CalibrateCommand {
+  InputOptions input;
+  std::string out_path, offset_csv_path;
+  CalibrationOptions options;
+  std::string bias_model = "spline";
+  bool quiet = false;
+
+  void AddTo(CLI::App& app) {
+    input.AddTo(app);
+    app.add_option("--out", out_path, "Calibration JSON to write")->required();
+    app.add_option("--offset-csv", offset_csv_path, "Per-window CSV to write");
+    app.add_option("--window", options.windows.length_s, "Window length, s")->capture_default_str();
+    app.add_option("--knot-spacing", options.knot_spacing_s, "Offset spline knot spacing, s")
+        ->capture_default_str();
+    app.add_option("--offset-random-walk", options.offset_random_walk_deg_sqrt_h,
+                   "Offset smoothness prior, deg/sqrt(h)")->capture_default_str();
+    app.add_option("--bias-model", bias_model, "constant or spline")->capture_default_str();
+    app.add_option("--bias-knot-spacing", options.bias_knot_spacing_s,
+                   "Bias spline knot spacing, s")->capture_default_str();
+    app.add_option("--bias-random-walk", options.bias_random_walk_deg_s_sqrt_h,
+                   "Bias spline prior, deg/s per sqrt(h)")->capture_default_str();
+    app.add_option("--bias-prior", options.bias_prior_deg_s,
+                   "Zero-mean bias prior, deg/s")->capture_default_str();
+    app.add_option("--smoothing", options.smoothing_deg_s,
+                   "Pseudo-Huber scale of the smoothed STL, deg/s")->capture_default_str();
+    app.add_option("--outlier-threshold", options.outlier_threshold,
+                   "Tukey threshold on standardised window residuals")->capture_default_str();
+    app.add_option("--min-step", options.min_step_deg, "Smallest re-seat step to detect, deg")
+        ->capture_default_str();
+    app.add_flag("!--no-steps", options.detect_steps, "Do not detect re-seat steps");
+    app.add_option("--threads", options.threads, "Worker threads")->capture_default_str();
+    app.add_flag("--verbose", options.verbose, "Print Ceres' iterations");
+    app.add_flag("--quiet", quiet, "Print nothing but errors");
+  }
+
+  int Run(const std::string& command_line) {
+    CheckOutputPath(out_path, "--out", {input.path});
+    if (!offset_csv_path.empty()) {
+      CheckOutputPath(offset_csv_path, "--offset-csv", {input.path});
+      if (offset_csv_path == out_path) throw UsageError("--offset-csv and --out are the same file");
+    }
+    if (bias_model == "constant") {
+      options.bias_model = BiasModel::kConstant;
+    } else if (bias_model == "spline") {
+      options.bias_model = BiasModel::kSpline;
+    } else {
+      throw UsageError("--bias-model must be 'constant' or 'spline', got '" + bias_model + "'");
+    }
+    options.Validate();
+    const CsvReadOptions read_options = input.ReadOptions();
+    const Recording recording = ReadRecordingCsv(input.path, read_options);
+    const Segmentation segmentation = SegmentIntoWindows(recording.t_s, options.windows);
+    if (segmentation.windows.empty()) {
+      throw InputError(input.path, 0, "", "too short: no complete window of " +
+                                              std::to_string(options.windows.length_s) + " s");
+    }
+    GridOptions grid_options;
+    grid_options.threads = options.threads;
+    const auto grid = RunGridSearch(recording, segmentation, grid_options);
+    const CalibrationResult result = Calibrate(recording, segmentation, grid, options);
+
+    RunInfo run{input.path, input.gyro_unit, input.axes, command_line};
+    WriteCalibrationJson(out_path, result, options, run);
+    if (!offset_csv_path.empty()) WriteOffsetCsv(offset_csv_path, result);
+    if (!result.offset_observable) {
+      std::fprintf(stderr, "shankcal: %s: %s\n", input.path.c_str(),
+                   result.unobservable_reason.c_str());
+      return static_cast<int>(ExitCode::kUnobservable);
+    }
+    if (!quiet) PrintSummary(result);
+    return 0;
+  }
+
+  void PrintSummary(const CalibrationResult& result) const {
+    const double t_begin = result.windows.front().t_center_s;
+    const double t_end = result.windows.back().t_center_s;
+    std::printf("calibrated %s: %.2f h, %zu windows (%zu informative, %zu used, %zu rest, "
+                "%zu dropouts)\n",
+                input.path.c_str(), (t_end - t_begin) / 3600.0, result.windows.size(),
+                result.informative_windows, result.used_windows, result.rest_windows,
+                result.gap_count);
+    std::printf("offset: %.2f deg at start, %.2f deg at end (sigma %.2f deg)",
+                result.OffsetDeg(t_begin), result.OffsetDeg(t_end),
+                result.OffsetSigmaDeg(0.5 * (t_begin + t_end)));
+    for (const ReseatStep& step : result.steps) {
+      std::printf("; re-seat step %+.2f deg at %.0f s", step.size_deg, step.t_s);
+    }
+    std::printf("\nbias: (%.4f, %.4f, %.4f) deg/s%s\n", result.bias_mean_rad_s.x() * kRadToDeg,
+                result.bias_mean_rad_s.y() * kRadToDeg, result.bias_mean_rad_s.z() * kRadToDeg,
+                result.bias_axis_from_rest ? "" : " (along-axis part from the prior: no rest)");
+    std::printf("grid cross-check: %.1f%% of informative windows within 5 deg, median "
+                "difference %+.2f deg\n",
+                100.0 * result.cross_check.within_5deg_fraction,
+                result.cross_check.median_difference_deg);
+    if (!result.cross_check.warning.empty()) {
+      std::printf("warning: %s\n", result.cross_check.warning.c_str());
+    }
+    std::printf("solver: %s after %d reweightings, %d Ceres iterations, %.2f s\n",
+                result.solver.termination.c_str(), result.solver.reweightings,
+                result.solver.ceres_iterations, result.solver.time_s);
+    std::printf("wrote %s%s%s\n", out_path.c_str(), offset_csv_path.empty() ? "" : " and ",
+                offset_csv_path.c_str());
+  }
+};
+
+
+}  // namespace
+
+Subcommand AddCalibrateCommand(CLI::App& parent) {
+  auto command = std::make_shared<CalibrateCommand>();
+  CLI::App* app = parent.add_subcommand("calibrate", "Whole-recording offset spline and gyro bias");
+  command->AddTo(*app);
+  app->footer(std::string("Example: shankcal calibrate rec.csv --out cal.json --offset-csv offsets.csv\n") + kExitCodesHelp);
+  return {app, [command](const std::string& command_line) { return command->Run(command_line); }};
+}
+
+}  // namespace shankcal::cli

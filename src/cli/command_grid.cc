@@ -1,0 +1,110 @@
+#include "cli_common.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "shankcal/errors.h"
+#include "shankcal/output_files.h"
+#include "shankcal/result_io.h"
+#include "shankcal/calibration.h"
+#include "shankcal/grid_search.h"
+
+namespace shankcal::cli {
+namespace {
+
+struct GridCommand {
+  InputOptions input;
+  std::string out_path, sweep_csv_path;
+  double window_s = 1.0;
+  int step_deg = 1;
+  int threads = 2;
+
+  void AddTo(CLI::App& app) {
+    input.AddTo(app);
+    app.add_option("--out", out_path, "Grid CSV to write (t,grid_deg,stl_min_rad,stl_mean_rad)")
+        ->required();
+    app.add_option("--window", window_s, "Window length, s")->capture_default_str();
+    app.add_option("--step", step_deg, "Sweep step, deg (divides 180)")->capture_default_str();
+    app.add_option("--threads", threads, "Worker threads")->capture_default_str();
+    app.add_option("--sweep-csv", sweep_csv_path,
+                   "Also write the STL summed over all windows at each sweep angle "
+                   "(theta_deg,stl_sum_rad): the paper's Fig. 2");
+  }
+
+  int Run() const {
+    CheckOutputPath(out_path, "--out", {input.path});
+    if (!sweep_csv_path.empty()) CheckOutputPath(sweep_csv_path, "--sweep-csv", {input.path});
+    WindowOptions window_options;
+    window_options.length_s = window_s;
+    window_options.Validate();
+    GridOptions grid_options;
+    grid_options.step_deg = step_deg;
+    grid_options.threads = threads;
+    grid_options.Validate();
+    const Recording recording = ReadRecordingCsv(input.path, input.ReadOptions());
+    const Segmentation segmentation = SegmentIntoWindows(recording.t_s, window_options);
+    if (segmentation.windows.empty()) {
+      throw InputError(input.path, 0, "", "too short: no complete window of " +
+                                              std::to_string(window_s) + " s");
+    }
+    const std::vector<GridWindowResult> grid = RunGridSearch(recording, segmentation, grid_options);
+    WriteGridCsv(out_path, grid);
+    if (!sweep_csv_path.empty()) WriteSweep(recording, segmentation, grid_options);
+    std::vector<double> moving;
+    for (const auto& window : grid) {
+      if (window.single_axis_score() >= 0.3 && window.stl_mean_rad * kRadToDeg >= 20.0) {
+        moving.push_back(window.grid_deg);
+      }
+    }
+    std::printf("grid: %zu windows of %.2f s (%zu dropouts); %zu with swinging motion\n",
+                grid.size(), window_s, segmentation.gap_count, moving.size());
+    if (!moving.empty()) {
+      const double median = MedianOf(moving);
+      std::vector<double> deviations;
+      for (double g : moving) deviations.push_back(std::abs(WrapHalfTurnDeg(g - median)));
+      std::printf("grid offset: median %.0f deg, MAD %.1f deg over swinging windows\n", median,
+                  MedianOf(deviations));
+    }
+    std::printf("wrote %s\n", out_path.c_str());
+    return 0;
+  }
+
+  void WriteSweep(const Recording& recording, const Segmentation& segmentation,
+                  const GridOptions& grid_options) const {
+    const std::vector<int> angles_deg = SweepAnglesDeg(grid_options.step_deg);
+    std::vector<double> total_rad(angles_deg.size(), 0.0);
+    for (const Window& window : segmentation.windows) {
+      const std::vector<double> curve = WindowStlCurveRad(recording, window, grid_options);
+      for (std::size_t i = 0; i < curve.size(); ++i) total_rad[i] += curve[i];
+    }
+    AtomicFileWriter file(sweep_csv_path);
+    file.Write("theta_deg,stl_sum_rad\n");
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < angles_deg.size(); ++i) {
+      std::string row = std::to_string(angles_deg[i]) + ",";
+      AppendFixed(row, total_rad[i], 6);
+      file.Write(row + "\n");
+      if (total_rad[i] < total_rad[best]) best = i;
+    }
+    file.Commit();
+    std::printf("sweep: summed STL lowest at %d deg (%d-degree steps); wrote %s\n",
+                angles_deg[best], grid_options.step_deg, sweep_csv_path.c_str());
+  }
+};
+
+
+}  // namespace
+
+Subcommand AddGridCommand(CLI::App& parent) {
+  auto command = std::make_shared<GridCommand>();
+  CLI::App* app = parent.add_subcommand("grid", "The paper's per-window 1-degree sweep");
+  command->AddTo(*app);
+  app->footer("Example: shankcal grid rec.csv --axes=-z,y,x --out grid.csv");
+  return {app, [command](const std::string& command_line) { (void)command_line; return command->Run(); }};
+}
+
+}  // namespace shankcal::cli

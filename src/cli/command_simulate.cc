@@ -1,0 +1,79 @@
+#include "cli_common.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "shankcal/errors.h"
+#include "shankcal/output_files.h"
+#include "shankcal/result_io.h"
+#include "shankcal/simulator.h"
+
+namespace shankcal::cli {
+namespace {
+
+struct SimulateCommand {
+  std::string scenario_path;
+  double hours = -1.0;
+  std::uint64_t seed = 1;
+  double offset_deg = NAN;
+  double drift_deg_per_h = NAN;
+  int reseat_steps = -1;
+  std::string out_path, truth_path;
+
+  void AddTo(CLI::App& app) {
+    app.add_option("--scenario", scenario_path, "Scenario JSON (datasets/*.json)");
+    app.add_option("--hours", hours, "Daily-life recording of this many hours (overrides the "
+                                     "scenario's schedule)");
+    app.add_option("--seed", seed, "Random seed")->capture_default_str();
+    app.add_option("--offset-deg", offset_deg, "Initial mounting offset, deg");
+    app.add_option("--drift-deg-per-h", drift_deg_per_h, "Offset drift, deg/h");
+    app.add_option("--reseat-steps", reseat_steps, "Number of sudden re-seat steps");
+    app.add_option("--out", out_path, "Recording CSV to write")->required();
+    app.add_option("--truth", truth_path, "Truth CSV to write (t,offset_deg,bx,by,bz,activity)");
+  }
+
+  int Run() const {
+    CheckOutputPath(out_path, "--out", {});
+    if (!truth_path.empty()) CheckOutputPath(truth_path, "--truth", {});
+    GaitScenario scenario;
+    if (!scenario_path.empty()) scenario = LoadScenario(scenario_path);
+    if (hours >= 0.0) {
+      if (!(hours > 0.0)) throw UsageError("--hours must be positive");
+      scenario.hours = hours;
+    }
+    if (scenario.hours <= 0.0 && scenario.bouts.empty()) {
+      throw UsageError("nothing to simulate: give --scenario FILE or --hours H");
+    }
+    if (!std::isnan(offset_deg)) scenario.offset_initial_deg = offset_deg;
+    if (!std::isnan(drift_deg_per_h)) scenario.offset_drift_deg_per_h = drift_deg_per_h;
+    if (reseat_steps >= 0) scenario.reseat_steps = reseat_steps;
+    const Simulation simulation = SimulateGait(scenario, seed);
+    WriteRecordingCsv(out_path, simulation.recording);
+    if (!truth_path.empty()) WriteTruthCsv(truth_path, simulation.truth);
+    const auto& t = simulation.recording.t_s;
+    const auto& truth = simulation.truth;
+    std::printf("simulated '%s': %zu samples, %.2f h at %.0f Hz; offset %.2f -> %.2f deg\n",
+                scenario.name.c_str(), t.size(), (t.back() - t.front()) / 3600.0,
+                scenario.sample_rate_hz, truth.offset_deg.front(), truth.offset_deg.back());
+    std::printf("wrote %s%s%s\n", out_path.c_str(), truth_path.empty() ? "" : " and ",
+                truth_path.c_str());
+    return 0;
+  }
+};
+
+
+}  // namespace
+
+Subcommand AddSimulateCommand(CLI::App& parent) {
+  auto command = std::make_shared<SimulateCommand>();
+  CLI::App* app = parent.add_subcommand("simulate", "Synthetic gait with known truth");
+  command->AddTo(*app);
+  app->footer("Example: shankcal simulate --scenario datasets/day_2h.json --seed 1 --out rec.csv --truth truth.csv");
+  return {app, [command](const std::string& command_line) { (void)command_line; return command->Run(); }};
+}
+
+}  // namespace shankcal::cli
