@@ -1,11 +1,13 @@
 #include "shankcal/grid_search.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
+#include "parallel_for.h"
 #include "shankcal/errors.h"
 #include "shankcal/stl.h"
-#include "parallel_for.h"
 
 namespace shankcal {
 
@@ -28,9 +30,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 struct SweepTable {
+  int step_deg;
   std::vector<int> angles_deg;
   std::vector<double> sin_theta, cos_theta;
-  explicit SweepTable(int step_deg) : angles_deg(SweepAnglesDeg(step_deg)) {
+  explicit SweepTable(int step) : step_deg(step), angles_deg(SweepAnglesDeg(step)) {
     for (int a : angles_deg) {
       sin_theta.push_back(std::sin(a * kPi / 180.0));
       cos_theta.push_back(std::cos(a * kPi / 180.0));
@@ -38,39 +41,90 @@ struct SweepTable {
   }
 };
 
-// Fills `stl_rad` (one per sweep angle) for one window; `steps` is reused scratch.
-void SweepWindow(const Recording& recording, const Window& window,
-                 const Eigen::Vector3d& bias_rad_s, const SweepTable& table,
-                 std::vector<StepHalfChord>& steps, std::vector<double>& stl_rad) {
-  steps.clear();
-  for (std::size_t k = window.first_step; k < window.end_step; ++k) {
-    steps.push_back(MakeStepHalfChord(recording.gyro_rad_s[k] - bias_rad_s,
-                                      recording.t_s[k + 1] - recording.t_s[k]));
-  }
-  stl_rad.assign(table.angles_deg.size(), 0.0);
-  for (std::size_t i = 0; i < table.angles_deg.size(); ++i) {
-    double sum_rad = 0.0;
-    for (const StepHalfChord& step : steps) {
-      sum_rad += StepArcRad(step, table.sin_theta[i], table.cos_theta[i]);
+// One window's steps, ready to be swept, and a bound on how fast its STL can change.
+class WindowSweep {
+ public:
+  void Prepare(const Recording& recording, const Window& window, const Eigen::Vector3d& bias_rad_s) {
+    steps_.clear();
+    slope_bound_ = 0.0;
+    for (std::size_t k = window.first_step; k < window.end_step; ++k) {
+      const StepHalfChord step = MakeStepHalfChord(recording.gyro_rad_s[k] - bias_rad_s,
+                                                   recording.t_s[k + 1] - recording.t_s[k]);
+      steps_.push_back(step);
+      // |d arc / d theta| <= 2 rho / sqrt(1 - |v|^2) with rho = |(vx, vz)|: the half chord
+      // changes no faster than rho, and d asin(x) / dx = 1 / sqrt(1 - x^2).
+      const double rho = std::hypot(step.vx, step.vz);
+      slope_bound_ += 2.0 * rho / std::sqrt(std::max(1e-12, 1.0 - step.v_norm2));
     }
-    stl_rad[i] = sum_rad;
   }
-}
 
-GridWindowResult Summarize(const Window& window, const SweepTable& table,
-                           const std::vector<double>& stl_rad) {
-  GridWindowResult result;
-  result.t_center_s = window.t_center_s();
-  std::size_t best = 0;
-  double total_rad = 0.0;
-  for (std::size_t i = 0; i < stl_rad.size(); ++i) {
-    total_rad += stl_rad[i];
-    // Strict '<': ties go to the first angle in sweep order, so the result is reproducible.
-    if (stl_rad[i] < stl_rad[best]) best = i;
+  double StlRad(double sin_theta, double cos_theta) const {
+    double sum_rad = 0.0;
+    for (const StepHalfChord& step : steps_) sum_rad += StepArcRad(step, sin_theta, cos_theta);
+    return sum_rad;
   }
-  result.grid_deg = table.angles_deg[best];
-  result.stl_min_rad = stl_rad[best];
-  result.stl_mean_rad = total_rad / static_cast<double>(stl_rad.size());
+
+  // No angle within `distance_rad` of another has an STL lower by more than this.
+  double MaxDropRad(double distance_rad) const { return slope_bound_ * distance_rad; }
+
+ private:
+  std::vector<StepHalfChord> steps_;
+  double slope_bound_ = 0.0;  // rad of STL per rad of theta
+};
+
+// The exact argmin of the full sweep, from a coarse pass every 5 degrees and the fine
+// angles only where the slope bound says that a lower STL could hide. Every angle left
+// out is provably above an evaluated one, so the minimum and its tie rule (the first
+// angle in sweep order wins) are the full sweep's. stl_mean is over the coarse angles.
+GridWindowResult PrunedSweep(const WindowSweep& sweep, const SweepTable& table,
+                             std::vector<double>& stl_rad, std::vector<char>& evaluated) {
+  const std::size_t count = table.angles_deg.size();
+  stl_rad.assign(count, 0.0);
+  evaluated.assign(count, 0);
+  auto evaluate = [&](std::size_t i) {
+    stl_rad[i] = sweep.StlRad(table.sin_theta[i], table.cos_theta[i]);
+    evaluated[i] = 1;
+  };
+  // Coarse angles are the multiples of 5 degrees; with a step that does not divide 5,
+  // every angle is coarse.
+  const int coarse_deg = (table.step_deg < 5 && 5 % table.step_deg == 0) ? 5 : table.step_deg;
+  const auto half_span = static_cast<long long>(coarse_deg / table.step_deg / 2);
+  std::vector<std::size_t> coarse;
+  double coarse_sum = 0.0, best = INFINITY;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (table.angles_deg[i] % coarse_deg != 0) continue;
+    coarse.push_back(i);
+    evaluate(i);
+    coarse_sum += stl_rad[i];
+    best = std::min(best, stl_rad[i]);
+  }
+  // Refine around the lowest coarse angles first, so that the bound prunes the most.
+  std::vector<std::size_t> order = coarse;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return stl_rad[a] < stl_rad[b] || (stl_rad[a] == stl_rad[b] && a < b);
+  });
+  const double step_rad = table.step_deg * kPi / 180.0;
+  const auto n = static_cast<long long>(count);
+  for (std::size_t c : order) {
+    for (long long offset = -half_span; offset <= half_span; ++offset) {
+      // The sweep is periodic: -89 follows 90.
+      const auto i = static_cast<std::size_t>(((static_cast<long long>(c) + offset) % n + n) % n);
+      if (evaluated[i]) continue;
+      if (stl_rad[c] - sweep.MaxDropRad(static_cast<double>(std::llabs(offset)) * step_rad) > best) {
+        continue;
+      }
+      evaluate(i);
+      best = std::min(best, stl_rad[i]);
+    }
+  }
+  std::size_t argmin = count;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (evaluated[i] && (argmin == count || stl_rad[i] < stl_rad[argmin])) argmin = i;
+  }
+  GridWindowResult result;
+  result.grid_deg = table.angles_deg[argmin];
+  result.stl_min_rad = stl_rad[argmin];
+  result.stl_mean_rad = coarse_sum / static_cast<double>(coarse.size());
   return result;
 }
 
@@ -80,9 +134,12 @@ std::vector<double> WindowStlCurveRad(const Recording& recording, const Window& 
                                       const GridOptions& options) {
   options.Validate();
   const SweepTable table(options.step_deg);
-  std::vector<StepHalfChord> steps;
-  std::vector<double> stl_rad;
-  SweepWindow(recording, window, options.bias_rad_s, table, steps, stl_rad);
+  WindowSweep sweep;
+  sweep.Prepare(recording, window, options.bias_rad_s);
+  std::vector<double> stl_rad(table.angles_deg.size());
+  for (std::size_t i = 0; i < stl_rad.size(); ++i) {
+    stl_rad[i] = sweep.StlRad(table.sin_theta[i], table.cos_theta[i]);
+  }
   return stl_rad;
 }
 
@@ -93,17 +150,17 @@ std::vector<GridWindowResult> RunGridSearch(const Recording& recording,
   const SweepTable table(options.step_deg);
   const std::vector<Window>& windows = segmentation.windows;
   std::vector<GridWindowResult> results(windows.size());
-
   // Each window's result depends on that window alone: identical for any thread count.
-  auto work = [&](std::size_t begin, std::size_t end) {
-    std::vector<StepHalfChord> steps;
+  internal::ParallelForBlocks(windows.size(), options.threads, [&](std::size_t begin, std::size_t end) {
+    WindowSweep sweep;
     std::vector<double> stl_rad;
+    std::vector<char> evaluated;
     for (std::size_t w = begin; w < end; ++w) {
-      SweepWindow(recording, windows[w], options.bias_rad_s, table, steps, stl_rad);
-      results[w] = Summarize(windows[w], table, stl_rad);
+      sweep.Prepare(recording, windows[w], options.bias_rad_s);
+      results[w] = PrunedSweep(sweep, table, stl_rad, evaluated);
+      results[w].t_center_s = windows[w].t_center_s();
     }
-  };
-  internal::ParallelForBlocks(windows.size(), options.threads, work);
+  });
   return results;
 }
 

@@ -39,10 +39,28 @@ StepHalfChord MakeStepHalfChord(const Eigen::Vector3d& rate_rad_s, double dt_s) 
   return {v.x(), v.z(), v.squaredNorm()};
 }
 
+double ArcFromHalfChordRad(double half_chord2) {
+  // A step's half chord is small (sin(|w| dt / 2) <= 0.1 up to 20 rad/s at 100 Hz), where
+  // the arcsine's Maclaurin series to x^15 is exact to double rounding (the next term is
+  // below 1e-17 relative) and costs a fraction of std::asin.
+  if (half_chord2 <= 0.01) {
+    const double x2 = half_chord2;
+    double p = 143.0 / 10240.0;
+    p = p * x2 + 231.0 / 13312.0;
+    p = p * x2 + 63.0 / 2816.0;
+    p = p * x2 + 35.0 / 1152.0;
+    p = p * x2 + 5.0 / 112.0;
+    p = p * x2 + 3.0 / 40.0;
+    p = p * x2 + 1.0 / 6.0;
+    p = p * x2 + 1.0;
+    return 2.0 * std::sqrt(half_chord2) * p;
+  }
+  return 2.0 * std::asin(std::min(1.0, std::sqrt(half_chord2)));
+}
+
 double StepArcRad(const StepHalfChord& step, double sin_theta, double cos_theta) {
   const double along = step.vx * sin_theta + step.vz * cos_theta;
-  const double half_chord2 = std::max(0.0, step.v_norm2 - along * along);
-  return 2.0 * std::asin(std::min(1.0, std::sqrt(half_chord2)));
+  return ArcFromHalfChordRad(std::max(0.0, step.v_norm2 - along * along));
 }
 
 double StepArcRad(const Eigen::Vector3d& u, const Eigen::Vector3d& rate_rad_s, double dt_s) {

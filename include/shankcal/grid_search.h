@@ -26,7 +26,7 @@ struct GridWindowResult {
   double t_center_s = 0.0;
   double grid_deg = 0.0;      // the STL minimiser in (-90, 90]
   double stl_min_rad = 0.0;   // STL at the minimiser
-  double stl_mean_rad = 0.0;  // STL averaged over the sweep
+  double stl_mean_rad = 0.0;  // STL averaged over theta, sampled every 5 degrees
   // 1 - stl_min / stl_mean: near 1 for single-axis swinging, near 0 for motion without
   // a preferred axis (or no motion). Derived, kept for weighting.
   double single_axis_score() const {

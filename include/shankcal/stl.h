@@ -38,6 +38,8 @@ struct StepHalfChord {
   double v_norm2;  // |v|^2
 };
 StepHalfChord MakeStepHalfChord(const Eigen::Vector3d& rate_rad_s, double dt_s);
+// 2 asin(sqrt(half_chord2)): the arc of a step from its squared half chord.
+double ArcFromHalfChordRad(double half_chord2);
 double StepArcRad(const StepHalfChord& step, double sin_theta, double cos_theta);
 
 // STL of one window, body-frame form, with the bias removed from each sample.
