@@ -3,7 +3,11 @@
 
 #include <vector>
 
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <ceres/cost_function.h>
 #include <ceres/sized_cost_function.h>
 
@@ -38,44 +42,89 @@ class RandomWalkPrior : public ceres::SizedCostFunction<Dim, Dim, Dim> {
   double inverse_sigma_;
 };
 
-// A rest window measures the bias directly: its mean rate is the bias plus noise.
+// Rest windows measure the bias directly: a rest window's mean rate is the bias plus
+// noise. The windows that share the same bias knots x = (b_1 .. b_k) are summed into one
+// residual block, so that a day's tens of thousands of rest windows cost a handful:
 //
-//   residual = (m_rest - b(t)) sqrt(n) / sigma_noise,   b(t) = sum_j beta_j b_j
+//   sum_w rho_w n_w / sigma^2 |m_w - sum_j beta_wj b_j|^2  =  x^T A x - 2 c^T x + const,
 //
-// Parameters: the bias blocks that touch the window (3 doubles each).
-class RestBiasCost : public ceres::CostFunction {
+// (rho_w a robust weight), and with A = V D V^T the residual
+//
+//   r = D^(1/2) V^T x - D^(-1/2) V^T c
+//
+// has |r|^2 equal to it up to the constant. Parameters: the k bias blocks (3 doubles each).
+struct RestGroupModel {
+  Eigen::MatrixXd design;  // D^(1/2) V^T, 3k x 3k (rows of zero eigenvalues are zero)
+  Eigen::VectorXd target;  // D^(-1/2) V^T c
+};
+
+// The axes do not mix (A = B kron I3), so the k x k knot information B is decomposed once
+// and each eigenvector gives one residual per axis.
+class RestGroupAccumulator {
  public:
-  RestBiasCost(const Eigen::Vector3d& mean_rate_rad_s, double sigma_mean_rad_s,
-               std::vector<double> bias_knot_weights)
-      : mean_rate_rad_s_(mean_rate_rad_s), inverse_sigma_(1.0 / sigma_mean_rad_s),
-        bias_weights_(std::move(bias_knot_weights)) {
-    set_num_residuals(3);
-    for (std::size_t j = 0; j < bias_weights_.size(); ++j) {
-      mutable_parameter_block_sizes()->push_back(3);
+  explicit RestGroupAccumulator(int block_count)
+      : information_(Eigen::MatrixXd::Zero(block_count, block_count)),
+        moment_(Eigen::MatrixXd::Zero(3, block_count)) {}
+
+  // One rest window: its mean rate, the weight n_w rho_w / sigma^2, and its knot weights.
+  void Add(const Eigen::Vector3d& mean_rate_rad_s, double weight, const std::vector<double>& knot_weights) {
+    const Eigen::Map<const Eigen::VectorXd> beta(knot_weights.data(),
+                                                 static_cast<Eigen::Index>(knot_weights.size()));
+    information_.noalias() += weight * beta * beta.transpose();
+    moment_.noalias() += weight * mean_rate_rad_s * beta.transpose();
+  }
+
+  RestGroupModel Model() const {
+    const Eigen::Index k = information_.rows();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(information_);
+    const Eigen::VectorXd& eigenvalues = solver.eigenvalues();
+    const double floor = 1e-12 * std::max(1e-300, eigenvalues.cwiseAbs().maxCoeff());
+    RestGroupModel model;
+    model.design = Eigen::MatrixXd::Zero(3 * k, 3 * k);
+    model.target = Eigen::VectorXd::Zero(3 * k);
+    for (Eigen::Index i = 0; i < k; ++i) {
+      if (eigenvalues[i] <= floor) continue;  // a direction no rest window sees
+      const double root = std::sqrt(eigenvalues[i]);
+      const Eigen::VectorXd u = solver.eigenvectors().col(i);
+      for (Eigen::Index axis = 0; axis < 3; ++axis) {
+        for (Eigen::Index j = 0; j < k; ++j) model.design(3 * i + axis, 3 * j + axis) = root * u[j];
+        model.target[3 * i + axis] = moment_.row(axis).dot(u) / root;
+      }
     }
+    return model;
+  }
+
+ private:
+  Eigen::MatrixXd information_;  // B = sum_w weight beta beta^T
+  Eigen::MatrixXd moment_;       // sum_w weight m_w beta^T, one row per axis
+};
+
+class RestGroupBiasCost : public ceres::CostFunction {
+ public:
+  // `model` is read at each evaluation, so the caller can reweight between solves.
+  RestGroupBiasCost(const RestGroupModel* model, int block_count) : model_(model) {
+    set_num_residuals(3 * block_count);
+    for (int j = 0; j < block_count; ++j) mutable_parameter_block_sizes()->push_back(3);
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    Eigen::Vector3d bias = Eigen::Vector3d::Zero();
-    for (std::size_t j = 0; j < bias_weights_.size(); ++j) {
-      bias += bias_weights_[j] * Eigen::Map<const Eigen::Vector3d>(parameters[j]);
-    }
-    Eigen::Map<Eigen::Vector3d> r(residuals);
-    r = inverse_sigma_ * (mean_rate_rad_s_ - bias);
+    const int n = num_residuals();
+    Eigen::VectorXd x(n);
+    for (int j = 0; j < n / 3; ++j) x.segment<3>(3 * j) = Eigen::Map<const Eigen::Vector3d>(parameters[j]);
+    Eigen::Map<Eigen::VectorXd> r(residuals, n);
+    r = model_->design * x - model_->target;
     if (jacobians == nullptr) return true;
-    for (std::size_t j = 0; j < bias_weights_.size(); ++j) {
+    for (int j = 0; j < n / 3; ++j) {
       if (jacobians[j] == nullptr) continue;
-      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> jac(jacobians[j]);
-      jac = -inverse_sigma_ * bias_weights_[j] * Eigen::Matrix3d::Identity();
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> jacobian(jacobians[j], n, 3);
+      jacobian = model_->design.middleCols<3>(3 * j);
     }
     return true;
   }
 
  private:
-  Eigen::Vector3d mean_rate_rad_s_;
-  double inverse_sigma_;
-  std::vector<double> bias_weights_;
+  const RestGroupModel* model_;
 };
 
 // A zero-mean prior on a Dim-vector: residual = x / sigma. It keeps a direction that the

@@ -100,6 +100,9 @@ std::vector<double> RollingMedian(const std::vector<double>& values, const std::
   return medians;
 }
 
+// Huber threshold on a rest window's standardised misfit.
+constexpr double kRestHuberThreshold = 2.0;
+
 double TukeyWeight(double z, double threshold) {
   if (!(std::abs(z) < threshold)) return 0.0;
   const double r = z / threshold;
@@ -241,6 +244,14 @@ class PiecewiseSolve {
   bool consistency_gate_;
   std::unique_ptr<ceres::Problem> problem_;
   std::vector<ceres::ResidualBlockId> auxiliary_blocks_;
+  // Rest windows in time order, grouped by the bias knots they blend.
+  struct RestGroup {
+    std::vector<int> knots;
+    std::vector<std::size_t> windows;
+    std::vector<std::vector<double>> knot_weights;
+  };
+  std::vector<RestGroup> rest_groups_;
+  std::vector<problems::RestGroupModel> rest_models_;
   double epsilon_rad_s_ = 0.0;
 };
 
@@ -361,18 +372,25 @@ void PiecewiseSolve::BuildProblem() {
         blocks);
   }
 
-  // Rest windows measure the bias; Huber keeps a misread rest window from pulling hard.
+  // Rest windows measure the bias, summed per set of bias knots (problems/priors.h).
+  rest_groups_.clear();
   for (std::size_t w : ctx_.rest) {
-    std::vector<int> knots;
+    RestGroup window_group;
     std::vector<double> weights;
-    bias.Link(windows[w].t_center_s(), knots, weights);
+    bias.Link(windows[w].t_center_s(), window_group.knots, weights);
+    if (rest_groups_.empty() || rest_groups_.back().knots != window_group.knots) {
+      rest_groups_.push_back(std::move(window_group));
+    }
+    rest_groups_.back().windows.push_back(w);
+    rest_groups_.back().knot_weights.push_back(std::move(weights));
+  }
+  rest_models_.assign(rest_groups_.size(), problems::RestGroupModel{});
+  for (std::size_t g = 0; g < rest_groups_.size(); ++g) {
     std::vector<double*> blocks;
-    for (int knot : knots) blocks.push_back(bias.Block(knot));
-    const double sigma_mean = ctx_.rest_noise_rad_s /
-                              std::sqrt(static_cast<double>(windows[w].step_count()));
+    for (int knot : rest_groups_[g].knots) blocks.push_back(bias.Block(knot));
     auxiliary_blocks_.push_back(problem_->AddResidualBlock(
-        new problems::RestBiasCost(ctx_.features[w].mean_rate_rad_s, sigma_mean, weights),
-        new ceres::HuberLoss(2.0), blocks));
+        new problems::RestGroupBiasCost(&rest_models_[g], static_cast<int>(blocks.size())),
+        nullptr, blocks));
   }
 
   // Offset smoothness: a random walk between consecutive knots of each piece.
@@ -454,6 +472,23 @@ void PiecewiseSolve::Reweight() {
     for (std::size_t i = 0; i < count; ++i) {
       if (std::abs(local[i]) > limit_rad) robust_weight[i] = 0.0;
     }
+  }
+  // Rest windows: Huber weights (threshold 2 sigma) on their mean rate's misfit, so that a
+  // misread rest window does not pull hard, then the summed models.
+  for (std::size_t g = 0; g < rest_groups_.size(); ++g) {
+    const RestGroup& group = rest_groups_[g];
+    problems::RestGroupAccumulator accumulator(static_cast<int>(group.knots.size()));
+    for (std::size_t r = 0; r < group.windows.size(); ++r) {
+      const std::size_t w = group.windows[r];
+      const double information = static_cast<double>(windows[w].step_count()) /
+                                 (ctx_.rest_noise_rad_s * ctx_.rest_noise_rad_s);
+      const Eigen::Vector3d misfit =
+          ctx_.features[w].mean_rate_rad_s - bias.At(group.knots, group.knot_weights[r]);
+      const double z = misfit.norm() * std::sqrt(information);
+      const double huber = z <= kRestHuberThreshold ? 1.0 : kRestHuberThreshold / z;
+      accumulator.Add(ctx_.features[w].mean_rate_rad_s, huber * information, group.knot_weights[r]);
+    }
+    rest_models_[g] = accumulator.Model();
   }
   for (std::size_t i = 0; i < count; ++i) {
     problems::WindowStlModel& model = models[i];
