@@ -211,7 +211,9 @@ class PiecewiseSolve {
   PiecewiseSolve(const Context& context, std::vector<double> step_times_s, bool consistency_gate)
       : ctx_(context), step_times_s_(std::move(step_times_s)), consistency_gate_(consistency_gate) {}
 
-  void Run();
+  // Starts from the grid, or, when `warm_start` has the same pieces, from its solution
+  // (the consistency gate only removes windows, so the first fit is close).
+  void Run(const PiecewiseSolve* warm_start = nullptr);
 
   std::vector<Piece> pieces;
   BiasState bias;
@@ -523,11 +525,17 @@ double PiecewiseSolve::Objective() {
   return std::accumulate(data.begin(), data.end(), 0.0) + auxiliary;
 }
 
-void PiecewiseSolve::Run() {
+void PiecewiseSolve::Run(const PiecewiseSolve* warm_start) {
   const auto start = std::chrono::steady_clock::now();
   epsilon_rad_s_ = ctx_.options.smoothing_deg_s * kDegToRad;
   LayOutParameters();
-  InitialiseFromGrid();
+  if (warm_start != nullptr && warm_start->step_times_s_ == step_times_s_) {
+    for (std::size_t p = 0; p < pieces.size(); ++p) pieces[p].spline = warm_start->pieces[p].spline;
+    bias.constant = warm_start->bias.constant;
+    bias.spline = warm_start->bias.spline;
+  } else {
+    InitialiseFromGrid();
+  }
   BuildProblem();
 
   // Keep the initial parameters, to report the cost there with the final weights.
@@ -1007,8 +1015,9 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   // steps: one that the refit finds smaller than min_step_deg is taken out again.
   for (int round = 0; round < 3; ++round) {
     const SolverReport previous = solve->report;
-    solve = std::make_unique<PiecewiseSolve>(ctx, step_times, true);
-    solve->Run();
+    auto refit = std::make_unique<PiecewiseSolve>(ctx, step_times, true);
+    refit->Run(solve.get());
+    solve = std::move(refit);
     solve->report.reweightings += previous.reweightings;
     solve->report.ceres_iterations += previous.ceres_iterations;
     solve->report.time_s += previous.time_s;

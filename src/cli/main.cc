@@ -2,6 +2,8 @@
 // file each, src/cli/command_*.cc) parses its options, checks its outputs can be
 // written, runs, writes atomically and prints a short summary. This file maps errors
 // onto the exit codes of kExitCodesHelp.
+#include <malloc.h>
+
 #include <cstdio>
 #include <new>
 #include <string>
@@ -10,30 +12,34 @@
 #include "cli_common.h"
 #include "shankcal/errors.h"
 
-#ifndef SHANKCAL_VERSION
-#define SHANKCAL_VERSION "unknown"
-#endif
-
 namespace shankcal::cli {
 namespace {
 
+// The invocation, as recorded in OUT.json for reproducing the run. Options that cannot
+// change a result (--threads, --verbose, --quiet) are left out, so that the JSON is the
+// same for any thread count (README, "Bad input and faults").
 std::string JoinArguments(int argc, char** argv) {
   std::string line;
   for (int i = 0; i < argc; ++i) {
-    if (i > 0) line += ' ';
-    line += argv[i];
+    const std::string argument = argv[i];
+    if (i > 0 && (argument == "--verbose" || argument == "--quiet" ||
+                  argument.rfind("--threads=", 0) == 0)) {
+      continue;
+    }
+    if (i > 0 && argument == "--threads") {
+      ++i;  // and its value
+      continue;
+    }
+    if (!line.empty()) line += ' ';
+    line += argument;
   }
   return line;
 }
 
 int Main(int argc, char** argv) {
-  CLI::App app{"shankcal: calibrate a shank-worn IMU's mounting offset and gyro bias from "
-               "walking (spherical trace length, one Ceres problem per recording)"};
-  app.footer(kExitCodesHelp);
-  app.set_version_flag("--version", std::string("shankcal ") + SHANKCAL_VERSION);
-  app.require_subcommand(1);
-  const std::vector<Subcommand> subcommands = {AddSimulateCommand(app), AddGridCommand(app),
-                                               AddCalibrateCommand(app)};
+  const App built = BuildApp();
+  CLI::App& app = *built.app;
+  const std::vector<Subcommand>& subcommands = built.subcommands;
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -43,7 +49,8 @@ int Main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "shankcal: %s\nRun 'shankcal --help' or 'shankcal <command> --help'.\n",
+    // One line, like every other error, with the way to the help.
+    std::fprintf(stderr, "shankcal: %s (see 'shankcal --help' or 'shankcal <command> --help')\n",
                  e.what());
     return static_cast<int>(ExitCode::kUsage);
   }
