@@ -133,6 +133,41 @@ WindowFeature ComputeFeature(const Recording& recording, const Window& window) {
   return feature;
 }
 
+// A clipped gyro repeats its rail value: a run of at least kClipRunSamples identical
+// samples within 1 % of the axis's largest magnitude, where that magnitude is a plausible
+// rail (kMinRailRadS, below any body-worn gyro's range) and not a quiet sensor's
+// quantisation.
+constexpr int kClipRunSamples = 3;
+constexpr double kMinRailRadS = 4.0;
+
+std::vector<bool> FindSaturatedWindows(const Recording& recording, const Segmentation& segmentation) {
+  const std::size_t n = recording.size();
+  std::vector<bool> clipped(n, false);
+  for (int axis = 0; axis < 3; ++axis) {
+    double rail = 0.0;
+    for (const auto& g : recording.gyro_rad_s) rail = std::max(rail, std::abs(g[axis]));
+    if (rail < kMinRailRadS) continue;
+    std::size_t run_start = 0;
+    for (std::size_t k = 1; k <= n; ++k) {
+      const bool continues = k < n && recording.gyro_rad_s[k][axis] == recording.gyro_rad_s[run_start][axis];
+      if (continues) continue;
+      const bool at_rail = std::abs(recording.gyro_rad_s[run_start][axis]) >= 0.99 * rail;
+      if (at_rail && k - run_start >= static_cast<std::size_t>(kClipRunSamples)) {
+        for (std::size_t j = run_start; j < k; ++j) clipped[j] = true;
+      }
+      run_start = k;
+    }
+  }
+  std::vector<bool> saturated(segmentation.windows.size(), false);
+  for (std::size_t w = 0; w < segmentation.windows.size(); ++w) {
+    const Window& window = segmentation.windows[w];
+    for (std::size_t k = window.first_step; k < window.end_step && !saturated[w]; ++k) {
+      saturated[w] = clipped[k];
+    }
+  }
+  return saturated;
+}
+
 // How one informative window ties into the parameters.
 struct WindowLink {
   std::size_t window = 0;  // index into the segmentation
@@ -731,22 +766,22 @@ std::vector<double> DetectStepTimes(const Context& ctx, const PiecewiseSolve& so
   };
   // A re-seat persists: the jump must hold over n and over 2n windows, which an excursion
   // such as a stairs bout between two stretches of walking does not.
-  // Near the ends of the recording a side may hold as few as n / 2 windows.
-  const std::size_t min_side = static_cast<std::size_t>(n) / 2;
+  // Both scales must see different windows, so each side needs more than n windows: a
+  // short stretch at either end (a stairs bout after the last walk, say) cannot pose as
+  // a re-seat. A step closer to an end than that is left to the spline.
+  const auto side = static_cast<std::size_t>(n);
   std::vector<double> jump(count, 0.0);
-  for (std::size_t i = min_side; i + min_side <= count; ++i) {
-    const double near = median_jump(i, static_cast<std::size_t>(n));
-    const double far = median_jump(i, static_cast<std::size_t>(2 * n));
+  for (std::size_t i = side + 1; i + side < count; ++i) {
+    const double near = median_jump(i, side);
+    const double far = median_jump(i, 2 * side);
     jump[i] = (near * far > 0.0) ? std::copysign(std::min(std::abs(near), std::abs(far)), near) : 0.0;
   }
-  // The noise of a difference of two medians (a median's variance is pi/2 times the
-  // mean's), for the windows actually on each side.
+  // The noise of a difference of two medians of n windows (a median's variance is pi/2
+  // times the mean's).
   const double sigma = 1.4826 * Median(deviations);
-  for (std::size_t i = min_side; i + min_side <= count; ++i) {
-    const double left = static_cast<double>(std::min<std::size_t>(i, n));
-    const double right = static_cast<double>(std::min<std::size_t>(count - i, n));
-    const double threshold = std::max(ctx.options.min_step_deg * kDegToRad,
-                                      5.0 * 1.2533 * sigma * std::sqrt(1.0 / left + 1.0 / right));
+  const double threshold = std::max(ctx.options.min_step_deg * kDegToRad,
+                                    5.0 * 1.2533 * sigma * std::sqrt(2.0 / n));
+  for (std::size_t i = side + 1; i + side < count; ++i) {
     if (std::abs(jump[i]) < threshold) continue;
     bool is_peak = true;
     for (std::size_t j = i >= static_cast<std::size_t>(n) ? i - n : 0; j < i + n && j < count; ++j) {
@@ -839,6 +874,7 @@ const char* WindowRoleLabel(WindowRole role) {
     case WindowRole::kRest: return "rest";
     case WindowRole::kInformative: return "informative";
     case WindowRole::kUninformative: return "uninformative";
+    case WindowRole::kSaturated: return "saturated";
   }
   return "unknown";
 }
@@ -965,10 +1001,13 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   internal::ParallelForBlocks(windows.size(), options.threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t w = begin; w < end; ++w) ctx.features[w] = ComputeFeature(recording, windows[w]);
   });
+  const std::vector<bool> saturated = FindSaturatedWindows(recording, segmentation);
   std::vector<double> rest_spreads;
   for (std::size_t w = 0; w < windows.size(); ++w) {
     const WindowFeature& f = ctx.features[w];
-    if (f.spread_rad_s < options.rest_spread_max_deg_s * kDegToRad &&
+    if (saturated[w]) {
+      ctx.roles[w] = WindowRole::kSaturated;
+    } else if (f.spread_rad_s < options.rest_spread_max_deg_s * kDegToRad &&
         f.mean_rate_rad_s.norm() < options.rest_mean_max_deg_s * kDegToRad) {
       ctx.roles[w] = WindowRole::kRest;
       ctx.rest.push_back(w);
@@ -986,6 +1025,7 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   result.bias_model = options.bias_model;
   result.gap_count = segmentation.gap_count;
   result.rest_windows = ctx.rest.size();
+  result.saturated_windows = static_cast<std::size_t>(std::count(saturated.begin(), saturated.end(), true));
   result.informative_windows = ctx.informative.size();
   result.bias_axis_from_rest = ctx.rest.size() >= 10;
   result.windows.resize(windows.size());

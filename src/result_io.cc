@@ -104,6 +104,7 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
                     {"rest", result.rest_windows},
                     {"informative", result.informative_windows},
                     {"used", result.used_windows},
+                    {"saturated", result.saturated_windows},
                     {"rejected", result.informative_windows - result.used_windows},
                     {"gaps", result.gap_count}};
   if (!result.offset_observable) {

@@ -270,6 +270,27 @@ TEST(Calibrate, SigmaIsNeitherTinyNorHuge) {
   EXPECT_LT(rms_ratio, 3.0);
 }
 
+TEST(Calibrate, ClippedWindowsAreFlaggedAndLeftOut) {
+  const Simulation& simulation = HalfHourDay();
+  const CalibrationResult clean = Calibrate(simulation.recording, FastOptions());
+  EXPECT_EQ(clean.saturated_windows, 0u);
+  // A gyro with a +-344 deg/s range clips the fastest swings.
+  const double rail_rad_s = 6.0;
+  Recording clipped = simulation.recording;
+  for (auto& g : clipped.gyro_rad_s) g = g.cwiseMax(-rail_rad_s).cwiseMin(rail_rad_s);
+  const CalibrationResult result = Calibrate(clipped, FastOptions());
+  ASSERT_TRUE(result.offset_observable);
+  EXPECT_GT(result.saturated_windows, 20u);
+  std::size_t flagged = 0;
+  for (const WindowEstimate& e : result.windows) {
+    if (e.role != WindowRole::kSaturated) continue;
+    ++flagged;
+    EXPECT_EQ(e.weight, 0.0);
+  }
+  EXPECT_EQ(flagged, result.saturated_windows);
+  EXPECT_LE(WalkingErrors(result, simulation.truth).spline_rms_deg, 0.5);
+}
+
 TEST(CalibrationOptions, RefusesBadValuesNamingTheOption) {
   CalibrationOptions options;
   options.knot_spacing_s = -5.0;

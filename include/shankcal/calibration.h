@@ -78,7 +78,8 @@ struct CalibrationOptions {
   void Validate() const;  // throws UsageError naming the option
 };
 
-enum class WindowRole { kRest, kInformative, kUninformative };
+// kSaturated: the gyro clipped in the window, which is left out of the fit.
+enum class WindowRole { kRest, kInformative, kUninformative, kSaturated };
 const char* WindowRoleLabel(WindowRole role);
 
 struct WindowEstimate {
@@ -145,6 +146,7 @@ struct CalibrationResult {
 
   std::vector<WindowEstimate> windows;
   std::size_t rest_windows = 0, informative_windows = 0, used_windows = 0;
+  std::size_t saturated_windows = 0;
   std::size_t gap_count = 0;
 
   CrossCheck cross_check;

@@ -1,6 +1,7 @@
 #include "cli_common.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -9,6 +10,7 @@
 
 #include "shankcal/errors.h"
 #include "shankcal/output_files.h"
+#include "shankcal/report.h"
 #include "shankcal/result_io.h"
 #include "shankcal/calibration.h"
 #include "shankcal/grid_search.h"
@@ -18,7 +20,7 @@ namespace {
 
 struct CalibrateCommand {
   InputOptions input;
-  std::string out_path, offset_csv_path;
+  std::string out_path, offset_csv_path, report_path;
   CalibrationOptions options;
   std::string bias_model = "spline";
   bool quiet = false;
@@ -27,14 +29,23 @@ struct CalibrateCommand {
     input.AddTo(app);
     app.add_option("--out", out_path, "Calibration JSON to write")->required();
     app.add_option("--offset-csv", offset_csv_path, "Per-window CSV to write");
-    app.add_option("--window", options.windows.length_s, "Window length, s")->capture_default_str();
+    app.add_option("--report", report_path,
+                   "Self-contained HTML report to write (plots of the offset, STL and bias; "
+                   "an hourly table); also written when the offset is unobservable");
+    app.add_option("--window", options.windows.length_s, "Window length, s")
+        ->capture_default_str()
+        ->check(FiniteWithin(0.01, 86400.0));
+    // Spline time is int64 ns: 1e7 s (116 days) keeps every knot time far from overflow.
     app.add_option("--knot-spacing", options.knot_spacing_s, "Offset spline knot spacing, s")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(FiniteWithin(0.0, 1e7));
     app.add_option("--offset-random-walk", options.offset_random_walk_deg_sqrt_h,
                    "Offset smoothness prior, deg/sqrt(h)")->capture_default_str();
     app.add_option("--bias-model", bias_model, "constant or spline")->capture_default_str();
     app.add_option("--bias-knot-spacing", options.bias_knot_spacing_s,
-                   "Bias spline knot spacing, s")->capture_default_str();
+                   "Bias spline knot spacing, s")
+        ->capture_default_str()
+        ->check(FiniteWithin(0.0, 1e7));
     app.add_option("--bias-random-walk", options.bias_random_walk_deg_s_sqrt_h,
                    "Bias spline prior, deg/s per sqrt(h)")->capture_default_str();
     app.add_option("--bias-prior", options.bias_prior_deg_s,
@@ -57,6 +68,12 @@ struct CalibrateCommand {
       CheckOutputPath(offset_csv_path, "--offset-csv", {input.path});
       if (offset_csv_path == out_path) throw UsageError("--offset-csv and --out are the same file");
     }
+    if (!report_path.empty()) {
+      CheckOutputPath(report_path, "--report", {input.path});
+      if (report_path == out_path || report_path == offset_csv_path) {
+        throw UsageError("--report must differ from --out and --offset-csv");
+      }
+    }
     if (bias_model == "constant") {
       options.bias_model = BiasModel::kConstant;
     } else if (bias_model == "spline") {
@@ -68,10 +85,7 @@ struct CalibrateCommand {
     const CsvReadOptions read_options = input.ReadOptions();
     const Recording recording = ReadRecordingCsv(input.path, read_options);
     const Segmentation segmentation = SegmentIntoWindows(recording.t_s, options.windows);
-    if (segmentation.windows.empty()) {
-      throw InputError(input.path, 0, "", "too short: no complete window of " +
-                                              std::to_string(options.windows.length_s) + " s");
-    }
+    RequireAtLeastOneWindow(input.path, recording, segmentation, options.windows.length_s);
     GridOptions grid_options;
     grid_options.threads = options.threads;
     const auto grid = RunGridSearch(recording, segmentation, grid_options);
@@ -80,23 +94,37 @@ struct CalibrateCommand {
     RunInfo run{input.path, input.gyro_unit, input.axes, command_line};
     WriteCalibrationJson(out_path, result, options, run);
     if (!offset_csv_path.empty()) WriteOffsetCsv(offset_csv_path, result);
+    const double report_s = WriteReportIfAsked(recording, segmentation, grid, result, run);
     if (!result.offset_observable) {
       std::fprintf(stderr, "shankcal: %s: %s\n", input.path.c_str(),
                    result.unobservable_reason.c_str());
       return static_cast<int>(ExitCode::kUnobservable);
     }
     if (!quiet) PrintSummary(result);
+    if (!quiet && !report_path.empty()) {
+      std::printf("wrote %s (report, %.2f s)\n", report_path.c_str(), report_s);
+    }
     return 0;
+  }
+
+  // Returns the seconds the report took (0 when not asked for).
+  double WriteReportIfAsked(const Recording& recording, const Segmentation& segmentation,
+                            const std::vector<GridWindowResult>& grid,
+                            const CalibrationResult& result, const RunInfo& run) const {
+    if (report_path.empty()) return 0.0;
+    const auto start = std::chrono::steady_clock::now();
+    WriteCalibrationReport(report_path, recording, segmentation, grid, result, options, run);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
   void PrintSummary(const CalibrationResult& result) const {
     const double t_begin = result.windows.front().t_center_s;
     const double t_end = result.windows.back().t_center_s;
     std::printf("calibrated %s: %.2f h, %zu windows (%zu informative, %zu used, %zu rest, "
-                "%zu dropouts)\n",
+                "%zu saturated, %zu dropouts)\n",
                 input.path.c_str(), (t_end - t_begin) / 3600.0, result.windows.size(),
                 result.informative_windows, result.used_windows, result.rest_windows,
-                result.gap_count);
+                result.saturated_windows, result.gap_count);
     std::printf("offset: %.2f deg at start, %.2f deg at end (sigma %.2f deg)",
                 result.OffsetDeg(t_begin), result.OffsetDeg(t_end),
                 result.OffsetSigmaDeg(0.5 * (t_begin + t_end)));
