@@ -140,9 +140,13 @@ TEST(RealData, InjectedRampStepAndBiasAreRecoveredOnNcsu) {
   }
   ASSERT_GT(count, 500u);
   EXPECT_LT(std::sqrt(error2 / static_cast<double>(count)), 0.5);
-  // The clean run's bias, rotated by the injection, plus the added bias. With a constant
-  // bias model the injected rotation varies, so compare in the rest-weighted mean sense.
-  EXPECT_LT((b.bias_mean_rad_s - a.bias_mean_rad_s - added_bias).norm(), 0.001);
+  // The clean run's bias seen through the injected rotation, plus the added bias.
+  Eigen::Vector3d expected_bias = added_bias;
+  for (const WindowEstimate& e : a.windows) {
+    expected_bias += SensorFromLeg(injected_deg(e.t_center_s) * kDegToRad) * e.bias_rad_s /
+                     static_cast<double>(a.windows.size());
+  }
+  EXPECT_LT((b.bias_mean_rad_s - expected_bias).norm(), 0.001);
 }
 
 TEST(RealData, NcsuStairsUpDoNotMoveTheSpline) {
