@@ -100,6 +100,10 @@ std::vector<double> RollingMedian(const std::vector<double>& values, const std::
   return medians;
 }
 
+// Convergence: the largest knot change in one reweighting, deg (bias: deg/s).
+constexpr double kFirstFitToleranceDeg = 1e-2;
+constexpr double kFinalToleranceDeg = 1e-4;
+
 // Huber threshold on a rest window's standardised misfit.
 constexpr double kRestHuberThreshold = 2.0;
 
@@ -248,7 +252,8 @@ class PiecewiseSolve {
 
   // Starts from the grid, or, when `warm_start` has the same pieces, from its solution
   // (the consistency gate only removes windows, so the first fit is close).
-  void Run(const PiecewiseSolve* warm_start = nullptr);
+  // Stops when no knot moves by more than tolerance_deg (bias: deg/s) in a reweighting.
+  void Run(const PiecewiseSolve* warm_start, double tolerance_deg);
 
   std::vector<Piece> pieces;
   BiasState bias;
@@ -267,6 +272,9 @@ class PiecewiseSolve {
 
  private:
   void LayOutParameters();
+  // Offset knots, then bias knots, flattened (rad, rad/s).
+  std::vector<double> Parameters();
+  void SetParameters(const std::vector<double>& values);
   void InitialiseFromGrid();
   void BuildProblem();
   void Reweight();
@@ -560,7 +568,30 @@ double PiecewiseSolve::Objective() {
   return std::accumulate(data.begin(), data.end(), 0.0) + auxiliary;
 }
 
-void PiecewiseSolve::Run(const PiecewiseSolve* warm_start) {
+std::vector<double> PiecewiseSolve::Parameters() {
+  std::vector<double> values;
+  for (const Piece& piece : pieces) {
+    for (const auto& knot : piece.spline.knots()) values.push_back(knot[0]);
+  }
+  for (int j = 0; j < bias.BlockCount(); ++j) {
+    const double* block = bias.Block(j);
+    values.insert(values.end(), block, block + 3);
+  }
+  return values;
+}
+
+void PiecewiseSolve::SetParameters(const std::vector<double>& values) {
+  std::size_t i = 0;
+  for (Piece& piece : pieces) {
+    for (auto& knot : piece.spline.mutable_knots()) knot[0] = values[i++];
+  }
+  for (int j = 0; j < bias.BlockCount(); ++j) {
+    double* block = bias.Block(j);
+    for (int d = 0; d < 3; ++d) block[d] = values[i++];
+  }
+}
+
+void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg) {
   const auto start = std::chrono::steady_clock::now();
   epsilon_rad_s_ = ctx_.options.smoothing_deg_s * kDegToRad;
   LayOutParameters();
@@ -573,12 +604,8 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start) {
   }
   BuildProblem();
 
-  // Keep the initial parameters, to report the cost there with the final weights.
-  std::vector<double> initial_theta;
-  for (const Piece& piece : pieces) {
-    for (const auto& knot : piece.spline.knots()) initial_theta.push_back(knot[0]);
-  }
-  const BiasState initial_bias = bias;
+  // The initial parameters, to report the cost there with the final weights.
+  const std::vector<double> initial = Parameters();
 
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -593,12 +620,10 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start) {
 
   report = SolverReport{};
   ceres::Solver::Summary summary;
+  std::vector<double> previous_step;
+  bool extrapolated_last = false;
   for (int outer = 0; outer < ctx_.options.max_reweightings; ++outer) {
-    std::vector<double> before_theta;
-    for (const Piece& piece : pieces) {
-      for (const auto& knot : piece.spline.knots()) before_theta.push_back(knot[0]);
-    }
-    const BiasState before_bias = bias;
+    const std::vector<double> before = Parameters();
     Reweight();
     ceres::Solve(solver_options, problem_.get(), &summary);
     if (ctx_.options.verbose) std::cout << summary.BriefReport() << "\n";
@@ -608,48 +633,47 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start) {
     if (!summary.IsSolutionUsable()) {
       throw SolverError("the Ceres solve failed (" + report.termination + "): " + summary.message);
     }
-    double max_theta_change = 0.0;
-    std::size_t index = 0;
-    for (const Piece& piece : pieces) {
-      for (const auto& knot : piece.spline.knots()) {
-        max_theta_change = std::max(max_theta_change, std::abs(knot[0] - before_theta[index++]));
-      }
+    const std::vector<double> after = Parameters();
+    std::vector<double> step(after.size());
+    double max_change_rad = 0.0, step_norm2 = 0.0, previous_norm2 = 0.0;
+    for (std::size_t i = 0; i < after.size(); ++i) {
+      step[i] = after[i] - before[i];
+      max_change_rad = std::max(max_change_rad, std::abs(step[i]));
+      step_norm2 += step[i] * step[i];
+      if (!previous_step.empty()) previous_norm2 += previous_step[i] * previous_step[i];
     }
-    double max_bias_change = 0.0;
-    for (int j = 0; j < bias.BlockCount(); ++j) {
-      const Eigen::Vector3d now = Eigen::Map<const Eigen::Vector3d>(bias.Block(j));
-      const Eigen::Vector3d was = Eigen::Map<const Eigen::Vector3d>(
-          const_cast<BiasState&>(before_bias).Block(j));
-      max_bias_change = std::max(max_bias_change, (now - was).cwiseAbs().maxCoeff());
-    }
-    if (max_theta_change < 1e-4 * kDegToRad && max_bias_change < 1e-4 * kDegToRad) {
+    // Knots are in rad, bias in rad/s: one tolerance, in degrees and deg/s, serves both.
+    if (max_change_rad < tolerance_deg * kDegToRad) {
       report.converged = true;
       break;
     }
+    // Majorize-minimize converges linearly (each step about half the last on gait). When
+    // two steps show a steady rate r, jump to where the geometric series would end,
+    // after + step r / (1 - r), and keep the jump only if it lowers the objective.
+    const double rate = previous_norm2 > 0.0 ? std::sqrt(step_norm2 / previous_norm2) : 0.0;
+    if (!extrapolated_last && rate > 0.0 && rate < 0.95) {
+      const double objective_after = Objective();
+      std::vector<double> jumped = after;
+      for (std::size_t i = 0; i < jumped.size(); ++i) jumped[i] += step[i] * rate / (1.0 - rate);
+      SetParameters(jumped);
+      if (Objective() < objective_after) {
+        extrapolated_last = true;
+        ++report.extrapolations;
+      } else {
+        SetParameters(after);
+      }
+    } else {
+      extrapolated_last = false;
+    }
+    previous_step = std::move(step);
   }
   // The final weights, for the costs and the covariance.
   Reweight();
   report.final_cost = Objective();
-  {
-    std::vector<double> final_theta;
-    for (const Piece& piece : pieces) {
-      for (const auto& knot : piece.spline.knots()) final_theta.push_back(knot[0]);
-    }
-    const BiasState final_bias = bias;
-    std::size_t index = 0;
-    for (Piece& piece : pieces) {
-      for (auto& knot : piece.spline.mutable_knots()) knot[0] = initial_theta[index++];
-    }
-    bias.constant = initial_bias.constant;
-    bias.spline = initial_bias.spline;
-    report.initial_cost = Objective();
-    index = 0;
-    for (Piece& piece : pieces) {
-      for (auto& knot : piece.spline.mutable_knots()) knot[0] = final_theta[index++];
-    }
-    bias.constant = final_bias.constant;
-    bias.spline = final_bias.spline;
-  }
+  const std::vector<double> final_parameters = Parameters();
+  SetParameters(initial);
+  report.initial_cost = Objective();
+  SetParameters(final_parameters);
   report.variance_factor = variance_factor;
   if (ctx_.options.compute_covariance) ComputeCovariance();
   report.covariance_inflation = autocorrelation_inflation;
@@ -1047,8 +1071,9 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   result.offset_observable = true;
 
   // First fit: one spline, per-window weights only. Its windows show any re-seat steps.
+  // It only proposes steps and warm-starts the final fit, so a loose tolerance does.
   auto solve = std::make_unique<PiecewiseSolve>(ctx, std::vector<double>{}, false);
-  solve->Run();
+  solve->Run(nullptr, kFirstFitToleranceDeg);
   std::vector<double> step_times;
   if (options.detect_steps) step_times = DetectStepTimes(ctx, *solve);
   // Final fit: broken at the steps, with the consistency gate. The medians only propose
@@ -1056,9 +1081,10 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   for (int round = 0; round < 3; ++round) {
     const SolverReport previous = solve->report;
     auto refit = std::make_unique<PiecewiseSolve>(ctx, step_times, true);
-    refit->Run(solve.get());
+    refit->Run(solve.get(), kFinalToleranceDeg);
     solve = std::move(refit);
     solve->report.reweightings += previous.reweightings;
+    solve->report.extrapolations += previous.extrapolations;
     solve->report.ceres_iterations += previous.ceres_iterations;
     solve->report.time_s += previous.time_s;
     std::vector<double> kept;

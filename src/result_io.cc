@@ -162,6 +162,7 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
                         {"warning", result.cross_check.warning}};
   const SolverReport& solver = result.solver;
   out["solver"] = {{"reweightings", solver.reweightings},
+                   {"extrapolations", solver.extrapolations},
                    {"iterations", solver.ceres_iterations},
                    {"initial_cost", solver.initial_cost},
                    {"final_cost", solver.final_cost},

@@ -122,6 +122,7 @@ struct CrossCheck {
 
 struct SolverReport {
   int reweightings = 0;
+  int extrapolations = 0;  // accepted jumps along the reweighting steps
   int ceres_iterations = 0;
   double initial_cost = 0.0;  // the smoothed objective at the grid initialisation
   double final_cost = 0.0;    // ... and at the solution (same weights)
