@@ -16,6 +16,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -95,6 +97,47 @@ class WindowStlCost : public ceres::CostFunction {
   const WindowStlModel* model_;
   Eigen::Vector4d theta_weights_;
   std::vector<double> bias_weights_;
+};
+
+}  // namespace shankcal::problems
+
+namespace shankcal::problems {
+
+// The windows that touch the same offset knots and the same bias blocks, as one residual
+// block of 8 residuals per window: the same sum of squares as one block per window, but
+// Ceres' per-block costs (ordering, Jacobian layout, the J^T J pattern) are paid once per
+// knot span instead of once per second of walking.
+class WindowGroupStlCost : public ceres::CostFunction {
+ public:
+  // All members must share the parameter blocks of the first one.
+  explicit WindowGroupStlCost(std::vector<std::unique_ptr<WindowStlCost>> members)
+      : members_(std::move(members)) {
+    set_num_residuals(WindowStlCost::kResiduals * static_cast<int>(members_.size()));
+    *mutable_parameter_block_sizes() = members_.front()->parameter_block_sizes();
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const std::vector<int32_t>& sizes = parameter_block_sizes();
+    std::vector<double*> member_jacobians(sizes.size(), nullptr);
+    for (std::size_t m = 0; m < members_.size(); ++m) {
+      const std::size_t row = m * WindowStlCost::kResiduals;
+      if (jacobians != nullptr) {
+        for (std::size_t j = 0; j < sizes.size(); ++j) {
+          member_jacobians[j] =
+              jacobians[j] == nullptr ? nullptr : jacobians[j] + row * static_cast<std::size_t>(sizes[j]);
+        }
+      }
+      if (!members_[m]->Evaluate(parameters, residuals + row,
+                                 jacobians == nullptr ? nullptr : member_jacobians.data())) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+ private:
+  std::vector<std::unique_ptr<WindowStlCost>> members_;
 };
 
 }  // namespace shankcal::problems

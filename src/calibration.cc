@@ -406,16 +406,30 @@ void PiecewiseSolve::BuildProblem() {
   models.assign(links.size(), problems::WindowStlModel{});
   window_information.assign(links.size(), 0.0);
   robust_weight.clear();
-  for (std::size_t i = 0; i < links.size(); ++i) {
-    const WindowLink& link = links[i];
+  // Consecutive windows on the same offset knots and bias blocks share one residual block.
+  auto blocks_of = [&](const WindowLink& link) {
     std::vector<double*> blocks;
     auto& knots = pieces[link.piece].spline.mutable_knots();
     for (int k = 0; k < 4; ++k) blocks.push_back(knots[link.theta.first_knot + k].data());
     for (int knot : link.bias_knots) blocks.push_back(bias.Block(knot));
-    problem_->AddResidualBlock(
-        new problems::WindowStlCost(&models[i], link.theta.weights, link.bias_weights), nullptr,
-        blocks);
+    return blocks;
+  };
+  std::vector<std::unique_ptr<problems::WindowStlCost>> group;
+  std::vector<double*> group_blocks;
+  auto flush = [&]() {
+    if (group.empty()) return;
+    problem_->AddResidualBlock(new problems::WindowGroupStlCost(std::move(group)), nullptr,
+                               group_blocks);
+    group.clear();
+  };
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const std::vector<double*> blocks = blocks_of(links[i]);
+    if (blocks != group_blocks) flush();
+    group_blocks = blocks;
+    group.push_back(std::make_unique<problems::WindowStlCost>(&models[i], links[i].theta.weights,
+                                                              links[i].bias_weights));
   }
+  flush();
 
   // Rest windows measure the bias, summed per set of bias knots (problems/priors.h).
   rest_groups_.clear();

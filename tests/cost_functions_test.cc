@@ -209,6 +209,33 @@ TEST(RandomWalkPriorJacobian, OneAndThreeDimensionsPassTheGradientChecker) {
   EXPECT_NEAR(residuals[0], (x1[0] - x0[0]) / 0.02, 1e-13);
 }
 
+// A group of windows is the members' residuals stacked, with the same Jacobians.
+TEST(WindowGroupStlCost, StacksItsMembersAndPassesTheGradientChecker) {
+  constexpr std::uint64_t kSeed = 0x9a0b;
+  std::mt19937_64 rng(kSeed);
+  std::vector<problems::WindowStlModel> models;
+  for (int m = 0; m < 3; ++m) models.push_back(RandomWindowModel(rng));
+  const std::vector<double> bias_weights = ToVector(UniformCubicBSpline<1>::BlendingWeights(0.37));
+  std::vector<std::unique_ptr<problems::WindowStlCost>> members;
+  for (int m = 0; m < 3; ++m) {
+    members.push_back(std::make_unique<problems::WindowStlCost>(
+        &models[m], UniformCubicBSpline<1>::BlendingWeights(0.2 + 0.3 * m), bias_weights));
+  }
+  const problems::WindowStlCost second(&models[1], UniformCubicBSpline<1>::BlendingWeights(0.5),
+                                       bias_weights);
+  const problems::WindowGroupStlCost group(std::move(members));
+  ExpectJacobiansMatch(group, kSeed, 0.1);
+
+  const ParameterBlocks parameters(group, rng, 0.1);
+  std::vector<double> stacked(static_cast<std::size_t>(group.num_residuals()));
+  ASSERT_TRUE(group.Evaluate(parameters.data(), stacked.data(), nullptr));
+  double alone[problems::WindowStlCost::kResiduals];
+  ASSERT_TRUE(second.Evaluate(parameters.data(), alone, nullptr));
+  for (int r = 0; r < problems::WindowStlCost::kResiduals; ++r) {
+    EXPECT_EQ(stacked[problems::WindowStlCost::kResiduals + r], alone[r]);
+  }
+}
+
 // The summed rest term, against the rest windows it sums.
 TEST(RestGroupBiasCost, EqualsTheSumOverItsWindowsAndPassesTheGradientChecker) {
   constexpr std::uint64_t kSeed = 0x7e57b1a5;
