@@ -1,0 +1,58 @@
+// shankcal_parse_only IN.csv [--repeat N]: reads a recording CSV with ReadRecordingCsv and
+// prints its rows, its size and the parse throughput. run_scaling.sh uses it to measure the
+// parse on the same files that `shankcal grid` and `shankcal calibrate` read.
+//
+// Output (one line, space-separated key=value, for scripts):
+//   rows=5040000 bytes=231234567 seconds=0.412 mb_per_s=561.2
+// With --repeat N the file is read N times and the median time is reported (the first read
+// also warms the page cache, so a single read includes whatever I/O the cache misses).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <sys/stat.h>
+
+#include "shankcal/csv_reader.h"
+#include "shankcal/recording.h"
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
+    std::fprintf(stderr, "usage: shankcal_parse_only IN.csv [--repeat N]\n");
+    return 1;
+  }
+  const std::string path = argv[1];
+  int repeat = 1;
+  if (argc >= 4 && std::strcmp(argv[2], "--repeat") == 0) repeat = std::max(1, std::atoi(argv[3]));
+
+  struct stat info {};
+  if (stat(path.c_str(), &info) != 0) {
+    std::fprintf(stderr, "shankcal_parse_only: cannot stat %s\n", path.c_str());
+    return 2;
+  }
+  const double bytes = static_cast<double>(info.st_size);
+
+  std::vector<double> seconds;
+  std::size_t rows = 0;
+  try {
+    for (int r = 0; r < repeat; ++r) {
+      const auto start = std::chrono::steady_clock::now();
+      const shankcal::Recording recording = shankcal::ReadRecordingCsv(path);
+      const auto stop = std::chrono::steady_clock::now();
+      rows = recording.size();
+      seconds.push_back(std::chrono::duration<double>(stop - start).count());
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "shankcal_parse_only: %s\n", e.what());
+    return 2;
+  }
+  std::sort(seconds.begin(), seconds.end());
+  const double median_s = seconds[seconds.size() / 2];
+  std::printf("rows=%zu bytes=%.0f seconds=%.4f mb_per_s=%.1f\n", rows, bytes, median_s,
+              bytes / 1e6 / median_s);
+  return 0;
+}
