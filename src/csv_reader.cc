@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -554,8 +555,24 @@ Recording ParseRecordingCsv(std::string_view text, const std::string& name,
 }
 
 Recording ReadRecordingCsv(const std::string& path, const CsvReadOptions& options) {
-  const FileBytes file(path);
-  return ParseRecordingCsv(file.view(), path, options);
+  try {
+    const FileBytes file(path);
+    return ParseRecordingCsv(file.view(), path, options);
+  } catch (const std::bad_alloc&) {
+    // A recording larger than the memory (or the address-space limit) available: say
+    // which file and how much it needs, rather than dying on the allocation. The text
+    // and the samples parsed from it take about the same space.
+    struct stat info {};
+    const double size_mb =
+        ::stat(path.c_str(), &info) == 0 ? static_cast<double>(info.st_size) / 1048576.0 : 0.0;
+    char what[240];
+    std::snprintf(what, sizeof what,
+                  "too large for the memory available (out of memory): loading this %.0f MB "
+                  "file needs about %.0f MB; free memory, raise the limit (ulimit -v) or split "
+                  "the recording",
+                  size_mb, 2.0 * size_mb + 1.0);
+    throw InputError(path, 0, "", what);
+  }
 }
 
 }  // namespace shankcal

@@ -2,10 +2,13 @@
 
 #include <cerrno>
 #include <charconv>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -18,6 +21,35 @@ namespace {
 std::string DirectoryOf(const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   return parent.empty() ? std::string(".") : parent.string();
+}
+
+// Temporary files are named ".NAME.tmp.PID.XXXXXX" beside NAME: hidden, never mistaken for
+// an output, and traceable to the process that wrote them.
+std::string TemporaryPrefix(const std::string& path) {
+  return "." + std::filesystem::path(path).filename().string() + ".tmp.";
+}
+
+// A process killed while writing (SIGKILL, power loss) cannot remove its temporary file.
+// The next writer of the same output removes those whose process no longer runs on this
+// machine. A live writer's file is left alone, so concurrent runs do not interfere.
+void RemoveStaleTemporaries(const std::string& path) {
+  const std::string directory = DirectoryOf(path);
+  const std::string prefix = TemporaryPrefix(path);
+  DIR* dir = ::opendir(directory.c_str());
+  if (dir == nullptr) return;
+  while (const dirent* entry = ::readdir(dir)) {
+    const std::string name = entry->d_name;
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    const std::size_t dot = rest.find('.');
+    if (dot == 0 || dot == std::string::npos || dot + 7 != rest.size()) continue;
+    char* digits_end = nullptr;
+    const long pid = std::strtol(rest.c_str(), &digits_end, 10);
+    if (digits_end != rest.c_str() + dot || pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
+    ::unlink((directory + "/" + name).c_str());
+  }
+  ::closedir(dir);
 }
 
 bool SameFile(const std::string& a, const std::string& b) {
@@ -36,9 +68,6 @@ void CheckOutputPath(const std::string& path, const std::string& option,
   if (::stat(directory.c_str(), &info) != 0 || !S_ISDIR(info.st_mode)) {
     throw OutputError(option + " " + path + ": directory '" + directory + "' does not exist");
   }
-  if (::access(directory.c_str(), W_OK) != 0) {
-    throw OutputError(option + " " + path + ": directory '" + directory + "' is not writable");
-  }
   if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
     throw OutputError(option + " " + path + ": is a directory");
   }
@@ -47,11 +76,24 @@ void CheckOutputPath(const std::string& path, const std::string& option,
       throw OutputError(option + " " + path + ": is the input file; refusing to overwrite it");
     }
   }
+  // access(W_OK) says yes to root everywhere, and knows nothing of read-only file systems
+  // or of /proc: creating (and removing) the temporary file is the only sure test.
+  std::string probe = directory + "/" + TemporaryPrefix(path) + std::to_string(::getpid()) +
+                      ".XXXXXX";
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) {
+    const int error_number = errno;
+    throw OutputError(option + " " + path + ": directory '" + directory + "' is not writable (" +
+                      std::strerror(error_number) + ")");
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
-  std::string pattern = DirectoryOf(path_) + "/." +
-                        std::filesystem::path(path_).filename().string() + ".tmp.XXXXXX";
+  RemoveStaleTemporaries(path_);
+  std::string pattern = DirectoryOf(path_) + "/" + TemporaryPrefix(path_) +
+                        std::to_string(::getpid()) + ".XXXXXX";
   fd_ = ::mkstemp(pattern.data());
   if (fd_ < 0) throw OutputError(path_ + ": cannot create a temporary file: " + std::strerror(errno));
   temporary_path_ = pattern;
@@ -95,6 +137,12 @@ void AtomicFileWriter::Commit() {
                       std::strerror(errno));
   }
   committed_ = true;
+  // Make the rename itself durable, so a crash right after a successful run cannot lose it.
+  const int directory_fd = ::open(DirectoryOf(path_).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (directory_fd >= 0) {
+    ::fsync(directory_fd);
+    ::close(directory_fd);
+  }
 }
 
 void AppendFixed(std::string& out, double value, int decimals) {

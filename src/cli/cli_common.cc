@@ -1,6 +1,11 @@
 #include "cli_common.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "shankcal/errors.h"
 
 namespace shankcal::cli {
 
@@ -18,6 +23,37 @@ CsvReadOptions InputOptions::ReadOptions() const {
   options.gyro_unit = ParseGyroUnit(gyro_unit);
   options.axes = AxisMapping::Parse(axes);
   return options;
+}
+
+void RequireAtLeastOneWindow(const std::string& path, const Recording& recording,
+                             const Segmentation& segmentation, double window_s) {
+  const double span_s =
+      recording.size() < 2 ? 0.0 : recording.t_s.back() - recording.t_s.front();
+  if (span_s < window_s || segmentation.windows.empty()) {
+    char what[160];
+    std::snprintf(what, sizeof what,
+                  "too short: %zu samples over %.3g s, %s one window of %.3g s", recording.size(),
+                  span_s, segmentation.windows.empty() ? "not enough for" : "less than",
+                  window_s);
+    throw InputError(path, 0, "", what);
+  }
+}
+
+CLI::Validator FiniteWithin(double min, double max) {
+  char range[64];
+  std::snprintf(range, sizeof range, "[%g, %g]", min, max);
+  const std::string description = std::string("a finite number in ") + range;
+  return CLI::Validator(
+      [min, max, description](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || value < min ||
+            value > max) {
+          return "'" + text + "' is not " + description;
+        }
+        return {};
+      },
+      description);
 }
 
 double MedianOf(std::vector<double> values) {

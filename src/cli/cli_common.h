@@ -2,12 +2,15 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "shankcal/csv_reader.h"
+#include "shankcal/recording.h"
+#include "shankcal/windows.h"
 
 namespace shankcal::cli {
 
@@ -29,6 +32,16 @@ struct InputOptions {
 
 double MedianOf(std::vector<double> values);
 
+// A CLI11 check that the option's value is a finite number in [min, max]: NaN, infinities
+// and values that would overflow the library's integer-nanosecond time are usage errors
+// naming the option, not undefined behaviour later.
+CLI::Validator FiniteWithin(double min, double max);
+
+// Throws InputError naming `path` when the recording spans less than one window, or
+// gives no window at all: such a file holds no data to estimate anything from.
+void RequireAtLeastOneWindow(const std::string& path, const Recording& recording,
+                             const Segmentation& segmentation, double window_s);
+
 // A registered subcommand: its CLI11 app, and what runs it once parsed. `command_line`
 // is the whole invocation, for reproducibility records.
 struct Subcommand {
@@ -39,5 +52,15 @@ struct Subcommand {
 Subcommand AddSimulateCommand(CLI::App& parent);
 Subcommand AddGridCommand(CLI::App& parent);
 Subcommand AddCalibrateCommand(CLI::App& parent);
+Subcommand AddApplyCommand(CLI::App& parent);
+
+// The whole command line: the top-level app with every subcommand registered, neither
+// parsed nor run (src/cli/app.cc). After app->parse(), the subcommand whose app was
+// parsed is the one to run.
+struct App {
+  std::unique_ptr<CLI::App> app;
+  std::vector<Subcommand> subcommands;
+};
+App BuildApp();
 
 }  // namespace shankcal::cli

@@ -27,7 +27,9 @@ struct GridCommand {
     input.AddTo(app);
     app.add_option("--out", out_path, "Grid CSV to write (t,grid_deg,stl_min_rad,stl_mean_rad)")
         ->required();
-    app.add_option("--window", window_s, "Window length, s")->capture_default_str();
+    app.add_option("--window", window_s, "Window length, s")
+        ->capture_default_str()
+        ->check(FiniteWithin(0.01, 86400.0));
     app.add_option("--step", step_deg, "Sweep step, deg (divides 180)")->capture_default_str();
     app.add_option("--threads", threads, "Worker threads")->capture_default_str();
     app.add_option("--sweep-csv", sweep_csv_path,
@@ -47,10 +49,7 @@ struct GridCommand {
     grid_options.Validate();
     const Recording recording = ReadRecordingCsv(input.path, input.ReadOptions());
     const Segmentation segmentation = SegmentIntoWindows(recording.t_s, window_options);
-    if (segmentation.windows.empty()) {
-      throw InputError(input.path, 0, "", "too short: no complete window of " +
-                                              std::to_string(window_s) + " s");
-    }
+    RequireAtLeastOneWindow(input.path, recording, segmentation, window_s);
     const std::vector<GridWindowResult> grid = RunGridSearch(recording, segmentation, grid_options);
     WriteGridCsv(out_path, grid);
     if (!sweep_csv_path.empty()) WriteSweep(recording, segmentation, grid_options);

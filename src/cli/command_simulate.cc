@@ -29,9 +29,12 @@ struct SimulateCommand {
     app.add_option("--hours", hours, "Daily-life recording of this many hours (overrides the "
                                      "scenario's schedule)");
     app.add_option("--seed", seed, "Random seed")->capture_default_str();
-    app.add_option("--offset-deg", offset_deg, "Initial mounting offset, deg");
-    app.add_option("--drift-deg-per-h", drift_deg_per_h, "Offset drift, deg/h");
-    app.add_option("--reseat-steps", reseat_steps, "Number of sudden re-seat steps");
+    app.add_option("--offset-deg", offset_deg, "Initial mounting offset, deg")
+        ->check(FiniteWithin(-360.0, 360.0));
+    app.add_option("--drift-deg-per-h", drift_deg_per_h, "Offset drift, deg/h")
+        ->check(FiniteWithin(-360.0, 360.0));
+    app.add_option("--reseat-steps", reseat_steps, "Number of sudden re-seat steps")
+        ->check(FiniteWithin(0.0, 1000.0));
     app.add_option("--out", out_path, "Recording CSV to write")->required();
     app.add_option("--truth", truth_path, "Truth CSV to write (t,offset_deg,bx,by,bz,activity)");
   }

@@ -1,0 +1,60 @@
+// libFuzzer target: shankcal::ParseRecordingCsv on arbitrary bytes.
+//
+// The first byte picks the read options (gyro unit, axis mapping); the rest is the file.
+// Beyond "no crash, no leak, no UB", every outcome is checked against the reader's
+// contract: either an InputError whose line lies inside the file, or a recording whose
+// times are strictly increasing and finite, whose rates are finite and plausible, and
+// whose accelerometer rows are all present or all absent. Anything else aborts.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <string_view>
+
+#include "shankcal/csv_reader.h"
+#include "shankcal/errors.h"
+
+namespace {
+
+constexpr const char* kMappings[] = {"x,y,z", "-z,y,x", "y,-x,z", "z,x,y",
+                                     "-x,-y,z", "x,-z,y", "-y,-z,x", "z,-y,x"};
+
+void Check(bool condition) {
+  if (!condition) std::abort();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  shankcal::CsvReadOptions options;
+  options.gyro_unit = (data[0] & 1) != 0 ? shankcal::GyroUnit::kDegPerSecond
+                                         : shankcal::GyroUnit::kRadPerSecond;
+  options.axes = shankcal::AxisMapping::Parse(kMappings[(data[0] >> 1) & 7]);
+  const std::string_view text(reinterpret_cast<const char*>(data + 1), size - 1);
+
+  std::size_t lines = 1;
+  for (const char c : text) lines += c == '\n';
+
+  try {
+    const shankcal::Recording recording = shankcal::ParseRecordingCsv(text, "fuzz.csv", options);
+    Check(recording.size() >= 1);
+    Check(recording.size() < lines);  // the header is a line of its own
+    Check(recording.gyro_rad_s.size() == recording.size());
+    Check(recording.accel_m_s2.empty() || recording.accel_m_s2.size() == recording.size());
+    for (std::size_t k = 0; k < recording.size(); ++k) {
+      Check(std::isfinite(recording.t_s[k]));
+      if (k > 0) Check(recording.t_s[k] > recording.t_s[k - 1]);
+      Check(recording.gyro_rad_s[k].allFinite());
+      Check(recording.gyro_rad_s[k].cwiseAbs().maxCoeff() <= 50.0 + 1e-9);
+      if (recording.has_accel()) Check(recording.accel_m_s2[k].allFinite());
+    }
+  } catch (const shankcal::InputError& error) {
+    Check(error.line() <= lines);
+    const std::string message = error.what();
+    Check(message.rfind("fuzz.csv", 0) == 0);
+    Check(message.find('\n') == std::string::npos);  // one line
+  }
+  return 0;
+}

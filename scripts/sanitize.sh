@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Builds the library, the tool and the whole test suite with AddressSanitizer and
+# UndefinedBehaviorSanitizer (GCC) in build-asan/, and runs the suite under them: any
+# memory error, leak or undefined behaviour fails the test that hit it.
+# Usage: scripts/sanitize.sh [extra CMake arguments]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# Under AddressSanitizer Eigen stops trusting malloc's 16-byte alignment and stores its own
+# offset before each block, while Debian's (uninstrumented) Ceres allocates the plain way:
+# a matrix allocated in Ceres and freed in our code then reads 8 bytes before its block.
+# Keep both sides on glibc's aligned malloc, as in the normal build.
+flags="$flags -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
+jobs=$(nproc 2>/dev/null || echo 2)
+# -O1 keeps the instrumented suite fast enough while leaving stacks readable.
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
+  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+  -DCMAKE_CXX_FLAGS="$flags" \
+  -DCMAKE_EXE_LINKER_FLAGS="$flags" "$@" >/dev/null
+cmake --build build-asan -j"$jobs"
+
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir build-asan --output-on-failure -j"$jobs"
