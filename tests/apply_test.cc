@@ -25,6 +25,7 @@
 #include "shankcal/result_io.h"
 #include "shankcal/simulator.h"
 #include "shankcal/stl.h"
+#include "test_files.h"
 
 namespace shankcal {
 namespace {
@@ -40,35 +41,8 @@ std::uint64_t SeedFromTestName() {
   return hash;
 }
 
-// A fresh directory for the running test, removed when the test ends, pass or fail.
-class TestDirectory {
- public:
-  TestDirectory()
-      : path_(fs::temp_directory_path() /
-              ("shankcal_apply_test_" + std::to_string(::getpid()) + "_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TestDirectory() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TestDirectory(const TestDirectory&) = delete;
-  TestDirectory& operator=(const TestDirectory&) = delete;
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::ReadFile;
+using testing::TestDirectory;
 
 void WriteFile(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
