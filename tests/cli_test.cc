@@ -679,13 +679,17 @@ TEST_F(CliTest, BadOptionsAreUsageErrorsNamingTheOption) {
     EXPECT_TRUE(Contains(r.err, option)) << r.err;
   }
 
-  // Usage errors from CLI11 itself (exit 1, and a hint on a second line).
+  // Usage errors from CLI11 itself.
   for (const std::vector<std::string>& args :
        std::vector<std::vector<std::string>>{{"calibrate", input}, {"frobnicate"}, {}}) {
     const RunResult r = RunCli(args);
     EXPECT_EQ(r.exit_code, kUsage) << Describe(r);
-    EXPECT_EQ(r.err.rfind("shankcal: ", 0), 0u) << r.err;
+    ExpectOneLineError(r);
   }
+  // A flag given a number too large for CLI11 2.1's std::stoll: it aborted the tool (found
+  // by fuzz/cli_options_fuzzer.cc).
+  ExpectRefused("calibrate", input, kUsage, {"--no-steps=99999999999999999999"},
+                {"--no-steps=99999999999999999999"});
   EXPECT_EQ(Entries(dir_.path()), std::vector<std::string>{"in.csv"});
 }
 
@@ -934,6 +938,17 @@ TEST_F(CliTest, OutputsAreByteIdenticalAcrossRunsAndThreadCounts) {
           << name << " of run " << run << " (--threads " << threads << ") differs from run 0";
     }
   }
+}
+
+// stderr here is a file, not a terminal: a successful run prints no progress at all.
+TEST_F(CliTest, ProgressNeverAppearsWhenStderrIsNotATerminal) {
+  SimulateWalk(dir_ / "walk.csv");
+  const RunResult calibrate = RunCli({"calibrate", dir_ / "walk.csv", "--out", dir_ / "cal.json"});
+  ASSERT_EQ(calibrate.exit_code, 0) << Describe(calibrate);
+  EXPECT_EQ(calibrate.err, "");
+  const RunResult grid = RunCli({"grid", dir_ / "walk.csv", "--out", dir_ / "grid.csv"});
+  ASSERT_EQ(grid.exit_code, 0) << Describe(grid);
+  EXPECT_EQ(grid.err, "");
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "cli_common.h"
+#include "progress.h"
 
 #include <algorithm>
 #include <chrono>
@@ -83,18 +84,25 @@ struct CalibrateCommand {
     }
     options.Validate();
     const CsvReadOptions read_options = input.ReadOptions();
+    // --verbose prints Ceres' log on stdout, which a progress line would garble.
+    Progress progress(quiet || options.verbose);
+    progress.Step(0, 4, "reading " + input.path);
     const Recording recording = ReadRecordingCsv(input.path, read_options);
     const Segmentation segmentation = SegmentIntoWindows(recording.t_s, options.windows);
     RequireAtLeastOneWindow(input.path, recording, segmentation, options.windows.length_s);
     GridOptions grid_options;
     grid_options.threads = options.threads;
+    progress.Step(1, 4, "grid search over " + std::to_string(segmentation.windows.size()) + " windows");
     const auto grid = RunGridSearch(recording, segmentation, grid_options);
+    progress.Step(2, 4, "solving");
     const CalibrationResult result = Calibrate(recording, segmentation, grid, options);
 
+    progress.Step(3, 4, "writing outputs");
     RunInfo run{input.path, input.gyro_unit, input.axes, command_line};
     WriteCalibrationJson(out_path, result, options, run);
     if (!offset_csv_path.empty()) WriteOffsetCsv(offset_csv_path, result);
     const double report_s = WriteReportIfAsked(recording, segmentation, grid, result, run);
+    progress.Clear();
     if (!result.offset_observable) {
       std::fprintf(stderr, "shankcal: %s: %s\n", input.path.c_str(),
                    result.unobservable_reason.c_str());

@@ -1,4 +1,5 @@
 #include "cli_common.h"
+#include "progress.h"
 
 #include <algorithm>
 #include <cmath>
@@ -47,12 +48,17 @@ struct GridCommand {
     grid_options.step_deg = step_deg;
     grid_options.threads = threads;
     grid_options.Validate();
+    Progress progress(false);
+    progress.Step(0, 3, "reading " + input.path);
     const Recording recording = ReadRecordingCsv(input.path, input.ReadOptions());
     const Segmentation segmentation = SegmentIntoWindows(recording.t_s, window_options);
     RequireAtLeastOneWindow(input.path, recording, segmentation, window_s);
+    progress.Step(1, 3, "grid search over " + std::to_string(segmentation.windows.size()) + " windows");
     const std::vector<GridWindowResult> grid = RunGridSearch(recording, segmentation, grid_options);
+    progress.Step(2, 3, "writing outputs");
     WriteGridCsv(out_path, grid);
     if (!sweep_csv_path.empty()) WriteSweep(recording, segmentation, grid_options);
+    progress.Clear();
     std::vector<double> moving;
     for (const auto& window : grid) {
       if (window.single_axis_score() >= 0.3 && window.stl_mean_rad * kRadToDeg >= 20.0) {
