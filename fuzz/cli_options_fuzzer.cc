@@ -4,10 +4,12 @@
 // (AxisMapping::Parse), --gyro-unit (ParseGyroUnit) and the calibration and grid options'
 // Validate(). Nothing is run, so nothing is read or written.
 //
-// Input: the arguments, one per line. Only the documented error types may come out:
-// CLI11's ParseError and shankcal's UsageError; anything else aborts.
+// Input: the arguments, one per line. Only the error types that main.cc maps onto exit 1
+// may come out: CLI11's ParseError (and the std::stoll exceptions that CLI11 2.1 leaks for
+// flag values) and shankcal's UsageError; anything else aborts.
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -77,6 +79,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     built.app->parse(static_cast<int>(argv.size()), argv.data());
   } catch (const CLI::ParseError&) {
     return 0;  // help, version and every usage error: main.cc prints them, exit 1
+  } catch (const std::out_of_range&) {
+    // CLI11 2.1 leaks std::stoll's exception for a flag given a huge number
+    // (--no-steps=99999999999999999999, found here); main.cc now maps it to exit 1.
+    return 0;
+  } catch (const std::invalid_argument&) {
+    return 0;  // the same path with std::stoll's other exception
   }
   for (const shankcal::cli::Subcommand& subcommand : built.subcommands) {
     if (!subcommand.app->parsed()) continue;

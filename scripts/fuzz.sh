@@ -31,10 +31,11 @@ for target in "${targets[@]}"; do
   [ "$target" = cli_options ] && dict=fuzz/cli.dict
   log=build-fuzz/$target.log
   echo "fuzz: $target for ${seconds} s (log: $log)"
-  # -timeout: one input may take at most 10 s; -rss_limit_mb: and 2 GB.
+  # -timeout: one input may take at most 20 s (a real input takes well under 1 ms; the margin
+  # absorbs stalls of an overloaded machine); -rss_limit_mb: and 2 GB.
   if ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
       ./build-fuzz/"${target}_fuzzer" "$corpus" fuzz/corpus/"$target" \
-      -dict="$dict" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      -dict="$dict" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
       -max_len=16384 -print_final_stats=1 -artifact_prefix="$artifacts/" >"$log" 2>&1; then
     grep -E '^stat::number_of_executed_units|^#[0-9]+.*DONE' "$log" | tail -2 || true
   else

@@ -36,6 +36,22 @@ std::string JoinArguments(int argc, char** argv) {
   return line;
 }
 
+// The first "--flag=value" argument whose flag (an option that takes no value) is one of
+// the subcommands', for naming it in a message; else the whole command line.
+std::string FlagGivenAValue(const std::vector<Subcommand>& subcommands, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string argument = argv[i];
+    const std::size_t equals = argument.find('=');
+    if (argument.rfind("--", 0) != 0 || equals == std::string::npos) continue;
+    const std::string name = argument.substr(0, equals);
+    for (const Subcommand& subcommand : subcommands) {
+      const CLI::Option* option = subcommand.app->get_option_no_throw(name);
+      if (option != nullptr && option->get_expected_max() == 0) return argument;
+    }
+  }
+  return JoinArguments(argc, argv);
+}
+
 int Main(int argc, char** argv) {
   const App built = BuildApp();
   CLI::App& app = *built.app;
@@ -52,6 +68,14 @@ int Main(int argc, char** argv) {
     // One line, like every other error, with the way to the help.
     std::fprintf(stderr, "shankcal: %s (see 'shankcal --help' or 'shankcal <command> --help')\n",
                  e.what());
+    return static_cast<int>(ExitCode::kUsage);
+  } catch (const std::exception& e) {
+    // CLI11 2.1 (Debian 12) lets std::stoll's out_of_range escape for a flag given a
+    // number too large for it, as in --no-steps=99999999999999999999 (found by
+    // fuzz/cli_options_fuzzer.cc); uncaught, it aborted the tool.
+    std::fprintf(stderr, "shankcal: %s: not a value this flag takes (%s); flags take no "
+                         "value (see 'shankcal --help' or 'shankcal <command> --help')\n",
+                 FlagGivenAValue(subcommands, argc, argv).c_str(), e.what());
     return static_cast<int>(ExitCode::kUsage);
   }
 
