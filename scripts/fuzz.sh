@@ -33,7 +33,10 @@ for target in "${targets[@]}"; do
   echo "fuzz: $target for ${seconds} s (log: $log)"
   # -timeout: one input may take at most 20 s (a real input takes well under 1 ms; the margin
   # absorbs stalls of an overloaded machine); -rss_limit_mb: and 2 GB.
-  if ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  # allocator_release_to_os_interval_ms=-1: the two spurious timeouts of the long local runs
+  # were ASan handing memory back to the kernel (madvise) on an overloaded machine.
+  if ASAN_OPTIONS=detect_leaks=1:allocator_release_to_os_interval_ms=-1 \
+      UBSAN_OPTIONS=print_stacktrace=1 \
       ./build-fuzz/"${target}_fuzzer" "$corpus" fuzz/corpus/"$target" \
       -dict="$dict" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
       -max_len=16384 -print_final_stats=1 -artifact_prefix="$artifacts/" >"$log" 2>&1; then
