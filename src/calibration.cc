@@ -356,25 +356,27 @@ void PiecewiseSolve::InitialiseFromGrid() {
   // along the knots so that the spline never jumps by 180 degrees.
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     auto& spline = pieces[p].spline;
-    const double spacing_s = NsToSeconds(spline.spacing_ns());
-    std::vector<double> piece_angles;
+    const double half_span_s = 1.5 * NsToSeconds(spline.spacing_ns());
+    // The piece's windows, in time order (links are), with their grid angles.
+    std::vector<double> t_s, angles_rad;
     for (const WindowLink& link : links) {
-      if (link.piece == static_cast<int>(p)) piece_angles.push_back(ctx_.grid[link.window].grid_deg * kDegToRad);
+      if (link.piece != static_cast<int>(p)) continue;
+      t_s.push_back(windows[link.window].t_center_s());
+      angles_rad.push_back(ctx_.grid[link.window].grid_deg * kDegToRad);
     }
-    double previous = HalfTurnMedianRad(piece_angles, HalfTurnMeanRad(piece_angles));
-    std::vector<bool> has_data(spline.knot_count(), false);
+    double previous = HalfTurnMedianRad(angles_rad, HalfTurnMeanRad(angles_rad));
+    // Knot times increase, so the windows within +-half_span of each form a sliding range.
+    std::size_t first = 0, last = 0;
     for (int j = 0; j < spline.knot_count(); ++j) {
       const double knot_t = NsToSeconds(spline.knot_time_ns(j));
-      std::vector<double> near;
-      for (const WindowLink& link : links) {
-        if (link.piece != static_cast<int>(p)) continue;
-        if (std::abs(windows[link.window].t_center_s() - knot_t) <= 1.5 * spacing_s) {
-          near.push_back(ctx_.grid[link.window].grid_deg * kDegToRad);
-        }
-      }
-      if (!near.empty()) {
-        previous = HalfTurnMedianRad(near, previous);
-        has_data[j] = true;
+      while (first < t_s.size() && t_s[first] < knot_t - half_span_s) ++first;
+      last = std::max(last, first);
+      while (last < t_s.size() && t_s[last] <= knot_t + half_span_s) ++last;
+      if (last > first) {
+        previous = HalfTurnMedianRad(
+            std::vector<double>(angles_rad.begin() + static_cast<std::ptrdiff_t>(first),
+                                angles_rad.begin() + static_cast<std::ptrdiff_t>(last)),
+            previous);
       }
       spline.mutable_knots()[j][0] = previous;
     }
@@ -392,7 +394,6 @@ void PiecewiseSolve::InitialiseFromGrid() {
   }
   bias.constant = rest_mean;
   for (auto& knot : bias.spline.mutable_knots()) knot = rest_mean;
-  (void)windows;
 }
 
 void PiecewiseSolve::BuildProblem() {
