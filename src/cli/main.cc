@@ -115,4 +115,14 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace shankcal::cli
 
-int main(int argc, char** argv) { return shankcal::cli::Main(argc, argv); }
+int main(int argc, char** argv) {
+  // Each Ceres solve builds its Jacobian afresh (about 14 MB on a 14 h day, twice per
+  // solve, some 16 solves). glibc's defaults hand such blocks back to the kernel on free
+  // (mmap above a moving threshold, heap trimming above 128 KB), so every solve faulted
+  // in and zeroed fresh pages: measured, half the solver time of `calibrate` on a 14 h
+  // day. Blocks up to 32 MB (glibc's largest fixed threshold) now come from the heap, and
+  // freed heap stays with the process for reuse; peak RSS is unchanged.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  return shankcal::cli::Main(argc, argv);
+}
