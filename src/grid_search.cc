@@ -41,42 +41,11 @@ struct SweepTable {
   }
 };
 
-// One window's steps, ready to be swept, and a bound on how fast its STL can change.
-class WindowSweep {
- public:
-  void Prepare(const Recording& recording, const Window& window, const Eigen::Vector3d& bias_rad_s) {
-    steps_.clear();
-    slope_bound_ = 0.0;
-    for (std::size_t k = window.first_step; k < window.end_step; ++k) {
-      const StepHalfChord step = MakeStepHalfChord(recording.gyro_rad_s[k] - bias_rad_s,
-                                                   recording.t_s[k + 1] - recording.t_s[k]);
-      steps_.push_back(step);
-      // |d arc / d theta| <= 2 rho / sqrt(1 - |v|^2) with rho = |(vx, vz)|: the half chord
-      // changes no faster than rho, and d asin(x) / dx = 1 / sqrt(1 - x^2).
-      const double rho = std::hypot(step.vx, step.vz);
-      slope_bound_ += 2.0 * rho / std::sqrt(std::max(1e-12, 1.0 - step.v_norm2));
-    }
-  }
-
-  double StlRad(double sin_theta, double cos_theta) const {
-    double sum_rad = 0.0;
-    for (const StepHalfChord& step : steps_) sum_rad += StepArcRad(step, sin_theta, cos_theta);
-    return sum_rad;
-  }
-
-  // No angle within `distance_rad` of another has an STL lower by more than this.
-  double MaxDropRad(double distance_rad) const { return slope_bound_ * distance_rad; }
-
- private:
-  std::vector<StepHalfChord> steps_;
-  double slope_bound_ = 0.0;  // rad of STL per rad of theta
-};
-
 // The exact argmin of the full sweep, from a coarse pass every 5 degrees and the fine
 // angles only where the slope bound says that a lower STL could hide. Every angle left
 // out is provably above an evaluated one, so the minimum and its tie rule (the first
 // angle in sweep order wins) are the full sweep's. stl_mean is over the coarse angles.
-GridWindowResult PrunedSweep(const WindowSweep& sweep, const SweepTable& table,
+GridWindowResult PrunedSweep(const HalfChordSweep& sweep, const SweepTable& table,
                              std::vector<double>& stl_rad, std::vector<char>& evaluated) {
   const std::size_t count = table.angles_deg.size();
   stl_rad.assign(count, 0.0);
@@ -110,7 +79,9 @@ GridWindowResult PrunedSweep(const WindowSweep& sweep, const SweepTable& table,
       // The sweep is periodic: -89 follows 90.
       const auto i = static_cast<std::size_t>(((static_cast<long long>(c) + offset) % n + n) % n);
       if (evaluated[i]) continue;
-      if (stl_rad[c] - sweep.MaxDropRad(static_cast<double>(std::llabs(offset)) * step_rad) > best) {
+      // No angle within d of another has an STL lower by more than slope_bound * d.
+      const double distance_rad = static_cast<double>(std::llabs(offset)) * step_rad;
+      if (stl_rad[c] - sweep.slope_bound() * distance_rad > best) {
         continue;
       }
       evaluate(i);
@@ -134,8 +105,8 @@ std::vector<double> WindowStlCurveRad(const Recording& recording, const Window& 
                                       const GridOptions& options) {
   options.Validate();
   const SweepTable table(options.step_deg);
-  WindowSweep sweep;
-  sweep.Prepare(recording, window, options.bias_rad_s);
+  HalfChordSweep sweep;
+  sweep.Assign(recording, window, options.bias_rad_s);
   std::vector<double> stl_rad(table.angles_deg.size());
   for (std::size_t i = 0; i < stl_rad.size(); ++i) {
     stl_rad[i] = sweep.StlRad(table.sin_theta[i], table.cos_theta[i]);
@@ -152,11 +123,11 @@ std::vector<GridWindowResult> RunGridSearch(const Recording& recording,
   std::vector<GridWindowResult> results(windows.size());
   // Each window's result depends on that window alone: identical for any thread count.
   internal::ParallelForBlocks(windows.size(), options.threads, [&](std::size_t begin, std::size_t end) {
-    WindowSweep sweep;
+    HalfChordSweep sweep;
     std::vector<double> stl_rad;
     std::vector<char> evaluated;
     for (std::size_t w = begin; w < end; ++w) {
-      sweep.Prepare(recording, windows[w], options.bias_rad_s);
+      sweep.Assign(recording, windows[w], options.bias_rad_s);
       results[w] = PrunedSweep(sweep, table, stl_rad, evaluated);
       results[w].t_center_s = windows[w].t_center_s();
     }

@@ -770,23 +770,15 @@ std::vector<double> ShiftedStlSumsRad(const ReportData& d, const std::vector<dou
   std::vector<double> per_window(informative.size() * shifts, 0.0);
   internal::ParallelForBlocks(
       informative.size(), d.options.threads, [&](std::size_t begin, std::size_t end) {
-        std::vector<StepHalfChord> steps;
+        HalfChordSweep sweep;
         for (std::size_t i = begin; i < end; ++i) {
           const Window& window = d.segmentation.windows[informative[i]];
           const double t_s = d.result.windows[informative[i]].t_center_s;
-          const Eigen::Vector3d bias_rad_s = d.result.BiasRadS(t_s);
-          steps.clear();
-          for (std::size_t k = window.first_step; k < window.end_step; ++k) {
-            steps.push_back(MakeStepHalfChord(d.recording.gyro_rad_s[k] - bias_rad_s,
-                                              d.recording.t_s[k + 1] - d.recording.t_s[k]));
-          }
+          sweep.Assign(d.recording, window, d.result.BiasRadS(t_s));
           const double theta_deg = d.result.OffsetDeg(t_s);
           for (std::size_t s = 0; s < shifts; ++s) {
             const double theta_rad = (theta_deg + shifts_deg[s]) * kDegToRad;
-            const double sin_theta = std::sin(theta_rad), cos_theta = std::cos(theta_rad);
-            double sum_rad = 0.0;
-            for (const StepHalfChord& step : steps)
-              sum_rad += StepArcRad(step, sin_theta, cos_theta);
+            const double sum_rad = sweep.StlRad(std::sin(theta_rad), std::cos(theta_rad));
             per_window[i * shifts + s] = sum_rad;
           }
         }

@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 
+#include "arc_series.h"
+
 namespace shankcal {
 
 Eigen::Vector3d FlexionAxis(double theta_rad) {
@@ -40,21 +42,7 @@ StepHalfChord MakeStepHalfChord(const Eigen::Vector3d& rate_rad_s, double dt_s) 
 }
 
 double ArcFromHalfChordRad(double half_chord2) {
-  // A step's half chord is small (sin(|w| dt / 2) <= 0.1 up to 20 rad/s at 100 Hz), where
-  // the arcsine's Maclaurin series to x^15 is exact to double rounding (the next term is
-  // below 1e-17 relative) and costs a fraction of std::asin.
-  if (half_chord2 <= 0.01) {
-    const double x2 = half_chord2;
-    double p = 143.0 / 10240.0;
-    p = p * x2 + 231.0 / 13312.0;
-    p = p * x2 + 63.0 / 2816.0;
-    p = p * x2 + 35.0 / 1152.0;
-    p = p * x2 + 5.0 / 112.0;
-    p = p * x2 + 3.0 / 40.0;
-    p = p * x2 + 1.0 / 6.0;
-    p = p * x2 + 1.0;
-    return 2.0 * std::sqrt(half_chord2) * p;
-  }
+  if (half_chord2 <= internal::kSeriesMaxHalfChord2) return internal::SeriesArcRad(half_chord2);
   return 2.0 * std::asin(std::min(1.0, std::sqrt(half_chord2)));
 }
 

@@ -1,10 +1,11 @@
 #include "shankcal/stl.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
 
-#include <gtest/gtest.h>
-
+#include "src/arc_sum_kernels.h"
 #include "synthetic_swing.h"
 
 namespace shankcal {
@@ -12,7 +13,7 @@ namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-Window WholeRecording(const Recording& recording) {
+Window WholeRecording(const Recording &recording) {
   Window window;
   window.first_step = 0;
   window.end_step = recording.size() - 1;
@@ -79,6 +80,63 @@ TEST(StepArc, HalfChordFormEqualsVectorForm) {
   }
 }
 
+TEST(HalfChordSweep, EqualsTheSumOfStepArcsWithAndWithoutLargeSteps) {
+  // 7 rad/s at up to 30 ms: every half chord within the series' range. 60
+  // rad/s: some beyond it, so the window takes the arcsine path. 1001 steps: a
+  // partial last lane.
+  for (const double max_rate_rad_s : {7.0, 60.0}) {
+    const Recording recording = RandomRates(21, 1002, max_rate_rad_s);
+    const Window window = WholeRecording(recording);
+    const Eigen::Vector3d bias(0.01, -0.02, 0.005);
+    HalfChordSweep sweep;
+    sweep.Assign(recording, window, bias);
+    ASSERT_EQ(sweep.step_count(), 1001u);
+    for (double theta_deg : {-89.0, -30.0, 0.0, 12.0, 90.0}) {
+      const double s = std::sin(theta_deg * kDegToRad), c = std::cos(theta_deg * kDegToRad);
+      double expected_rad = 0.0;
+      for (std::size_t k = window.first_step; k < window.end_step; ++k) {
+        expected_rad += StepArcRad(MakeStepHalfChord(recording.gyro_rad_s[k] - bias,
+                                                     recording.t_s[k + 1] - recording.t_s[k]),
+                                   s, c);
+      }
+      EXPECT_NEAR(sweep.StlRad(s, c), expected_rad, 1e-13 * expected_rad)
+          << "max rate " << max_rate_rad_s << ", theta " << theta_deg;
+      EXPECT_NEAR(sweep.StlRad(s, c), WindowStlRad(recording, window, theta_deg * kDegToRad, bias),
+                  1e-9 * expected_rad);
+    }
+  }
+}
+
+TEST(HalfChordSweep, SimdPathsAgreeWithTheScalarReferenceBitForBit) {
+  std::mt19937_64 rng(5);
+  // |v|^2 up to the series' limit 0.01, and components that cancel against u.
+  std::uniform_real_distribution<double> component(-0.07, 0.07);
+  std::vector<double> vx, vz, v_norm2;
+  for (int k = 0; k < 4000; ++k) {
+    const double x = component(rng), y = component(rng), z = component(rng);
+    vx.push_back(x);
+    vz.push_back(z);
+    v_norm2.push_back(x * x + y * y + z * z);
+  }
+  int paths_checked = 0;
+  for (const auto path : {internal::ArcSumPath::kSse2, internal::ArcSumPath::kAvx}) {
+    if (!internal::ArcSumPathAvailable(path)) continue;
+    ++paths_checked;
+    for (double theta_deg = -89.0; theta_deg <= 90.0; theta_deg += 7.0) {
+      const double s = std::sin(theta_deg * kDegToRad), c = std::cos(theta_deg * kDegToRad);
+      const double reference = internal::SumStepArcsRad(internal::ArcSumPath::kScalar, vx.data(),
+                                                        vz.data(), v_norm2.data(), vx.size(), s, c);
+      EXPECT_EQ(
+          internal::SumStepArcsRad(path, vx.data(), vz.data(), v_norm2.data(), vx.size(), s, c),
+          reference)
+          << "path " << static_cast<int>(path) << ", theta " << theta_deg;
+    }
+  }
+#if defined(__x86_64__)
+  EXPECT_GE(paths_checked, 1);  // SSE2 is part of x86-64
+#endif
+}
+
 TEST(WindowStl, AttitudeTrackingAndBodyFrameAgreeToRounding) {
   const Recording recording = RandomRates(3, 2000, 7.0);
   const Window window = WholeRecording(recording);
@@ -102,8 +160,7 @@ TEST(WindowStl, UnchangedByAConstantRotationOfTheWorld) {
     const Eigen::Matrix3d world_rotation =
         ExpSO3(Eigen::Vector3d(normal(rng), normal(rng), normal(rng)));
     const double rotated = WindowStlByAttitudeTrackingRad(recording, window, 0.2,
-                                                          Eigen::Vector3d::Zero(),
-                                                          world_rotation);
+                                                          Eigen::Vector3d::Zero(), world_rotation);
     EXPECT_NEAR(rotated, reference, 1e-9 * reference);
   }
 }
