@@ -1,9 +1,10 @@
-// shankcal_parse_only IN.csv [--repeat N]: reads a recording CSV with ReadRecordingCsv and
-// prints its rows, its size and the parse throughput. run_scaling.sh uses it to measure the
+// shankcal_parse_only IN.csv [--repeat N] [--threads N]: reads a recording CSV with
+// ReadRecordingCsv (on 2 threads by default, as the CLI does) and prints its rows, its size
+// and the parse throughput. run_scaling.sh uses it to measure the
 // parse on the same files that `shankcal grid` and `shankcal calibrate` read.
 //
 // Output (one line, space-separated key=value, for scripts):
-//   rows=5040000 bytes=231234567 seconds=0.412 mb_per_s=561.2
+//   rows=5040000 bytes=231234567 threads=2 seconds=0.412 mb_per_s=561.2
 // With --repeat N the file is read N times and the median time is reported (the first read
 // also warms the page cache, so a single read includes whatever I/O the cache misses).
 #include <algorithm>
@@ -21,13 +22,29 @@
 #include "shankcal/recording.h"
 
 int main(int argc, char** argv) {
+  const char* usage = "usage: shankcal_parse_only IN.csv [--repeat N] [--threads N]\n";
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
-    std::fprintf(stderr, "usage: shankcal_parse_only IN.csv [--repeat N]\n");
+    std::fprintf(stderr, "%s", usage);
     return 1;
   }
   const std::string path = argv[1];
   int repeat = 1;
-  if (argc >= 4 && std::strcmp(argv[2], "--repeat") == 0) repeat = std::max(1, std::atoi(argv[3]));
+  shankcal::CsvReadOptions options;
+  options.threads = 2;
+  for (int i = 2; i < argc; i += 2) {
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "%s", usage);
+      return 1;
+    }
+    if (std::strcmp(argv[i], "--repeat") == 0) {
+      repeat = std::max(1, std::atoi(argv[i + 1]));
+    } else if (std::strcmp(argv[i], "--threads") == 0) {
+      options.threads = std::max(1, std::atoi(argv[i + 1]));
+    } else {
+      std::fprintf(stderr, "%s", usage);
+      return 1;
+    }
+  }
 
   struct stat info {};
   if (stat(path.c_str(), &info) != 0) {
@@ -41,7 +58,7 @@ int main(int argc, char** argv) {
   try {
     for (int r = 0; r < repeat; ++r) {
       const auto start = std::chrono::steady_clock::now();
-      const shankcal::Recording recording = shankcal::ReadRecordingCsv(path);
+      const shankcal::Recording recording = shankcal::ReadRecordingCsv(path, options);
       const auto stop = std::chrono::steady_clock::now();
       rows = recording.size();
       seconds.push_back(std::chrono::duration<double>(stop - start).count());
@@ -52,7 +69,7 @@ int main(int argc, char** argv) {
   }
   std::sort(seconds.begin(), seconds.end());
   const double median_s = seconds[seconds.size() / 2];
-  std::printf("rows=%zu bytes=%.0f seconds=%.4f mb_per_s=%.1f\n", rows, bytes, median_s,
-              bytes / 1e6 / median_s);
+  std::printf("rows=%zu bytes=%.0f threads=%d seconds=%.4f mb_per_s=%.1f\n", rows, bytes,
+              options.threads, median_s, bytes / 1e6 / median_s);
   return 0;
 }

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <new>
 #include <string>
@@ -25,7 +26,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "parallel_for.h"
 #include "shankcal/errors.h"
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace shankcal {
 namespace {
@@ -107,12 +113,13 @@ std::size_t Utf8SequenceLength(std::string_view text) {
   return length;
 }
 
-// Reserves room for `count` elements and, on Linux, asks for transparent huge pages. A day
+// Sizes `values` to `count` elements and, on Linux, asks for transparent huge pages. A day
 // of samples fills a few hundred MB of fresh memory, and faulting it in 4 KB at a time
 // costs as much as the parse itself on some (virtualised) machines; 2 MB pages cut the
-// fault count 512-fold. Only a hint: ignored where unsupported or disabled.
+// fault count 512-fold. Only a hint: ignored where unsupported or disabled. Eigen's
+// vectors are left uninitialised, so their pages are first touched by the parsing threads.
 template <typename T>
-void ReserveLarge(std::vector<T>& values, std::size_t count) {
+void ResizeLarge(std::vector<T>& values, std::size_t count) {
   values.reserve(count);
 #ifdef MADV_HUGEPAGE
   constexpr std::uintptr_t kHugePageBytes = std::uintptr_t{2} << 20;
@@ -124,7 +131,65 @@ void ReserveLarge(std::vector<T>& values, std::size_t count) {
     ::madvise(reinterpret_cast<void*>(huge_begin), huge_end - huge_begin, MADV_HUGEPAGE);
   }
 #endif
+  values.resize(count);
 }
+
+// Where a chunk of rows goes: row r is t_s[r], gyro_rad_s[r] and, with accelerometer
+// columns, accel_m_s2[r].
+struct RowDestination {
+  double* t_s;
+  Eigen::Vector3d* gyro_rad_s;
+  Eigen::Vector3d* accel_m_s2;  // null without accelerometer columns
+};
+
+// What one chunk of rows found, merged in file order afterwards.
+struct ChunkResult {
+  std::size_t rows = 0;
+  // The largest |gyro| reading in the file's unit and axes, so that the message can name
+  // the file's column; the first one in file order on ties.
+  double largest_gyro_abs = 0.0;
+  std::size_t largest_gyro_line = 0;
+  Role largest_gyro_role = kGx;
+  std::exception_ptr error;
+};
+
+// Newlines in [begin, end), and whether a NUL byte is among them, in one pass: the counts
+// fix each chunk's first line and row before any chunk is parsed.
+struct TextScan {
+  std::size_t newlines = 0;
+  bool has_nul = false;
+};
+
+TextScan ScanText(const char* begin, const char* end) {
+  TextScan scan;
+  const char* p = begin;
+#ifdef __SSE2__
+  const __m128i newline = _mm_set1_epi8('\n');
+  const __m128i zero = _mm_setzero_si128();
+  __m128i nul_seen = zero;
+  while (end - p >= 16) {
+    // Per-byte counters: each match subtracts -1; at most 255 blocks before they wrap.
+    __m128i counts = zero;
+    for (int block = 0; block < 255 && end - p >= 16; ++block, p += 16) {
+      const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+      counts = _mm_sub_epi8(counts, _mm_cmpeq_epi8(bytes, newline));
+      nul_seen = _mm_or_si128(nul_seen, _mm_cmpeq_epi8(bytes, zero));
+    }
+    const __m128i sums = _mm_sad_epu8(counts, zero);
+    scan.newlines += static_cast<std::size_t>(_mm_cvtsi128_si64(sums)) +
+                     static_cast<std::size_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(sums, sums)));
+  }
+  scan.has_nul = _mm_movemask_epi8(nul_seen) != 0;
+#endif
+  for (; p != end; ++p) {
+    scan.newlines += *p == '\n';
+    scan.has_nul = scan.has_nul || *p == '\0';
+  }
+  return scan;
+}
+
+// Below this many bytes per thread, a second thread costs more than it saves.
+constexpr std::size_t kMinBytesPerChunk = std::size_t{4} << 20;
 
 class CsvParser {
  public:
@@ -139,20 +204,29 @@ class CsvParser {
     throw InputError(name_, line, column, what);
   }
 
-  void RefuseNonText() const;
+  // `has_nul`: whether the text holds a NUL byte anywhere (ScanText).
+  void RefuseNonText(bool has_nul) const;
   // Reads the header from `cursor_`, fills roles_ and names_, and leaves `cursor_` at the
   // start of line 2.
   void ParseHeader();
   void CheckHeaderIsText(std::string_view header) const;
-  std::size_t EstimateRowCount() const;
   // True when only blank lines remain from `from` on.
   bool OnlyBlankLinesFrom(const char* from) const;
-  // Parses one number that starts at `field`; returns the position just past it and its
-  // trailing blanks, which must be a field or line end.
-  const char* ParseNumber(const char* field, std::size_t column, double* value) const;
+  // Parses one number that starts at `field` on file line `line`; returns the position
+  // just past it and its trailing blanks, which must be a field or line end.
+  const char* ParseNumber(const char* field, std::size_t line, std::size_t column,
+                          double* value) const;
   // Counts the fields of the line that starts at `line_start`, for the too-many message.
   std::size_t CountFields(const char* line_start) const;
-  [[noreturn]] void FailRowLength(std::size_t found_fields) const;
+  [[noreturn]] void FailRowLength(std::size_t line, std::size_t found_fields) const;
+  // The data lines in [begin, chunk_end), the first of them file line `first_line`, into
+  // rows first_row, first_row + 1, ... of `out`. Throws InputError at the first problem.
+  void ParseChunk(const char* begin, const char* chunk_end, std::size_t first_line,
+                  std::size_t first_row, const RowDestination& out, ChunkResult& result) const;
+  // Checks that t keeps increasing across the seam before chunk `c`, whose first row is
+  // file line `first_line`.
+  void CheckSeam(const Recording& recording, std::size_t first_row, std::size_t first_line) const;
+  void CheckGyroPlausible(const ChunkResult& largest) const;
 
   std::string_view text_;
   const std::string& name_;
@@ -160,13 +234,12 @@ class CsvParser {
 
   const char* cursor_ = nullptr;
   const char* end_ = nullptr;
-  std::size_t line_ = 1;
   std::vector<Role> roles_;         // one per header column
   std::vector<std::string> names_;  // the trimmed header names
   bool has_accel_ = false;
 };
 
-void CsvParser::RefuseNonText() const {
+void CsvParser::RefuseNonText(bool has_nul) const {
   const auto starts_with = [this](std::string_view prefix) {
     return text_.substr(0, prefix.size()) == prefix;
   };
@@ -177,8 +250,8 @@ void CsvParser::RefuseNonText() const {
   if (starts_with("PK\x03\x04")) {
     Fail(0, "", "looks like a ZIP archive (an .xlsx workbook?); export it as CSV");
   }
+  if (!has_nul) return;
   const void* first_nul = std::memchr(text_.data(), '\0', text_.size());
-  if (first_nul == nullptr) return;
   if (LooksLikeNulInterleavedUtf16(text_)) {
     Fail(0, "", "looks like UTF-16 (NUL bytes between the characters); save it as UTF-8");
   }
@@ -269,27 +342,6 @@ void CsvParser::ParseHeader() {
   }
 
   cursor_ = header_end == end_ ? end_ : header_end + 1;
-  line_ = 2;
-}
-
-std::size_t CsvParser::EstimateRowCount() const {
-  // Counting every line end would cost a pass over the whole file, so the count is
-  // extrapolated from the first lines and rounded up generously: reserved but untouched
-  // capacity costs address space, not memory, while a regrowth would copy every sample.
-  constexpr std::size_t kSampledLines = 4096;
-  const char* sample_end = cursor_;
-  std::size_t sampled_lines = 0;
-  while (sampled_lines < kSampledLines && sample_end != end_) {
-    const void* newline =
-        std::memchr(sample_end, '\n', static_cast<std::size_t>(end_ - sample_end));
-    sample_end = newline == nullptr ? end_ : static_cast<const char*>(newline) + 1;
-    ++sampled_lines;
-  }
-  if (sample_end == end_) return sampled_lines;
-  const auto sampled_bytes = static_cast<double>(sample_end - cursor_);
-  const auto total_bytes = static_cast<double>(end_ - cursor_);
-  return static_cast<std::size_t>(1.25 * total_bytes / sampled_bytes *
-                                  static_cast<double>(sampled_lines)) + 1024;
 }
 
 bool CsvParser::OnlyBlankLinesFrom(const char* from) const {
@@ -298,7 +350,7 @@ bool CsvParser::OnlyBlankLinesFrom(const char* from) const {
   });
 }
 
-const char* CsvParser::ParseNumber(const char* field, std::size_t column,
+const char* CsvParser::ParseNumber(const char* field, std::size_t line, std::size_t column,
                                    double* value) const {
   const char* p = field;
   while (p != end_ && IsBlank(*p)) ++p;
@@ -317,7 +369,7 @@ const char* CsvParser::ParseNumber(const char* field, std::size_t column,
       after == end_ || *after == ',' || *after == '\n' || *after == '\r';
   if (parsed.ec == std::errc() && at_field_end) {
     if (!std::isfinite(*value)) {
-      Fail(line_, names_[column],
+      Fail(line, names_[column],
            "'" + Printable(std::string_view(number_start,
                                             static_cast<std::size_t>(after - number_start))) +
                "' is not a finite number");
@@ -332,11 +384,11 @@ const char* CsvParser::ParseNumber(const char* field, std::size_t column,
   }
   const std::string_view field_text = TrimBlanks(
       std::string_view(number_start, static_cast<std::size_t>(field_end - number_start)));
-  if (field_text.empty()) Fail(line_, names_[column], "empty field");
+  if (field_text.empty()) Fail(line, names_[column], "empty field");
   if (parsed.ec == std::errc::result_out_of_range) {
-    Fail(line_, names_[column], "'" + Printable(field_text) + "' is out of range for a double");
+    Fail(line, names_[column], "'" + Printable(field_text) + "' is out of range for a double");
   }
-  Fail(line_, names_[column], "'" + Printable(field_text) + "' is not a number");
+  Fail(line, names_[column], "'" + Printable(field_text) + "' is not a number");
 }
 
 std::size_t CsvParser::CountFields(const char* line_start) const {
@@ -344,35 +396,20 @@ std::size_t CsvParser::CountFields(const char* line_start) const {
   return 1 + static_cast<std::size_t>(std::count(line_start, line_end, ','));
 }
 
-void CsvParser::FailRowLength(std::size_t found_fields) const {
+void CsvParser::FailRowLength(std::size_t line, std::size_t found_fields) const {
   const std::string expected = std::to_string(names_.size());
   if (found_fields > names_.size()) {
-    Fail(line_, "", "too many fields: the header has " + expected + " columns, this row has " +
-                        std::to_string(found_fields));
+    Fail(line, "", "too many fields: the header has " + expected + " columns, this row has " +
+                       std::to_string(found_fields));
   }
-  Fail(line_, names_[found_fields],
+  Fail(line, names_[found_fields],
        "too few fields: the header has " + expected + " columns, this row has " +
            std::to_string(found_fields));
 }
 
-Recording CsvParser::Parse() {
-  cursor_ = text_.data();
-  end_ = text_.data() + text_.size();
-  if (text_.empty()) Fail(0, "", "empty file");
-  RefuseNonText();
-  if (text_.substr(0, 3) == "\xEF\xBB\xBF") cursor_ += 3;  // UTF-8 byte-order mark
-  if (OnlyBlankLinesFrom(cursor_)) Fail(0, "", "empty file");
-
-  ParseHeader();
-  if (OnlyBlankLinesFrom(cursor_)) Fail(0, "", "no data rows (the file holds only a header)");
-
-  Recording recording;
-  recording.source = name_;
-  const std::size_t row_capacity = EstimateRowCount();
-  ReserveLarge(recording.t_s, row_capacity);
-  ReserveLarge(recording.gyro_rad_s, row_capacity);
-  if (has_accel_) ReserveLarge(recording.accel_m_s2, row_capacity);
-
+void CsvParser::ParseChunk(const char* begin, const char* chunk_end, std::size_t first_line,
+                           std::size_t first_row, const RowDestination& out,
+                           ChunkResult& result) const {
   const std::size_t column_count = roles_.size();
   const Role* roles = roles_.data();
   std::array<double, kRoleCount> row{};
@@ -381,15 +418,13 @@ Recording CsvParser::Parse() {
   const bool in_deg_s = options_.gyro_unit == GyroUnit::kDegPerSecond;
   const Eigen::Matrix3d gyro_rad_s_from_file =
       sensor_from_file * (in_deg_s ? kRadPerDeg : 1.0);
-
-  // Tracked in the file's unit and axes, so the message can name the file's column.
-  double largest_gyro_abs = 0.0;
-  std::size_t largest_gyro_line = 0;
-  Role largest_gyro_role = kGx;
   double previous_t_s = -std::numeric_limits<double>::infinity();
 
-  while (cursor_ != end_) {
-    const char* line_start = cursor_;
+  std::size_t line = first_line;
+  std::size_t r = first_row;
+  const char* cursor = begin;
+  while (cursor != chunk_end) {
+    const char* line_start = cursor;
     // A blank line ends the data if nothing but blank lines follows; inside the data it
     // is a broken row.
     const char* first_visible = line_start;
@@ -398,33 +433,33 @@ Recording CsvParser::Parse() {
     }
     if (first_visible == end_ || *first_visible == '\n') {
       if (OnlyBlankLinesFrom(line_start)) break;
-      Fail(line_, "", "empty line inside the data");
+      Fail(line, "", "empty line inside the data");
     }
 
     const char* p = line_start;
     for (std::size_t column = 0; column < column_count; ++column) {
       if (column > 0) {
-        if (p == end_ || *p != ',') FailRowLength(column);
+        if (p == end_ || *p != ',') FailRowLength(line, column);
         ++p;
       }
       const Role role = roles[column];
       if (role == kIgnored) {
         while (p != end_ && *p != ',' && *p != '\n' && *p != '\r') ++p;
       } else {
-        p = ParseNumber(p, column, &row[role]);
+        p = ParseNumber(p, line, column, &row[role]);
       }
     }
-    if (p != end_ && *p == ',') FailRowLength(CountFields(line_start));
+    if (p != end_ && *p == ',') FailRowLength(line, CountFields(line_start));
     if (p != end_ && *p == '\r') ++p;
     if (p != end_) {
       if (*p != '\n') {
-        Fail(line_, "", "stray carriage return inside the row (old Mac line ends?)");
+        Fail(line, "", "stray carriage return inside the row (old Mac line ends?)");
       }
       ++p;
     }
 
     if (!(row[kT] > previous_t_s)) {
-      Fail(line_, kRoleNames[kT],
+      Fail(line, kRoleNames[kT],
            "t = " + FormatNumber(row[kT]) +
                (row[kT] == previous_t_s ? " repeats" : " goes back from") +
                " the previous row's t = " + FormatNumber(previous_t_s) +
@@ -433,41 +468,137 @@ Recording CsvParser::Parse() {
     previous_t_s = row[kT];
 
     for (const Role gyro : {kGx, kGy, kGz}) {
-      if (std::abs(row[gyro]) > largest_gyro_abs) {
-        largest_gyro_abs = std::abs(row[gyro]);
-        largest_gyro_line = line_;
-        largest_gyro_role = gyro;
+      if (std::abs(row[gyro]) > result.largest_gyro_abs) {
+        result.largest_gyro_abs = std::abs(row[gyro]);
+        result.largest_gyro_line = line;
+        result.largest_gyro_role = gyro;
       }
     }
 
-    recording.t_s.push_back(row[kT]);
-    recording.gyro_rad_s.push_back(gyro_rad_s_from_file *
-                                   Eigen::Vector3d(row[kGx], row[kGy], row[kGz]));
-    if (has_accel_) {
-      recording.accel_m_s2.push_back(sensor_from_file *
-                                     Eigen::Vector3d(row[kAx], row[kAy], row[kAz]));
+    out.t_s[r] = row[kT];
+    out.gyro_rad_s[r] = gyro_rad_s_from_file * Eigen::Vector3d(row[kGx], row[kGy], row[kGz]);
+    if (out.accel_m_s2 != nullptr) {
+      out.accel_m_s2[r] = sensor_from_file * Eigen::Vector3d(row[kAx], row[kAy], row[kAz]);
     }
-    cursor_ = p;
-    ++line_;
+    ++r;
+    ++result.rows;
+    cursor = p;
+    ++line;
   }
+}
 
-  const double largest_gyro_rad_s = largest_gyro_abs * (in_deg_s ? kRadPerDeg : 1.0);
-  if (largest_gyro_rad_s > kMaxPlausibleGyroRadS) {
-    const std::string column = kRoleNames[largest_gyro_role];
-    const std::string reading =
-        "|" + column + "| = " + FormatNumber(largest_gyro_abs) + (in_deg_s ? " deg/s" : "");
-    if (in_deg_s) {
-      Fail(largest_gyro_line, column,
-           reading + " is " + FormatNumber(largest_gyro_rad_s) +
-               " rad/s, more than any body-worn gyro measures (" +
-               FormatNumber(kMaxPlausibleGyroRadS) +
-               " rad/s); check the gyro unit and the columns");
-    }
-    Fail(largest_gyro_line, column,
-         reading + " exceeds " + FormatNumber(kMaxPlausibleGyroRadS) +
-             " rad/s, more than any body-worn gyro measures: the values look like deg/s; "
-             "if so, pass --gyro-unit deg/s");
+void CsvParser::CheckSeam(const Recording& recording, std::size_t first_row,
+                          std::size_t first_line) const {
+  const double t = recording.t_s[first_row];
+  const double previous_t_s = recording.t_s[first_row - 1];
+  if (t > previous_t_s) return;
+  Fail(first_line, kRoleNames[kT],
+       "t = " + FormatNumber(t) + (t == previous_t_s ? " repeats" : " goes back from") +
+           " the previous row's t = " + FormatNumber(previous_t_s) +
+           "; timestamps must be strictly increasing");
+}
+
+void CsvParser::CheckGyroPlausible(const ChunkResult& largest) const {
+  const bool in_deg_s = options_.gyro_unit == GyroUnit::kDegPerSecond;
+  const double largest_gyro_rad_s = largest.largest_gyro_abs * (in_deg_s ? kRadPerDeg : 1.0);
+  if (largest_gyro_rad_s <= kMaxPlausibleGyroRadS) return;
+  const std::string column = kRoleNames[largest.largest_gyro_role];
+  const std::string reading =
+      "|" + column + "| = " + FormatNumber(largest.largest_gyro_abs) + (in_deg_s ? " deg/s" : "");
+  if (in_deg_s) {
+    Fail(largest.largest_gyro_line, column,
+         reading + " is " + FormatNumber(largest_gyro_rad_s) +
+             " rad/s, more than any body-worn gyro measures (" +
+             FormatNumber(kMaxPlausibleGyroRadS) +
+             " rad/s); check the gyro unit and the columns");
   }
+  Fail(largest.largest_gyro_line, column,
+       reading + " exceeds " + FormatNumber(kMaxPlausibleGyroRadS) +
+           " rad/s, more than any body-worn gyro measures: the values look like deg/s; "
+           "if so, pass --gyro-unit deg/s");
+}
+
+Recording CsvParser::Parse() {
+  cursor_ = text_.data();
+  end_ = text_.data() + text_.size();
+  if (text_.empty()) Fail(0, "", "empty file");
+
+  // Chunks of whole lines, one per thread: each starts just after a line end.
+  const std::size_t chunk_count = std::clamp<std::size_t>(
+      text_.size() / kMinBytesPerChunk, 1, static_cast<std::size_t>(std::max(1, options_.threads)));
+  std::vector<const char*> chunk_begin = {cursor_};
+  for (std::size_t c = 1; c < chunk_count; ++c) {
+    const char* nominal = text_.data() + c * text_.size() / chunk_count;
+    const char* split = std::find(std::max(nominal, chunk_begin.back()), end_, '\n');
+    chunk_begin.push_back(split == end_ ? end_ : split + 1);
+  }
+  chunk_begin.push_back(end_);
+  std::vector<TextScan> scans(chunk_count);
+  internal::ParallelForBlocks(chunk_count, static_cast<int>(chunk_count),
+                              [&](std::size_t first, std::size_t last) {
+                                for (std::size_t c = first; c < last; ++c) {
+                                  scans[c] = ScanText(chunk_begin[c], chunk_begin[c + 1]);
+                                }
+                              });
+  const bool has_nul =
+      std::any_of(scans.begin(), scans.end(), [](const TextScan& scan) { return scan.has_nul; });
+  RefuseNonText(has_nul);
+  if (text_.substr(0, 3) == "\xEF\xBB\xBF") cursor_ += 3;  // UTF-8 byte-order mark
+  if (OnlyBlankLinesFrom(cursor_)) Fail(0, "", "empty file");
+
+  ParseHeader();
+  if (OnlyBlankLinesFrom(cursor_)) Fail(0, "", "no data rows (the file holds only a header)");
+
+  // The data starts at cursor_ (line 2), inside chunk 0 or, for a header longer than a
+  // chunk, in a later one; chunks before it hold no rows.
+  std::vector<std::size_t> first_line(chunk_count), first_row(chunk_count);
+  std::size_t newlines_before = 0;
+  for (std::size_t c = 0; c < chunk_count; ++c) {
+    first_line[c] = 1 + newlines_before;
+    newlines_before += scans[c].newlines;
+    chunk_begin[c] = std::max(chunk_begin[c], cursor_);
+    if (chunk_begin[c + 1] < cursor_) chunk_begin[c + 1] = cursor_;
+    first_line[c] = std::max<std::size_t>(first_line[c], 2);
+    first_row[c] = first_line[c] - 2;
+  }
+  // Every data line is a row, and the last may lack its line end.
+  const std::size_t row_capacity = newlines_before + 1;
+
+  Recording recording;
+  recording.source = name_;
+  ResizeLarge(recording.t_s, row_capacity);
+  ResizeLarge(recording.gyro_rad_s, row_capacity);
+  if (has_accel_) ResizeLarge(recording.accel_m_s2, row_capacity);
+  const RowDestination out{recording.t_s.data(), recording.gyro_rad_s.data(),
+                           has_accel_ ? recording.accel_m_s2.data() : nullptr};
+
+  std::vector<ChunkResult> results(chunk_count);
+  internal::ParallelForBlocks(
+      chunk_count, static_cast<int>(chunk_count), [&](std::size_t first, std::size_t last) {
+        for (std::size_t c = first; c < last; ++c) {
+          try {
+            ParseChunk(chunk_begin[c], chunk_begin[c + 1], first_line[c], first_row[c], out,
+                       results[c]);
+          } catch (...) {
+            results[c].error = std::current_exception();
+          }
+        }
+      });
+
+  // The first problem in file order: a chunk's own, or t going back across a seam.
+  std::size_t rows = 0;
+  ChunkResult largest;
+  for (std::size_t c = 0; c < chunk_count; ++c) {
+    if (c > 0 && rows > 0 && results[c].rows > 0) CheckSeam(recording, first_row[c], first_line[c]);
+    if (results[c].error) std::rethrow_exception(results[c].error);
+    // A chunk ends early only at the blank lines that end the data: later ones are empty.
+    if (results[c].rows > 0) rows = first_row[c] + results[c].rows;
+    if (results[c].largest_gyro_abs > largest.largest_gyro_abs) largest = results[c];
+  }
+  CheckGyroPlausible(largest);
+  recording.t_s.resize(rows);
+  recording.gyro_rad_s.resize(rows);
+  if (has_accel_) recording.accel_m_s2.resize(rows);
   return recording;
 }
 

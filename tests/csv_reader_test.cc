@@ -499,6 +499,136 @@ TEST(CsvReaderErrorTest, FirstProblemIsReported) {
   EXPECT_EQ(error.line(), 3u);
 }
 
+// ---- large files, parsed in chunks -------------------------------------------------------
+
+// A file large enough for several 4 MB chunks: fixed-width rows, so that a field can be
+// overwritten in place without moving any line.
+constexpr int kLargeRows = 400000;  // ~16 MB
+constexpr std::size_t kTWidth = 10;  // "0000.0000,"
+
+const std::string& LargeFile() {
+  static const std::string file = [] {
+    std::string text = "t,gx,gy,gz,ax,ay,az,note\n";
+    char row[96];
+    for (int i = 0; i < kLargeRows; ++i) {
+      std::snprintf(row, sizeof row, "%09.4f,%+.4f,%+.4f,%+.4f,%+.3f,%+.3f,%+.3f,x\n", 0.01 * i,
+                    0.5 * std::sin(0.001 * i), 0.25 * std::cos(0.002 * i), -0.1 + 1e-6 * i,
+                    9.81 * std::cos(0.0001 * i), 0.5, -0.25);
+      text += row;
+    }
+    return text;
+  }();
+  return file;
+}
+
+// The offset of file line `line` (1-based) in `text`.
+std::size_t LineOffset(const std::string& text, std::size_t line) {
+  std::size_t offset = 0;
+  for (std::size_t l = 1; l < line; ++l) offset = text.find('\n', offset) + 1;
+  return offset;
+}
+
+// The file line that starts first at or after `offset`.
+std::size_t LineStartingAfter(const std::string& text, std::size_t offset) {
+  return 2 + static_cast<std::size_t>(std::count(
+                 text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find('\n', offset)),
+                 '\n'));
+}
+
+CsvReadOptions WithThreads(int threads) {
+  CsvReadOptions options;
+  options.threads = threads;
+  return options;
+}
+
+TEST(CsvReaderChunkTest, EveryThreadCountReadsTheSameRecording) {
+  const std::string text = LargeFile();
+  const Recording one = ParseRecordingCsv(text, "large.csv", WithThreads(1));
+  ASSERT_EQ(one.size(), static_cast<std::size_t>(kLargeRows));
+  ASSERT_TRUE(one.has_accel());
+  EXPECT_DOUBLE_EQ(one.t_s.back(), 0.01 * (kLargeRows - 1));
+  for (int threads : {2, 3, 8}) {
+    const Recording many = ParseRecordingCsv(text, "large.csv", WithThreads(threads));
+    EXPECT_EQ(many.t_s, one.t_s) << threads << " threads";
+    EXPECT_TRUE(many.gyro_rad_s == one.gyro_rad_s) << threads << " threads";
+    EXPECT_TRUE(many.accel_m_s2 == one.accel_m_s2) << threads << " threads";
+  }
+}
+
+TEST(CsvReaderChunkTest, TimeGoingBackAtASeamIsReportedOnItsLine) {
+  const std::string text = LargeFile();
+  // With 3 threads the second chunk starts at the first line after a third of the file.
+  const std::size_t seam_line = LineStartingAfter(text, text.size() / 3);
+  for (std::size_t line = seam_line - 1; line <= seam_line + 1; ++line) {
+    std::string broken = text;
+    broken.replace(LineOffset(broken, line), kTWidth - 1, "0000.0000");
+    for (int threads : {1, 3}) {
+      const InputError error = ParseExpectingError(broken, WithThreads(threads));
+      EXPECT_EQ(error.line(), line) << threads << " threads, seam at " << seam_line;
+      EXPECT_EQ(error.column(), "t");
+      EXPECT_TRUE(Contains(error.what(), "goes back")) << error.what();
+    }
+  }
+}
+
+TEST(CsvReaderChunkTest, TheFirstProblemInFileOrderWinsAcrossChunks) {
+  std::string text = LargeFile();
+  const std::size_t early = kLargeRows / 2,
+                    late = kLargeRows - 10;                        // chunks 2 and 3 of 3
+  text.replace(LineOffset(text, late), 4, "oops");                 // not a number
+  text.replace(LineOffset(text, early) + kTWidth, 7, "0.1\n0.2");  // a short row
+  for (int threads : {1, 3}) {
+    const InputError error = ParseExpectingError(text, WithThreads(threads));
+    EXPECT_EQ(error.line(), early) << threads << " threads";
+    EXPECT_TRUE(Contains(error.what(), "too few fields")) << error.what();
+  }
+}
+
+TEST(CsvReaderChunkTest, TheLargestGyroReadingIsFoundInAnyChunk) {
+  std::string text = LargeFile();
+  const std::size_t first = 1000, second = kLargeRows - 1000;
+  // gx holds 7 characters ("+0.1234"): implausible readings of the same width.
+  text.replace(LineOffset(text, first) + kTWidth, 7, "+75.000");
+  text.replace(LineOffset(text, second) + kTWidth, 7, "-90.000");
+  for (int threads : {1, 3}) {
+    const InputError error = ParseExpectingError(text, WithThreads(threads));
+    EXPECT_EQ(error.line(), second) << threads << " threads";
+    EXPECT_EQ(error.column(), "gx");
+  }
+  // On a tie the earlier reading is named.
+  text.replace(LineOffset(text, second) + kTWidth, 7, "-75.000");
+  for (int threads : {1, 3}) {
+    EXPECT_EQ(ParseExpectingError(text, WithThreads(threads)).line(), first) << threads;
+  }
+}
+
+TEST(CsvReaderChunkTest, BlankLinesAtTheEndMaySpanChunks) {
+  const std::string text = LargeFile() + std::string(12u << 20, '\n');
+  for (int threads : {1, 3, 8}) {
+    const Recording recording = ParseRecordingCsv(text, "large.csv", WithThreads(threads));
+    EXPECT_EQ(recording.size(), static_cast<std::size_t>(kLargeRows)) << threads << " threads";
+  }
+  // A blank line followed by more data is still refused, whichever chunk the data is in.
+  const std::string broken =
+      LargeFile() + std::string(12u << 20, '\n') + "9999.0000,0,0,0,0,0,0,x\n";
+  for (int threads : {1, 3}) {
+    const InputError error = ParseExpectingError(broken, WithThreads(threads));
+    EXPECT_EQ(error.line(), static_cast<std::size_t>(kLargeRows) + 2) << threads << " threads";
+    EXPECT_TRUE(Contains(error.what(), "empty line inside the data")) << error.what();
+  }
+}
+
+TEST(CsvReaderChunkTest, NulBytesAreFoundInAnyChunk) {
+  std::string text = LargeFile();
+  const std::size_t line = kLargeRows - 5;
+  text[LineOffset(text, line) + 3] = '\0';
+  for (int threads : {1, 3}) {
+    const InputError error = ParseExpectingError(text, WithThreads(threads));
+    EXPECT_EQ(error.line(), line) << threads << " threads";
+    EXPECT_TRUE(Contains(error.what(), "NUL")) << error.what();
+  }
+}
+
 TEST(GyroUnitTest, AcceptedSpellings) {
   EXPECT_EQ(ParseGyroUnit("rad/s"), GyroUnit::kRadPerSecond);
   EXPECT_EQ(ParseGyroUnit("rad_s"), GyroUnit::kRadPerSecond);

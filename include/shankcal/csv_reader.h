@@ -40,6 +40,9 @@ struct CsvReadOptions {
   GyroUnit gyro_unit = GyroUnit::kRadPerSecond;
   // File axes onto sensor axes. Default: identity.
   AxisMapping axes;
+  // Threads that parse a large file in chunks of whole lines (one per thread, at least
+  // 4 MB each). The recording, and the first error reported, are the same for any count.
+  int threads = 1;
 };
 
 // Reads a recording. Required columns: t (s, strictly increasing), gx, gy, gz. Optional:

@@ -18,8 +18,9 @@ void InputOptions::AddTo(CLI::App& app) {
       ->capture_default_str();
 }
 
-CsvReadOptions InputOptions::ReadOptions() const {
+CsvReadOptions InputOptions::ReadOptions(int threads) const {
   CsvReadOptions options;
+  options.threads = threads;
   options.gyro_unit = ParseGyroUnit(gyro_unit);
   options.axes = AxisMapping::Parse(axes);
   return options;

@@ -27,7 +27,7 @@ struct InputOptions {
   std::string axes = "x,y,z";
 
   void AddTo(CLI::App& app);
-  CsvReadOptions ReadOptions() const;
+  CsvReadOptions ReadOptions(int threads) const;
 };
 
 double MedianOf(std::vector<double> values);

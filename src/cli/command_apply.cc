@@ -18,6 +18,7 @@ struct ApplyCommand {
   // Empty: read the recording the way the calibrated one was read (the JSON's "input").
   std::string gyro_unit, axes;
   bool quiet = false;
+  int threads = 2;
 
   void AddTo(CLI::App& app) {
     app.add_option("input", input_path, "Recording CSV (t,gx,gy,gz[,ax,ay,az])")->required();
@@ -32,6 +33,9 @@ struct ApplyCommand {
     app.add_option("--axes", axes,
                    "File axes onto sensor axes with signs, e.g. -z,y,x (default: as the "
                    "calibration recorded)");
+    app.add_option("--threads", threads, "Threads that read the recording")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
     app.add_flag("--quiet", quiet, "Print nothing but errors");
   }
 
@@ -61,7 +65,7 @@ struct ApplyCommand {
     input.path = input_path;
     input.gyro_unit = Resolve(gyro_unit, calibration.gyro_unit, "rad/s", "--gyro-unit");
     input.axes = Resolve(axes, calibration.axes, "x,y,z", "--axes");
-    const Recording recording = ReadRecordingCsv(input_path, input.ReadOptions());
+    const Recording recording = ReadRecordingCsv(input_path, input.ReadOptions(threads));
     ApplyReport report;
     const Recording leg = ApplyCalibration(recording, calibration, &report);
     WriteLegRecordingCsv(out_path, leg);

@@ -50,7 +50,7 @@ struct GridCommand {
     grid_options.Validate();
     Progress progress(false);
     progress.Step(0, 3, "reading " + input.path);
-    const Recording recording = ReadRecordingCsv(input.path, input.ReadOptions());
+    const Recording recording = ReadRecordingCsv(input.path, input.ReadOptions(threads));
     const Segmentation segmentation = SegmentIntoWindows(recording.t_s, window_options);
     RequireAtLeastOneWindow(input.path, recording, segmentation, window_s);
     progress.Step(1, 3, "grid search over " + std::to_string(segmentation.windows.size()) + " windows");
