@@ -1,8 +1,9 @@
 // Reading recordings from CSV text (DESIGN.md, "File contract").
 //
-// A 14-hour day is about 5 million rows (200 MB), so the reader maps the whole file and
-// walks it with a pointer: std::from_chars for the numbers, no stream per field and no
-// allocation per row. Every problem is reported with the file's own 1-based line number
+// A 14-hour day is about 5 million rows (200-350 MB), so the reader maps the whole file and
+// walks it with pointers, on --threads threads in chunks of whole lines: a fast path for
+// plain decimals (plain_decimal.h), std::from_chars for other numbers, no stream per field
+// and no allocation per row. Every problem is reported with the file's own 1-based line number
 // (the header is line 1), so `sed -n Np` shows the culprit.
 #include "shankcal/csv_reader.h"
 
@@ -27,6 +28,7 @@
 #include <unistd.h>
 
 #include "parallel_for.h"
+#include "plain_decimal.h"
 #include "shankcal/errors.h"
 
 #ifdef __SSE2__
@@ -360,7 +362,12 @@ const char* CsvParser::ParseNumber(const char* field, std::size_t line, std::siz
       (std::isdigit(static_cast<unsigned char>(p[1])) || p[1] == '.')) {
     ++p;
   }
-  const std::from_chars_result parsed = std::from_chars(p, end_, *value);
+  std::from_chars_result parsed{};
+  if (const char* fast_end = internal::ParsePlainDecimal(p, end_, value)) {
+    parsed = {fast_end, std::errc()};
+  } else {
+    parsed = std::from_chars(p, end_, *value);
+  }
   const char* after = parsed.ptr;
   if (parsed.ec == std::errc()) {
     while (after != end_ && IsBlank(*after)) ++after;
