@@ -1,7 +1,8 @@
 // Reading recordings from CSV text (DESIGN.md, "File contract").
 //
-// A 14-hour day is about 5 million rows (200-350 MB), so the reader maps the whole file and
-// walks it with pointers, on --threads threads in chunks of whole lines: a fast path for
+// A 14-hour day is about 5 million rows (200-350 MB), so the reader maps the file (a
+// stretch at a time, see FileBytes) and walks it with pointers, on --threads threads in
+// chunks of whole lines: a fast path for
 // plain decimals (plain_decimal.h), std::from_chars for other numbers, no stream per field
 // and no allocation per row. Every problem is reported with the file's own 1-based line number
 // (the header is line 1), so `sed -n Np` shows the culprit.
@@ -192,11 +193,139 @@ TextScan ScanText(const char* begin, const char* end) {
 
 // Below this many bytes per thread, a second thread costs more than it saves.
 constexpr std::size_t kMinBytesPerChunk = std::size_t{4} << 20;
+// A parsing thread maps the file this far ahead, and hands back what it has read.
+constexpr std::ptrdiff_t kReleaseBytes = std::ptrdiff_t{8} << 20;
+
+// The bytes of a whole file. A regular file is mapped rather than read: a read copies
+// 200-350 MB into fresh pages, which costs more than the parse on some machines. The
+// mapping is not populated up front, and the parser hands back each stretch it is done
+// with (Release), so that the file never sits in the process's memory as a whole: peak
+// RSS is the samples plus a few MB per thread. The line count before the parse reads the
+// file with pread into a small buffer, which faults in nothing. Other files (pipes,
+// /dev/stdin) are read into memory. A file truncated by another process while mapped would
+// raise SIGBUS; a recording being appended to is safe, since only its current length is
+// mapped.
+class FileBytes {
+ public:
+  explicit FileBytes(const std::string& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) FailToOpen(path, errno);
+    // The destructor does not run for a constructor that throws: close here.
+    struct stat info {};
+    if (::fstat(fd_, &info) != 0 || S_ISDIR(info.st_mode)) {
+      const int error_number = S_ISDIR(info.st_mode) ? EISDIR : errno;
+      ::close(fd_);
+      FailToOpen(path, error_number);
+    }
+    if (S_ISREG(info.st_mode) && info.st_size > 0) {
+      const auto size = static_cast<std::size_t>(info.st_size);
+      void* mapped = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd_, 0);
+      if (mapped != MAP_FAILED) {
+        mapped_ = static_cast<const char*>(mapped);
+        mapped_size_ = size;
+        return;
+      }
+      // Some file systems cannot map; reading still works.
+    }
+    ReadAll();
+  }
+  ~FileBytes() {
+    if (mapped_ != nullptr) ::munmap(const_cast<char*>(mapped_), mapped_size_);
+    ::close(fd_);
+  }
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+
+  std::string_view view() const {
+    return mapped_ != nullptr ? std::string_view(mapped_, mapped_size_) : read_;
+  }
+
+  // ScanText over [begin, end) of view(), without touching the mapping.
+  TextScan Scan(const char* begin, const char* end) const {
+    if (mapped_ == nullptr) return ScanText(begin, end);
+    TextScan scan;
+    std::vector<char> buffer(std::size_t{1} << 20);
+    auto offset = static_cast<off_t>(begin - mapped_);
+    const auto end_offset = static_cast<off_t>(end - mapped_);
+    while (offset < end_offset) {
+      const auto wanted =
+          static_cast<std::size_t>(std::min<off_t>(end_offset - offset, static_cast<off_t>(buffer.size())));
+      const ssize_t got = ::pread(fd_, buffer.data(), wanted, offset);
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) {
+        // Cannot read what is mapped (an I/O error, or a truncation): let the mapping say.
+        const TextScan rest = ScanText(mapped_ + offset, end);
+        scan.newlines += rest.newlines;
+        scan.has_nul = scan.has_nul || rest.has_nul;
+        return scan;
+      }
+      const TextScan part = ScanText(buffer.data(), buffer.data() + got);
+      scan.newlines += part.newlines;
+      scan.has_nul = scan.has_nul || part.has_nul;
+      offset += got;
+    }
+    return scan;
+  }
+
+  // Maps [begin, end) in one call, where the kernel can (Linux 5.14): page by page, the
+  // faults cost more than the parse on some virtualised machines.
+  void Populate(const char* begin, const char* end) const {
+#ifdef MADV_POPULATE_READ
+    if (mapped_ == nullptr) return;
+    const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+    const std::uintptr_t first = reinterpret_cast<std::uintptr_t>(begin) & ~(page - 1);
+    const auto last = reinterpret_cast<std::uintptr_t>(end);
+    if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_READ);
+#else
+    (void)begin;
+    (void)end;
+#endif
+  }
+
+  // Drops the whole pages of [begin, end) from the process; read again, they come back
+  // from the page cache.
+  void Release(const char* begin, const char* end) const {
+    if (mapped_ == nullptr) return;
+    const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+    const std::uintptr_t first = (reinterpret_cast<std::uintptr_t>(begin) + page - 1) & ~(page - 1);
+    const std::uintptr_t last = reinterpret_cast<std::uintptr_t>(end) & ~(page - 1);
+    if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
+  }
+
+ private:
+  [[noreturn]] static void FailToOpen(const std::string& path, int error_number) {
+    throw InputError(path, 0, "", std::string("cannot open: ") + std::strerror(error_number));
+  }
+
+  void ReadAll() {
+    char chunk[1 << 16];
+    while (true) {
+      const ssize_t got = ::read(fd_, chunk, sizeof chunk);
+      if (got == 0) return;
+      if (got < 0) {
+        if (errno == EINTR) continue;
+        const int error_number = errno;
+        ::close(fd_);
+        throw InputError(path_, 0, "", std::string("cannot read: ") + std::strerror(error_number));
+      }
+      read_.append(chunk, static_cast<std::size_t>(got));
+    }
+  }
+
+  std::string path_;
+  int fd_ = -1;
+  const char* mapped_ = nullptr;
+  std::size_t mapped_size_ = 0;
+  std::string read_;
+};
 
 class CsvParser {
  public:
-  CsvParser(std::string_view text, const std::string& name, const CsvReadOptions& options)
-      : text_(text), name_(name), options_(options) {}
+  // `file`: where `text` came from, for reading it without mapping it and for handing
+  // back parsed stretches; null for text in memory.
+  CsvParser(std::string_view text, const std::string& name, const CsvReadOptions& options,
+            const FileBytes* file)
+      : text_(text), name_(name), options_(options), file_(file) {}
 
   Recording Parse();
 
@@ -233,6 +362,7 @@ class CsvParser {
   std::string_view text_;
   const std::string& name_;
   const CsvReadOptions& options_;
+  const FileBytes* file_;
 
   const char* cursor_ = nullptr;
   const char* end_ = nullptr;
@@ -430,7 +560,15 @@ void CsvParser::ParseChunk(const char* begin, const char* chunk_end, std::size_t
   std::size_t line = first_line;
   std::size_t r = first_row;
   const char* cursor = begin;
+  const char* released_to = begin;
+  const char* populated_to = begin;
   while (cursor != chunk_end) {
+    if (file_ != nullptr && cursor >= populated_to) {
+      file_->Release(released_to, cursor);
+      released_to = cursor;
+      populated_to = cursor + std::min<std::ptrdiff_t>(kReleaseBytes, chunk_end - cursor);
+      file_->Populate(cursor, populated_to);
+    }
     const char* line_start = cursor;
     // A blank line ends the data if nothing but blank lines follows; inside the data it
     // is a broken row.
@@ -544,7 +682,9 @@ Recording CsvParser::Parse() {
   internal::ParallelForBlocks(chunk_count, static_cast<int>(chunk_count),
                               [&](std::size_t first, std::size_t last) {
                                 for (std::size_t c = first; c < last; ++c) {
-                                  scans[c] = ScanText(chunk_begin[c], chunk_begin[c + 1]);
+                                  scans[c] = file_ != nullptr
+                                                 ? file_->Scan(chunk_begin[c], chunk_begin[c + 1])
+                                                 : ScanText(chunk_begin[c], chunk_begin[c + 1]);
                                 }
                               });
   const bool has_nul =
@@ -609,75 +749,6 @@ Recording CsvParser::Parse() {
   return recording;
 }
 
-// The bytes of a whole file. A regular file is mapped rather than read: a read copies
-// 200 MB into fresh pages, which costs more than the parse on some machines, while a
-// populated mapping hands over the page cache directly. Other files (pipes, /dev/stdin)
-// are read. A file truncated by another process while mapped would raise SIGBUS; a
-// recording being appended to is safe, since only its current length is mapped.
-class FileBytes {
- public:
-  explicit FileBytes(const std::string& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) FailToOpen(path, errno);
-    struct FdCloser {
-      int fd;
-      ~FdCloser() { ::close(fd); }
-    } closer{fd};
-
-    struct stat info {};
-    if (::fstat(fd, &info) != 0) FailToOpen(path, errno);
-    if (S_ISDIR(info.st_mode)) FailToOpen(path, EISDIR);
-    if (S_ISREG(info.st_mode) && info.st_size > 0) {
-      const auto size = static_cast<std::size_t>(info.st_size);
-      void* mapped = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | kPopulateFlag, fd, 0);
-      if (mapped != MAP_FAILED) {
-        mapped_ = static_cast<const char*>(mapped);
-        mapped_size_ = size;
-        return;
-      }
-      // Some file systems cannot map; reading still works.
-    }
-    ReadAll(path, fd);
-  }
-  ~FileBytes() {
-    if (mapped_ != nullptr) ::munmap(const_cast<char*>(mapped_), mapped_size_);
-  }
-  FileBytes(const FileBytes&) = delete;
-  FileBytes& operator=(const FileBytes&) = delete;
-
-  std::string_view view() const {
-    return mapped_ != nullptr ? std::string_view(mapped_, mapped_size_) : read_;
-  }
-
- private:
-#ifdef MAP_POPULATE
-  static constexpr int kPopulateFlag = MAP_POPULATE;  // map all pages now, not one by one
-#else
-  static constexpr int kPopulateFlag = 0;
-#endif
-
-  [[noreturn]] static void FailToOpen(const std::string& path, int error_number) {
-    throw InputError(path, 0, "", std::string("cannot open: ") + std::strerror(error_number));
-  }
-
-  void ReadAll(const std::string& path, int fd) {
-    char chunk[1 << 16];
-    while (true) {
-      const ssize_t got = ::read(fd, chunk, sizeof chunk);
-      if (got == 0) return;
-      if (got < 0) {
-        if (errno == EINTR) continue;
-        throw InputError(path, 0, "", std::string("cannot read: ") + std::strerror(errno));
-      }
-      read_.append(chunk, static_cast<std::size_t>(got));
-    }
-  }
-
-  const char* mapped_ = nullptr;
-  std::size_t mapped_size_ = 0;
-  std::string read_;
-};
-
 }  // namespace
 
 GyroUnit ParseGyroUnit(std::string_view text) {
@@ -689,13 +760,13 @@ GyroUnit ParseGyroUnit(std::string_view text) {
 
 Recording ParseRecordingCsv(std::string_view text, const std::string& name,
                             const CsvReadOptions& options) {
-  return CsvParser(text, name, options).Parse();
+  return CsvParser(text, name, options, nullptr).Parse();
 }
 
 Recording ReadRecordingCsv(const std::string& path, const CsvReadOptions& options) {
   try {
     const FileBytes file(path);
-    return ParseRecordingCsv(file.view(), path, options);
+    return CsvParser(file.view(), path, options, &file).Parse();
   } catch (const std::bad_alloc&) {
     // A recording larger than the memory (or the address-space limit) available: say
     // which file and how much it needs, rather than dying on the allocation. The text

@@ -609,6 +609,39 @@ TEST(CsvReaderChunkTest, EveryThreadCountReadsTheSameRecording) {
   }
 }
 
+TEST(CsvReaderChunkTest, ALargeFileReadFromDiskEqualsTheTextInMemory) {
+  // From disk the chunks are mapped a stretch at a time and handed back once parsed.
+  const std::string& text = LargeFile();
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "shankcal_csv_reader_test_large.csv";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+  }
+  const Recording in_memory = ParseRecordingCsv(text, path.string(), WithThreads(1));
+  for (int threads : {1, 3}) {
+    const Recording from_disk = ReadRecordingCsv(path.string(), WithThreads(threads));
+    EXPECT_EQ(from_disk.t_s, in_memory.t_s) << threads << " threads";
+    EXPECT_TRUE(from_disk.gyro_rad_s == in_memory.gyro_rad_s) << threads << " threads";
+    EXPECT_TRUE(from_disk.accel_m_s2 == in_memory.accel_m_s2) << threads << " threads";
+  }
+  // An error far into the file still names its line.
+  {
+    std::string broken = text;
+    broken.replace(LineOffset(broken, kLargeRows - 3), 4, "oops");
+    std::ofstream out(path, std::ios::binary);
+    out << broken;
+  }
+  try {
+    ReadRecordingCsv(path.string(), WithThreads(3));
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.line(), static_cast<std::size_t>(kLargeRows - 3));
+    EXPECT_EQ(error.file(), path.string());
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(CsvReaderChunkTest, TimeGoingBackAtASeamIsReportedOnItsLine) {
   const std::string text = LargeFile();
   // With 3 threads the second chunk starts at the first line after a third of the file.
