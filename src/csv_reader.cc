@@ -156,6 +156,13 @@ struct ChunkResult {
   std::exception_ptr error;
 };
 
+// Where one chunk's parse stands, carried from block to block.
+struct ChunkCursor {
+  std::size_t line;  // the file line of the next line
+  std::size_t row;   // the index of the next row
+  double previous_t_s;
+};
+
 // Newlines in [begin, end), and whether a NUL byte is among them, in one pass: the counts
 // fix each chunk's first line and row before any chunk is parsed.
 struct TextScan {
@@ -193,18 +200,15 @@ TextScan ScanText(const char* begin, const char* end) {
 
 // Below this many bytes per thread, a second thread costs more than it saves.
 constexpr std::size_t kMinBytesPerChunk = std::size_t{4} << 20;
-// A parsing thread maps the file this far ahead, and hands back what it has read.
-constexpr std::ptrdiff_t kReleaseBytes = std::ptrdiff_t{8} << 20;
 
-// The bytes of a whole file. A regular file is mapped rather than read: a read copies
-// 200-350 MB into fresh pages, which costs more than the parse on some machines. The
-// mapping is not populated up front, and the parser hands back each stretch it is done
-// with (Release), so that the file never sits in the process's memory as a whole: peak
-// RSS is the samples plus a few MB per thread. The line count before the parse reads the
-// file with pread into a small buffer, which faults in nothing. Other files (pipes,
-// /dev/stdin) are read into memory. A file truncated by another process while mapped would
-// raise SIGBUS; a recording being appended to is safe, since only its current length is
-// mapped.
+// The bytes of a whole file. A regular file is mapped, for the header, the checks and the
+// messages, which look at a few of its pages; the rows are read with pread, a block at a
+// time into one small buffer per thread. Faulting in a mapping page by page costs more
+// than the parse on some virtualised machines (measured: 1-thread parse 290 MB/s mapped,
+// more than 1 GB/s from memory), and the file is then never resident as a whole: peak RSS
+// is the samples plus about 1 MB per thread. Other files (pipes, /dev/stdin) are read into
+// memory. A file truncated by another process while it is read raises SIGBUS; a recording
+// being appended to is safe, since only its current length is read.
 class FileBytes {
  public:
   explicit FileBytes(const std::string& path) : path_(path) {
@@ -240,59 +244,82 @@ class FileBytes {
     return mapped_ != nullptr ? std::string_view(mapped_, mapped_size_) : read_;
   }
 
-  // ScanText over [begin, end) of view(), without touching the mapping.
+  // ScanText over [begin, end) of view(), read with pread: nothing of the mapping is
+  // touched.
   TextScan Scan(const char* begin, const char* end) const {
     if (mapped_ == nullptr) return ScanText(begin, end);
     TextScan scan;
-    std::vector<char> buffer(std::size_t{1} << 20);
-    auto offset = static_cast<off_t>(begin - mapped_);
-    const auto end_offset = static_cast<off_t>(end - mapped_);
-    while (offset < end_offset) {
-      const auto wanted =
-          static_cast<std::size_t>(std::min<off_t>(end_offset - offset, static_cast<off_t>(buffer.size())));
-      const ssize_t got = ::pread(fd_, buffer.data(), wanted, offset);
-      if (got < 0 && errno == EINTR) continue;
-      if (got <= 0) {
-        // Cannot read what is mapped (an I/O error, or a truncation): let the mapping say.
-        const TextScan rest = ScanText(mapped_ + offset, end);
-        scan.newlines += rest.newlines;
-        scan.has_nul = scan.has_nul || rest.has_nul;
-        return scan;
-      }
+    std::vector<char> buffer(kBlockBytes);
+    for (const char* at = begin; at != end;) {
+      const std::size_t got =
+          ReadAt(at, std::min<std::size_t>(buffer.size(), static_cast<std::size_t>(end - at)),
+                 buffer.data());
       const TextScan part = ScanText(buffer.data(), buffer.data() + got);
       scan.newlines += part.newlines;
       scan.has_nul = scan.has_nul || part.has_nul;
-      offset += got;
+      at += got;
     }
     return scan;
   }
 
-  // Maps [begin, end) in one call, where the kernel can (Linux 5.14): page by page, the
-  // faults cost more than the parse on some virtualised machines.
-  void Populate(const char* begin, const char* end) const {
-#ifdef MADV_POPULATE_READ
-    if (mapped_ == nullptr) return;
-    const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-    const std::uintptr_t first = reinterpret_cast<std::uintptr_t>(begin) & ~(page - 1);
-    const auto last = reinterpret_cast<std::uintptr_t>(end);
-    if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_READ);
-#else
-    (void)begin;
-    (void)end;
-#endif
-  }
-
-  // Drops the whole pages of [begin, end) from the process; read again, they come back
-  // from the page cache.
-  void Release(const char* begin, const char* end) const {
-    if (mapped_ == nullptr) return;
-    const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-    const std::uintptr_t first = (reinterpret_cast<std::uintptr_t>(begin) + page - 1) & ~(page - 1);
-    const std::uintptr_t last = reinterpret_cast<std::uintptr_t>(end) & ~(page - 1);
-    if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
+  // Calls visit(block, block_end, text_at) on [begin, end) of view() in blocks of whole
+  // lines read with pread into one buffer (a line longer than the buffer grows it), until
+  // visit returns false. text_at is where the block's bytes are in view().
+  template <typename Visit>
+  void ForEachLineBlock(const char* begin, const char* end, const Visit& visit) const {
+    if (mapped_ == nullptr) {
+      visit(begin, end, begin);
+      return;
+    }
+    std::vector<char> buffer(kBlockBytes);
+    std::size_t kept = 0;  // bytes of a partial line at the buffer's start
+    const char* read_to = begin;
+    while (true) {
+      if (kept == buffer.size()) buffer.resize(2 * buffer.size());
+      const std::size_t got = ReadAt(read_to, std::min<std::size_t>(buffer.size() - kept,
+                                                                      static_cast<std::size_t>(end - read_to)),
+                                     buffer.data() + kept);
+      read_to += got;
+      const std::size_t filled = kept + got;
+      const char* block_text_at = read_to - filled;
+      if (read_to == end) {
+        if (filled > 0) visit(buffer.data(), buffer.data() + filled, block_text_at);
+        return;
+      }
+      const char* last_newline = static_cast<const char*>(
+          ::memrchr(buffer.data(), '\n', filled));
+      if (last_newline == nullptr) {
+        kept = filled;
+        continue;
+      }
+      const std::size_t whole = static_cast<std::size_t>(last_newline + 1 - buffer.data());
+      if (!visit(buffer.data(), buffer.data() + whole, block_text_at)) return;
+      kept = filled - whole;
+      std::memmove(buffer.data(), buffer.data() + whole, kept);
+    }
   }
 
  private:
+  static constexpr std::size_t kBlockBytes = std::size_t{1} << 20;
+
+  // Copies `count` bytes of view() from `at` into `out`, with pread; returns count. Where
+  // the file cannot be read any more (truncated, an I/O error), copies from the mapping,
+  // which then raises what the file system says.
+  std::size_t ReadAt(const char* at, std::size_t count, char* out) const {
+    std::size_t done = 0;
+    while (done < count) {
+      const ssize_t got = ::pread(fd_, out + done, count - done,
+                                  static_cast<off_t>(at - mapped_) + static_cast<off_t>(done));
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) {
+        std::memcpy(out + done, at + done, count - done);
+        return count;
+      }
+      done += static_cast<std::size_t>(got);
+    }
+    return count;
+  }
+
   [[noreturn]] static void FailToOpen(const std::string& path, int error_number) {
     throw InputError(path, 0, "", std::string("cannot open: ") + std::strerror(error_number));
   }
@@ -345,15 +372,21 @@ class CsvParser {
   bool OnlyBlankLinesFrom(const char* from) const;
   // Parses one number that starts at `field` on file line `line`; returns the position
   // just past it and its trailing blanks, which must be a field or line end.
-  const char* ParseNumber(const char* field, std::size_t line, std::size_t column,
-                          double* value) const;
+  // `end` bounds the text (a line end always comes first, but for the file's last line).
+  const char* ParseNumber(const char* field, const char* end, std::size_t line,
+                          std::size_t column, double* value) const;
   // Counts the fields of the line that starts at `line_start`, for the too-many message.
-  std::size_t CountFields(const char* line_start) const;
+  std::size_t CountFields(const char* line_start, const char* end) const;
   [[noreturn]] void FailRowLength(std::size_t line, std::size_t found_fields) const;
-  // The data lines in [begin, chunk_end), the first of them file line `first_line`, into
-  // rows first_row, first_row + 1, ... of `out`. Throws InputError at the first problem.
+  // The data lines in [begin, chunk_end) of text_, the first of them file line
+  // `first_line`, into rows first_row, first_row + 1, ... of `out`. Throws InputError at
+  // the first problem.
   void ParseChunk(const char* begin, const char* chunk_end, std::size_t first_line,
                   std::size_t first_row, const RowDestination& out, ChunkResult& result) const;
+  // The whole lines in [block, block_end), a copy of (or the same bytes as) the text at
+  // `text_at`. Returns false at the blank lines that end the data.
+  bool ParseLines(const char* block, const char* block_end, const char* text_at,
+                  ChunkCursor& cursor, const RowDestination& out, ChunkResult& result) const;
   // Checks that t keeps increasing across the seam before chunk `c`, whose first row is
   // file line `first_line`.
   void CheckSeam(const Recording& recording, std::size_t first_row, std::size_t first_line) const;
@@ -482,28 +515,28 @@ bool CsvParser::OnlyBlankLinesFrom(const char* from) const {
   });
 }
 
-const char* CsvParser::ParseNumber(const char* field, std::size_t line, std::size_t column,
-                                   double* value) const {
+const char* CsvParser::ParseNumber(const char* field, const char* end, std::size_t line,
+                                   std::size_t column, double* value) const {
   const char* p = field;
-  while (p != end_ && IsBlank(*p)) ++p;
+  while (p != end && IsBlank(*p)) ++p;
   const char* number_start = p;
   // std::from_chars refuses a leading '+', which some loggers write.
-  if (p != end_ && *p == '+' && p + 1 != end_ &&
+  if (p != end && *p == '+' && p + 1 != end &&
       (std::isdigit(static_cast<unsigned char>(p[1])) || p[1] == '.')) {
     ++p;
   }
   std::from_chars_result parsed{};
-  if (const char* fast_end = internal::ParsePlainDecimal(p, end_, value)) {
+  if (const char* fast_end = internal::ParsePlainDecimal(p, end, value)) {
     parsed = {fast_end, std::errc()};
   } else {
-    parsed = std::from_chars(p, end_, *value);
+    parsed = std::from_chars(p, end, *value);
   }
   const char* after = parsed.ptr;
   if (parsed.ec == std::errc()) {
-    while (after != end_ && IsBlank(*after)) ++after;
+    while (after != end && IsBlank(*after)) ++after;
   }
   const bool at_field_end =
-      after == end_ || *after == ',' || *after == '\n' || *after == '\r';
+      after == end || *after == ',' || *after == '\n' || *after == '\r';
   if (parsed.ec == std::errc() && at_field_end) {
     if (!std::isfinite(*value)) {
       Fail(line, names_[column],
@@ -516,7 +549,7 @@ const char* CsvParser::ParseNumber(const char* field, std::size_t line, std::siz
 
   // Something is wrong with this field: say what, quoting it.
   const char* field_end = number_start;
-  while (field_end != end_ && *field_end != ',' && *field_end != '\n' && *field_end != '\r') {
+  while (field_end != end && *field_end != ',' && *field_end != '\n' && *field_end != '\r') {
     ++field_end;
   }
   const std::string_view field_text = TrimBlanks(
@@ -528,8 +561,8 @@ const char* CsvParser::ParseNumber(const char* field, std::size_t line, std::siz
   Fail(line, names_[column], "'" + Printable(field_text) + "' is not a number");
 }
 
-std::size_t CsvParser::CountFields(const char* line_start) const {
-  const char* line_end = std::find(line_start, end_, '\n');
+std::size_t CsvParser::CountFields(const char* line_start, const char* end) const {
+  const char* line_end = std::find(line_start, end, '\n');
   return 1 + static_cast<std::size_t>(std::count(line_start, line_end, ','));
 }
 
@@ -547,6 +580,20 @@ void CsvParser::FailRowLength(std::size_t line, std::size_t found_fields) const 
 void CsvParser::ParseChunk(const char* begin, const char* chunk_end, std::size_t first_line,
                            std::size_t first_row, const RowDestination& out,
                            ChunkResult& result) const {
+  ChunkCursor cursor{first_line, first_row, -std::numeric_limits<double>::infinity()};
+  const auto visit = [&](const char* block, const char* block_end, const char* text_at) {
+    return ParseLines(block, block_end, text_at, cursor, out, result);
+  };
+  if (file_ != nullptr) {
+    file_->ForEachLineBlock(begin, chunk_end, visit);
+  } else {
+    visit(begin, chunk_end, begin);
+  }
+}
+
+bool CsvParser::ParseLines(const char* block, const char* block_end, const char* text_at,
+                           ChunkCursor& cursor, const RowDestination& out,
+                           ChunkResult& result) const {
   const std::size_t column_count = roles_.size();
   const Role* roles = roles_.data();
   std::array<double, kRoleCount> row{};
@@ -555,62 +602,53 @@ void CsvParser::ParseChunk(const char* begin, const char* chunk_end, std::size_t
   const bool in_deg_s = options_.gyro_unit == GyroUnit::kDegPerSecond;
   const Eigen::Matrix3d gyro_rad_s_from_file =
       sensor_from_file * (in_deg_s ? kRadPerDeg : 1.0);
-  double previous_t_s = -std::numeric_limits<double>::infinity();
+  const char* const end = block_end;
 
-  std::size_t line = first_line;
-  std::size_t r = first_row;
-  const char* cursor = begin;
-  const char* released_to = begin;
-  const char* populated_to = begin;
-  while (cursor != chunk_end) {
-    if (file_ != nullptr && cursor >= populated_to) {
-      file_->Release(released_to, cursor);
-      released_to = cursor;
-      populated_to = cursor + std::min<std::ptrdiff_t>(kReleaseBytes, chunk_end - cursor);
-      file_->Populate(cursor, populated_to);
-    }
-    const char* line_start = cursor;
+  const char* next = block;
+  while (next != end) {
+    const char* line_start = next;
+    const std::size_t line = cursor.line;
     // A blank line ends the data if nothing but blank lines follows; inside the data it
-    // is a broken row.
+    // is a broken row. (The rest of the file is looked at through text_, rarely.)
     const char* first_visible = line_start;
-    while (first_visible != end_ && (IsBlank(*first_visible) || *first_visible == '\r')) {
+    while (first_visible != end && (IsBlank(*first_visible) || *first_visible == '\r')) {
       ++first_visible;
     }
-    if (first_visible == end_ || *first_visible == '\n') {
-      if (OnlyBlankLinesFrom(line_start)) break;
+    if (first_visible == end || *first_visible == '\n') {
+      if (OnlyBlankLinesFrom(text_at + (line_start - block))) return false;
       Fail(line, "", "empty line inside the data");
     }
 
     const char* p = line_start;
     for (std::size_t column = 0; column < column_count; ++column) {
       if (column > 0) {
-        if (p == end_ || *p != ',') FailRowLength(line, column);
+        if (p == end || *p != ',') FailRowLength(line, column);
         ++p;
       }
       const Role role = roles[column];
       if (role == kIgnored) {
-        while (p != end_ && *p != ',' && *p != '\n' && *p != '\r') ++p;
+        while (p != end && *p != ',' && *p != '\n' && *p != '\r') ++p;
       } else {
-        p = ParseNumber(p, line, column, &row[role]);
+        p = ParseNumber(p, end, line, column, &row[role]);
       }
     }
-    if (p != end_ && *p == ',') FailRowLength(line, CountFields(line_start));
-    if (p != end_ && *p == '\r') ++p;
-    if (p != end_) {
+    if (p != end && *p == ',') FailRowLength(line, CountFields(line_start, end));
+    if (p != end && *p == '\r') ++p;
+    if (p != end) {
       if (*p != '\n') {
         Fail(line, "", "stray carriage return inside the row (old Mac line ends?)");
       }
       ++p;
     }
 
-    if (!(row[kT] > previous_t_s)) {
+    if (!(row[kT] > cursor.previous_t_s)) {
       Fail(line, kRoleNames[kT],
            "t = " + FormatNumber(row[kT]) +
-               (row[kT] == previous_t_s ? " repeats" : " goes back from") +
-               " the previous row's t = " + FormatNumber(previous_t_s) +
+               (row[kT] == cursor.previous_t_s ? " repeats" : " goes back from") +
+               " the previous row's t = " + FormatNumber(cursor.previous_t_s) +
                "; timestamps must be strictly increasing");
     }
-    previous_t_s = row[kT];
+    cursor.previous_t_s = row[kT];
 
     for (const Role gyro : {kGx, kGy, kGz}) {
       if (std::abs(row[gyro]) > result.largest_gyro_abs) {
@@ -620,16 +658,18 @@ void CsvParser::ParseChunk(const char* begin, const char* chunk_end, std::size_t
       }
     }
 
+    const std::size_t r = cursor.row;
     out.t_s[r] = row[kT];
     out.gyro_rad_s[r] = gyro_rad_s_from_file * Eigen::Vector3d(row[kGx], row[kGy], row[kGz]);
     if (out.accel_m_s2 != nullptr) {
       out.accel_m_s2[r] = sensor_from_file * Eigen::Vector3d(row[kAx], row[kAy], row[kAz]);
     }
-    ++r;
+    ++cursor.row;
     ++result.rows;
-    cursor = p;
-    ++line;
+    ++cursor.line;
+    next = p;
   }
+  return true;
 }
 
 void CsvParser::CheckSeam(const Recording& recording, std::size_t first_row,

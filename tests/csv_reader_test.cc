@@ -642,6 +642,22 @@ TEST(CsvReaderChunkTest, ALargeFileReadFromDiskEqualsTheTextInMemory) {
   std::filesystem::remove(path);
 }
 
+TEST(CsvReaderChunkTest, ALineLongerThanTheReadBufferIsReadWhole) {
+  // From disk rows are read 1 MB at a time; a 3 MB note grows the buffer.
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "shankcal_csv_reader_test_long_line.csv";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "t,gx,gy,gz,note\n0,1,2,3,short\n0.01,4,5,6," << std::string(3u << 20, 'x')
+        << "\n0.02,7,8,9,short";  // and no final newline
+  }
+  const Recording recording = ReadRecordingCsv(path.string());
+  std::filesystem::remove(path);
+  ASSERT_EQ(recording.size(), 3u);
+  EXPECT_EQ(recording.gyro_rad_s[1], Eigen::Vector3d(4, 5, 6));
+  EXPECT_EQ(recording.gyro_rad_s[2], Eigen::Vector3d(7, 8, 9));
+}
+
 TEST(CsvReaderChunkTest, TimeGoingBackAtASeamIsReportedOnItsLine) {
   const std::string text = LargeFile();
   // With 3 threads the second chunk starts at the first line after a third of the file.
