@@ -686,6 +686,16 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg)
   Reweight();
   report.final_cost = Objective();
   const std::vector<double> final_parameters = Parameters();
+  // Ceres reports success on a problem whose scale overflows (a prior of 1e-300 deg/sqrt(h)
+  // squares to infinity): refuse a result that is not a number rather than write it.
+  const bool finite = std::isfinite(report.final_cost) &&
+                      std::all_of(final_parameters.begin(), final_parameters.end(),
+                                  [](double value) { return std::isfinite(value); });
+  if (!finite) {
+    throw SolverError("the solution is not finite (cost " + std::to_string(report.final_cost) +
+                      "): the priors or weights overflow double precision; check "
+                      "--offset-random-walk, --bias-random-walk and --bias-prior");
+  }
   SetParameters(initial);
   report.initial_cost = Objective();
   SetParameters(final_parameters);
@@ -927,6 +937,15 @@ void CalibrationOptions::Validate() const {
     }
   };
   require_positive(knot_spacing_s, "--knot-spacing");
+  // The splines count time in int64 nanoseconds: about 115 days of knot spacing would
+  // already overflow a knot's time, so spacings are held to 1e7 s (116 days).
+  for (const auto& [value, option] : {std::pair{knot_spacing_s, "--knot-spacing"},
+                                      std::pair{bias_knot_spacing_s, "--bias-knot-spacing"}}) {
+    if (value > 1e7) {
+      throw UsageError(std::string(option) + " must be at most 1e7 s, got " +
+                       std::to_string(value));
+    }
+  }
   require_positive(offset_random_walk_deg_sqrt_h, "--offset-random-walk");
   require_positive(bias_knot_spacing_s, "--bias-knot-spacing");
   require_positive(bias_random_walk_deg_s_sqrt_h, "--bias-random-walk");

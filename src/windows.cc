@@ -9,8 +9,10 @@
 namespace shankcal {
 
 void WindowOptions::Validate() const {
-  if (!(length_s > 0.0) || !std::isfinite(length_s)) {
-    throw UsageError("--window must be a positive number of seconds, got " +
+  // A day at most: the windows are counted in int64 nanoseconds, and a sub-centisecond
+  // window holds no step at any logging rate worn on a leg.
+  if (!(length_s >= 0.01 && length_s <= 86400.0)) {
+    throw UsageError("--window must be a number of seconds in [0.01, 86400], got " +
                      std::to_string(length_s));
   }
   if (!(gap_factor > 1.0)) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "shankcal/errors.h"
 #include "shankcal/grid_search.h"
 #include "shankcal/simulator.h"
 #include "shankcal/stl.h"
@@ -300,6 +301,29 @@ TEST(CalibrationOptions, RefusesBadValuesNamingTheOption) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("--knot-spacing"), std::string::npos);
   }
+  // Bounds that keep the int64-nanosecond splines and the windows in range hold for
+  // library callers too, not only on the command line.
+  const auto refused = [](CalibrationOptions bad, const std::string& option) {
+    try {
+      bad.Validate();
+    } catch (const UsageError& e) {
+      return std::string(e.what()).find(option) != std::string::npos;
+    }
+    return false;
+  };
+  CalibrationOptions huge_knots;
+  huge_knots.knot_spacing_s = 1e300;
+  EXPECT_TRUE(refused(huge_knots, "--knot-spacing"));
+  CalibrationOptions huge_bias_knots;
+  huge_bias_knots.bias_knot_spacing_s = 1e12;
+  EXPECT_TRUE(refused(huge_bias_knots, "--bias-knot-spacing"));
+  CalibrationOptions tiny_window;
+  tiny_window.windows.length_s = 1e-300;
+  EXPECT_TRUE(refused(tiny_window, "--window"));
+  CalibrationOptions long_window;
+  long_window.windows.length_s = 2 * 86400.0;
+  EXPECT_TRUE(refused(long_window, "--window"));
+  EXPECT_NO_THROW(CalibrationOptions{}.Validate());
 }
 
 }  // namespace

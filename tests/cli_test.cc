@@ -48,7 +48,8 @@ constexpr bool kAddressSanitizer = false;
 #endif
 
 // Exit codes (README, "Exit codes").
-constexpr int kOk = 0, kUsage = 1, kBadInput = 2, kUnobservable = 3, kOutputFailure = 5;
+constexpr int kOk = 0, kUsage = 1, kBadInput = 2, kUnobservable = 3, kSolverFailure = 4,
+              kOutputFailure = 5;
 
 // ---- helpers -------------------------------------------------------------------------
 
@@ -631,6 +632,20 @@ TEST_F(CliTest, NoWalkingIsUnobservableWithNoMadeUpOffset) {
     EXPECT_EQ(row[off.Column("sigma_deg")], "");
     EXPECT_EQ(row[off.Column("used")], "0");
   }
+}
+
+// ---- solver failure --------------------------------------------------------------------
+
+TEST_F(CliTest, ANonFiniteSolutionIsASolverFailureWithNothingWritten) {
+  SimulateWalk(dir_ / "walk.csv");
+  // A random walk of 1e-300 deg/sqrt(h) squares to infinity in the prior.
+  const RunResult r = RunCli({"calibrate", dir_ / "walk.csv", "--out", dir_ / "cal.json",
+                              "--offset-csv", dir_ / "off.csv", "--offset-random-walk", "1e-300"});
+  EXPECT_EQ(r.exit_code, kSolverFailure) << Describe(r);
+  ExpectOneLineError(r);
+  EXPECT_TRUE(Contains(r.err, "not finite")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "--offset-random-walk")) << r.err;
+  EXPECT_EQ(Entries(dir_.path()), std::vector<std::string>{"walk.csv"});
 }
 
 // ---- bad options -----------------------------------------------------------------------

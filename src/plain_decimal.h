@@ -1,0 +1,39 @@
+// The CSV reader's fast path for the numbers loggers write: [-]digits[.digits], at most 15
+// significant digits, no exponent. Such a number is m / 10^k with m < 2^53 and k <= 22, so
+// m and 10^k are exact doubles and one IEEE division rounds their quotient correctly:
+// the same double std::from_chars returns (Clinger's fast path), in a fraction of its time.
+// Anything else is declined, for std::from_chars to read or refuse.
+#pragma once
+
+#include <cstdint>
+
+namespace shankcal::internal {
+
+// Reads the number at [p, end) into *value and returns the position just past it, or
+// returns nullptr, *value untouched, when the fast path does not apply.
+inline const char* ParsePlainDecimal(const char* p, const char* end, double* value) {
+  static constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                            1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                            1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  constexpr int kMaxDigits = 15;  // 10^15 - 1 < 2^53
+  const bool negative = p != end && *p == '-';
+  if (negative) ++p;
+  std::uint64_t mantissa = 0;
+  int digits = 0, fraction_digits = 0;
+  for (; p != end && static_cast<unsigned>(*p - '0') <= 9; ++p, ++digits) {
+    mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+  }
+  if (p != end && *p == '.') {
+    for (++p; p != end && static_cast<unsigned>(*p - '0') <= 9; ++p, ++digits, ++fraction_digits) {
+      mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+    }
+  }
+  // Leading zeros count too: the bound only has to hold, not to be tight.
+  if (digits == 0 || digits > kMaxDigits) return nullptr;
+  if (p != end && (*p == 'e' || *p == 'E')) return nullptr;
+  const double magnitude = static_cast<double>(mantissa) / kPowersOfTen[fraction_digits];
+  *value = negative ? -magnitude : magnitude;
+  return p;
+}
+
+}  // namespace shankcal::internal
