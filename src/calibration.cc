@@ -102,7 +102,16 @@ std::vector<double> RollingMedian(const std::vector<double>& values, const std::
 
 // Convergence: the largest knot change in one reweighting, deg (bias: deg/s).
 constexpr double kFirstFitToleranceDeg = 1e-2;
+// The first fit only proposes steps (of at least --min-step, 2.5 degrees) and warm-starts
+// the final one, which converges to kFinalToleranceDeg on its own. Where stairs pull it
+// (windows with broad minima, which the final fit's gate rejects), it converges slowly
+// (each step 0.8 of the last, seen on 24 h days: 24 reweightings, half of the solve); ten
+// leave it within a fraction of a degree.
+constexpr int kFirstFitMaxReweightings = 10;
 constexpr double kFinalToleranceDeg = 1e-4;
+
+// Reweightings after which the consistency gate's rejections stick (PiecewiseSolve::Reweight).
+constexpr int kGateSettlingReweightings = 4;
 
 // Huber threshold on a rest window's standardised misfit.
 constexpr double kRestHuberThreshold = 2.0;
@@ -253,7 +262,8 @@ class PiecewiseSolve {
   // Starts from the grid, or, when `warm_start` has the same pieces, from its solution
   // (the consistency gate only removes windows, so the first fit is close).
   // Stops when no knot moves by more than tolerance_deg (bias: deg/s) in a reweighting.
-  void Run(const PiecewiseSolve* warm_start, double tolerance_deg);
+  // At most max_reweightings reweightings.
+  void Run(const PiecewiseSolve* warm_start, double tolerance_deg, int max_reweightings);
 
   std::vector<Piece> pieces;
   BiasState bias;
@@ -276,6 +286,12 @@ class PiecewiseSolve {
   std::vector<double> Parameters();
   void SetParameters(const std::vector<double>& values);
   void InitialiseFromGrid();
+  // From a solve with other pieces (the first fit, for the final one): each knot takes
+  // that solve's offset at its time. Near a new step the first fit is smeared over a few
+  // knots, which a few reweightings mend; elsewhere it is a far better start than the
+  // grid's medians (measured on 2 days: 17 final reweightings from the grid, fewer so).
+  void InitialiseFrom(const PiecewiseSolve& other);
+  double OffsetRadAt(double t_s) const;
   void BuildProblem();
   void Reweight();
   double Objective();
@@ -298,6 +314,9 @@ class PiecewiseSolve {
   std::vector<RestGroup> rest_groups_;
   std::vector<problems::RestGroupModel> rest_models_;
   double epsilon_rad_s_ = 0.0;
+  // The consistency gate's decisions, and the reweightings of this run so far.
+  std::vector<char> gated_;
+  int reweightings_done_ = 0;
 };
 
 void PiecewiseSolve::LayOutParameters() {
@@ -394,6 +413,26 @@ void PiecewiseSolve::InitialiseFromGrid() {
   }
   bias.constant = rest_mean;
   for (auto& knot : bias.spline.mutable_knots()) knot = rest_mean;
+}
+
+double PiecewiseSolve::OffsetRadAt(double t_s) const {
+  std::size_t p = 0;
+  while (p + 1 < pieces.size() && t_s >= pieces[p + 1].t_begin_s) ++p;
+  const auto& spline = pieces[p].spline;
+  return spline.Evaluate(std::clamp(SecondsToNs(t_s), spline.start_ns(), spline.end_ns() - 1))[0];
+}
+
+void PiecewiseSolve::InitialiseFrom(const PiecewiseSolve& other) {
+  for (Piece& piece : pieces) {
+    auto& spline = piece.spline;
+    for (int j = 0; j < spline.knot_count(); ++j) {
+      const double knot_t = std::clamp(NsToSeconds(spline.knot_time_ns(j)), piece.t_begin_s,
+                                       piece.t_end_s);
+      spline.mutable_knots()[j][0] = other.OffsetRadAt(knot_t);
+    }
+  }
+  bias.constant = other.bias.constant;
+  bias.spline = other.bias.spline;
 }
 
 void PiecewiseSolve::BuildProblem() {
@@ -525,14 +564,23 @@ void PiecewiseSolve::Reweight() {
   // Consistency: a stretch whose windows agree with each other but not with the spline
   // (stairs, whose swing axis is not the level one) is rejected as a whole. One window
   // cannot show this, since a stair window's minimum is broad.
+  // The gate is a hard switch, so a window on its edge can flip in and out at every
+  // reweighting and hold the knots near it in a 2-cycle (seen on 24 h days: one window of
+  // 1672, a knot moving 0.011 degrees back and forth for good). Once the first
+  // reweightings have settled the gate, a window it rejects stays rejected.
   if (consistency_gate_) {
     const std::vector<double> local = RollingMedian(deviation, window_t,
                                                     ctx_.options.consistency_half_span_s);
     const double limit_rad = ctx_.options.consistency_max_deg * kDegToRad;
+    const bool sticky = reweightings_done_ >= kGateSettlingReweightings;
+    gated_.resize(count, 0);
     for (std::size_t i = 0; i < count; ++i) {
-      if (std::abs(local[i]) > limit_rad) robust_weight[i] = 0.0;
+      const bool gate = std::abs(local[i]) > limit_rad || (sticky && gated_[i] != 0);
+      gated_[i] = gate ? 1 : 0;
+      if (gate) robust_weight[i] = 0.0;
     }
   }
+  ++reweightings_done_;
   // Rest windows: Huber weights (threshold 2 sigma) on their mean rate's misfit, so that a
   // misread rest window does not pull hard, then the summed models.
   for (std::size_t g = 0; g < rest_groups_.size(); ++g) {
@@ -606,7 +654,8 @@ void PiecewiseSolve::SetParameters(const std::vector<double>& values) {
   }
 }
 
-void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg) {
+void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg,
+                         int max_reweightings) {
   const auto start = std::chrono::steady_clock::now();
   epsilon_rad_s_ = ctx_.options.smoothing_deg_s * kDegToRad;
   LayOutParameters();
@@ -614,6 +663,8 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg)
     for (std::size_t p = 0; p < pieces.size(); ++p) pieces[p].spline = warm_start->pieces[p].spline;
     bias.constant = warm_start->bias.constant;
     bias.spline = warm_start->bias.spline;
+  } else if (warm_start != nullptr) {
+    InitialiseFrom(*warm_start);
   } else {
     InitialiseFromGrid();
   }
@@ -637,7 +688,7 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg)
   ceres::Solver::Summary summary;
   std::vector<double> previous_step;
   bool extrapolated_last = false;
-  for (int outer = 0; outer < ctx_.options.max_reweightings; ++outer) {
+  for (int outer = 0; outer < max_reweightings; ++outer) {
     const std::vector<double> before = Parameters();
     Reweight();
     ceres::Solve(solver_options, problem_.get(), &summary);
@@ -1107,7 +1158,8 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   // First fit: one spline, per-window weights only. Its windows show any re-seat steps.
   // It only proposes steps and warm-starts the final fit, so a loose tolerance does.
   auto solve = std::make_unique<PiecewiseSolve>(ctx, std::vector<double>{}, false);
-  solve->Run(nullptr, kFirstFitToleranceDeg);
+  solve->Run(nullptr, kFirstFitToleranceDeg,
+             std::min(options.max_reweightings, kFirstFitMaxReweightings));
   std::vector<double> step_times;
   if (options.detect_steps) step_times = DetectStepTimes(ctx, *solve);
   // Final fit: broken at the steps, with the consistency gate. The medians only propose
@@ -1115,7 +1167,7 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   for (int round = 0; round < 3; ++round) {
     const SolverReport previous = solve->report;
     auto refit = std::make_unique<PiecewiseSolve>(ctx, step_times, true);
-    refit->Run(solve.get(), kFinalToleranceDeg);
+    refit->Run(solve.get(), kFinalToleranceDeg, options.max_reweightings);
     solve = std::move(refit);
     solve->report.reweightings += previous.reweightings;
     solve->report.extrapolations += previous.extrapolations;

@@ -116,13 +116,13 @@ int Main(int argc, char** argv) {
 }  // namespace shankcal::cli
 
 int main(int argc, char** argv) {
-  // Each Ceres solve builds its Jacobian afresh (about 14 MB on a 14 h day, twice per
-  // solve, some 16 solves). glibc's defaults hand such blocks back to the kernel on free
-  // (mmap above a moving threshold, heap trimming above 128 KB), so every solve faulted
-  // in and zeroed fresh pages: measured, half the solver time of `calibrate` on a 14 h
-  // day. Blocks up to 32 MB (glibc's largest fixed threshold) now come from the heap, and
-  // freed heap stays with the process for reuse; peak RSS is unchanged.
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  // Each Ceres solve builds its Jacobian afresh (about 1 MB per hour of recording, twice
+  // per solve, some 16-40 solves). glibc's defaults hand such blocks back to the kernel on
+  // free (mmap above a threshold that stops growing at 32 MB, heap trimming above 128 KB),
+  // so every solve faulted in and zeroed fresh pages: measured, half the solver time on a
+  // 14 h day, and more system than user time on 2 days. Blocks up to 1 GB now come from
+  // the heap, and freed heap stays with the process for reuse; peak RSS is unchanged.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   return shankcal::cli::Main(argc, argv);
 }
