@@ -207,8 +207,8 @@ constexpr std::size_t kMinBytesPerChunk = std::size_t{4} << 20;
 // than the parse on some virtualised machines (measured: 1-thread parse 290 MB/s mapped,
 // more than 1 GB/s from memory), and the file is then never resident as a whole: peak RSS
 // is the samples plus about 1 MB per thread. Other files (pipes, /dev/stdin) are read into
-// memory. A file truncated by another process while it is read raises SIGBUS; a recording
-// being appended to is safe, since only its current length is read.
+// memory. A file truncated by another process while it is read is reported (ReadAt); a
+// recording being appended to is safe, since only its length at opening is read.
 class FileBytes {
  public:
   explicit FileBytes(const std::string& path) : path_(path) {
@@ -276,9 +276,9 @@ class FileBytes {
     const char* read_to = begin;
     while (true) {
       if (kept == buffer.size()) buffer.resize(2 * buffer.size());
-      const std::size_t got = ReadAt(read_to, std::min<std::size_t>(buffer.size() - kept,
-                                                                      static_cast<std::size_t>(end - read_to)),
-                                     buffer.data() + kept);
+      const std::size_t wanted =
+          std::min<std::size_t>(buffer.size() - kept, static_cast<std::size_t>(end - read_to));
+      const std::size_t got = ReadAt(read_to, wanted, buffer.data() + kept);
       read_to += got;
       const std::size_t filled = kept + got;
       const char* block_text_at = read_to - filled;
@@ -286,8 +286,7 @@ class FileBytes {
         if (filled > 0) visit(buffer.data(), buffer.data() + filled, block_text_at);
         return;
       }
-      const char* last_newline = static_cast<const char*>(
-          ::memrchr(buffer.data(), '\n', filled));
+      const auto* last_newline = static_cast<const char*>(::memrchr(buffer.data(), '\n', filled));
       if (last_newline == nullptr) {
         kept = filled;
         continue;
@@ -302,18 +301,22 @@ class FileBytes {
  private:
   static constexpr std::size_t kBlockBytes = std::size_t{1} << 20;
 
-  // Copies `count` bytes of view() from `at` into `out`, with pread; returns count. Where
-  // the file cannot be read any more (truncated, an I/O error), copies from the mapping,
-  // which then raises what the file system says.
+  // Copies `count` bytes of view() from `at` into `out`, with pread; returns count.
+  // Throws InputError when the file cannot be read, or has become shorter since it was
+  // opened (another program truncating it).
   std::size_t ReadAt(const char* at, std::size_t count, char* out) const {
     std::size_t done = 0;
     while (done < count) {
       const ssize_t got = ::pread(fd_, out + done, count - done,
                                   static_cast<off_t>(at - mapped_) + static_cast<off_t>(done));
       if (got < 0 && errno == EINTR) continue;
-      if (got <= 0) {
-        std::memcpy(out + done, at + done, count - done);
-        return count;
+      if (got < 0) {
+        throw InputError(path_, 0, "", std::string("cannot read: ") + std::strerror(errno));
+      }
+      if (got == 0) {
+        throw InputError(path_, 0, "",
+                         "the file became shorter while it was read (another program "
+                         "truncating or rewriting it?)");
       }
       done += static_cast<std::size_t>(got);
     }
@@ -719,14 +722,22 @@ Recording CsvParser::Parse() {
   }
   chunk_begin.push_back(end_);
   std::vector<TextScan> scans(chunk_count);
+  std::vector<std::exception_ptr> scan_errors(chunk_count);
   internal::ParallelForBlocks(chunk_count, static_cast<int>(chunk_count),
                               [&](std::size_t first, std::size_t last) {
                                 for (std::size_t c = first; c < last; ++c) {
-                                  scans[c] = file_ != nullptr
-                                                 ? file_->Scan(chunk_begin[c], chunk_begin[c + 1])
-                                                 : ScanText(chunk_begin[c], chunk_begin[c + 1]);
+                                  try {
+                                    scans[c] = file_ != nullptr
+                                                   ? file_->Scan(chunk_begin[c], chunk_begin[c + 1])
+                                                   : ScanText(chunk_begin[c], chunk_begin[c + 1]);
+                                  } catch (...) {
+                                    scan_errors[c] = std::current_exception();
+                                  }
                                 }
                               });
+  for (const std::exception_ptr& error : scan_errors) {
+    if (error) std::rethrow_exception(error);
+  }
   const bool has_nul =
       std::any_of(scans.begin(), scans.end(), [](const TextScan& scan) { return scan.has_nul; });
   RefuseNonText(has_nul);
