@@ -1,5 +1,6 @@
-// The data term: one window's majorized, smoothed STL (problems/window_moments.h) as an
-// 8-vector whose squared norm is the bound tr(P_u C(b)), scaled by the window's weight.
+// The data term: one window's majorized, smoothed STL (problems/window_moments.h) as a
+// 5-vector whose squared norm is the bound tr(P_u C(b)), scaled by the window's weight, less
+// a part that depends on neither theta nor b (ConstantCost).
 //
 // Parameters: the four offset knots that touch the window's centre (1 double each, rad),
 // then the bias blocks that touch it (3 doubles each, rad/s; one block for a constant bias,
@@ -9,10 +10,12 @@
 //   e1 = (cos theta, 0, -sin theta),      e2 = (0, 1, 0)     (an orthonormal basis of u's
 //                                                             normal plane, so P_u = E E^T)
 //
-//   residual = sqrt(weight) [ L0^T e1 ; L0^T e2 ; sqrt(m0) e1^T (b - m) ; sqrt(m0) e2^T (b - m) ]
+//   residual = sqrt(weight) [ L0^T e1 ; sqrt(m0) e1^T (b - m) ; sqrt(m0) e2^T (b - m) ]
 //
-// where L0 L0^T = C0. Its squared norm is e1^T C0 e1 + e2^T C0 e2 + m0 |P_u (b - m)|^2,
-// the bound. Derivatives: d e1 / d theta = -u, and e2 is constant.
+// where L0 L0^T = C0. The bound is e1^T C0 e1 + e2^T C0 e2 + m0 |P_u (b - m)|^2; its
+// middle term is constant, so it is left out of the residual (three rows of 8 that
+// Ceres would otherwise carry through every Jacobian and J^T J) and given by
+// ConstantCost. Derivatives: d e1 / d theta = -u, and e2 is constant.
 #pragma once
 
 #include <cmath>
@@ -36,7 +39,12 @@ struct WindowStlModel {
 
 class WindowStlCost : public ceres::CostFunction {
  public:
-  static constexpr int kResiduals = 8;
+  static constexpr int kResiduals = 5;
+
+  // The bound's part that the residual leaves out: weight e2^T C0 e2.
+  static double ConstantCost(const WindowStlModel& model) {
+    return model.weight * model.scatter_root.row(1).squaredNorm();
+  }
 
   // `model` is read at each evaluation, so the caller can reweight between solves.
   WindowStlCost(const WindowStlModel* model, const Eigen::Vector4d& theta_knot_weights,
@@ -67,15 +75,14 @@ class WindowStlCost : public ceres::CostFunction {
 
     Eigen::Map<Eigen::Matrix<double, kResiduals, 1>> r(residuals);
     r.segment<3>(0) = scale * (l0.transpose() * e1);
-    r.segment<3>(3) = scale * l0.row(1).transpose();
-    r[6] = scale * root_m0 * e1.dot(offset);
-    r[7] = scale * root_m0 * offset.y();
+    r[3] = scale * root_m0 * e1.dot(offset);
+    r[4] = scale * root_m0 * offset.y();
     if (jacobians == nullptr) return true;
 
     // d r / d theta; each theta knot's column is this times its weight.
     Eigen::Matrix<double, kResiduals, 1> d_theta = Eigen::Matrix<double, kResiduals, 1>::Zero();
     d_theta.segment<3>(0) = -scale * (l0.transpose() * u);
-    d_theta[6] = -scale * root_m0 * u.dot(offset);
+    d_theta[3] = -scale * root_m0 * u.dot(offset);
     for (int i = 0; i < 4; ++i) {
       if (jacobians[i] == nullptr) continue;
       Eigen::Map<Eigen::Matrix<double, kResiduals, 1>> jacobian(jacobians[i]);
@@ -83,8 +90,8 @@ class WindowStlCost : public ceres::CostFunction {
     }
     // d r / d b: only the last two rows depend on the bias.
     Eigen::Matrix<double, kResiduals, 3> d_bias = Eigen::Matrix<double, kResiduals, 3>::Zero();
-    d_bias.row(6) = scale * root_m0 * e1.transpose();
-    d_bias.row(7) = scale * root_m0 * Eigen::RowVector3d::UnitY();
+    d_bias.row(3) = scale * root_m0 * e1.transpose();
+    d_bias.row(4) = scale * root_m0 * Eigen::RowVector3d::UnitY();
     for (std::size_t j = 0; j < bias_weights_.size(); ++j) {
       if (jacobians[4 + j] == nullptr) continue;
       Eigen::Map<Eigen::Matrix<double, kResiduals, 3, Eigen::RowMajor>> jacobian(jacobians[4 + j]);
@@ -104,7 +111,7 @@ class WindowStlCost : public ceres::CostFunction {
 namespace shankcal::problems {
 
 // The windows that touch the same offset knots and the same bias blocks, as one residual
-// block of 8 residuals per window: the same sum of squares as one block per window, but
+// block of 5 residuals per window: the same sum of squares as one block per window, but
 // Ceres' per-block costs (ordering, Jacobian layout, the J^T J pattern) are paid once per
 // knot span instead of once per second of walking.
 class WindowGroupStlCost : public ceres::CostFunction {

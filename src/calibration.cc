@@ -9,7 +9,7 @@
 // Gauss-Newton handles badly (a kink at w || u, and a rank-one Hessian per window). Each
 // outer iteration therefore replaces S_w by its tangent majorizer at the current estimate:
 // a weighted quadratic form that only needs the window's weighted rate moments, so one
-// Ceres least-squares problem (8 residuals per window) is solved per reweighting and each
+// Ceres least-squares problem (5 residuals per window) is solved per reweighting and each
 // reweighting reads the samples once. With the weights fixed, every outer iteration
 // decreases J (majorize-minimize), and its fixed points are the stationary points of J.
 //

@@ -848,8 +848,15 @@ TEST_F(CliTest, WriterKilledMidWriteLeavesOnlyAHiddenTemporaryThatTheNextRunRemo
     Child child({"simulate", "--hours", "3", "--seed", "3", "--out", out}, {});
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     bool seen = false;
+    // The writer's temporary once it holds data: the output check's probe has the same
+    // name and is removed at once (seen on a loaded machine: the kill then came before
+    // any temporary existed).
     while (!seen && std::chrono::steady_clock::now() < deadline) {
-      for (const std::string& name : Entries(dir_.path())) seen |= name.rfind(".day.csv.tmp.", 0) == 0;
+      for (const std::string& name : Entries(dir_.path())) {
+        std::error_code error;
+        seen |= name.rfind(".day.csv.tmp.", 0) == 0 &&
+                fs::file_size(dir_ / name, error) > 0 && !error;
+      }
       if (!seen) std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
     ASSERT_TRUE(seen) << "no temporary file appeared";

@@ -86,7 +86,7 @@ TEST(WindowStlCostJacobian, ConstantBiasPassesTheGradientChecker) {
   for (int trial = 0; trial < 4; ++trial) {
     const problems::WindowStlModel model = RandomWindowModel(rng);
     const problems::WindowStlCost cost(&model, theta_weights, {1.0});
-    ASSERT_EQ(cost.num_residuals(), 8);
+    ASSERT_EQ(cost.num_residuals(), problems::WindowStlCost::kResiduals);
     ASSERT_EQ(cost.parameter_block_sizes(), (std::vector<std::int32_t>{1, 1, 1, 1, 3}));
     // Knots over +-pi: the checker sees every quadrant of the offset.
     ExpectJacobiansMatch(cost, kSeed + static_cast<std::uint64_t>(trial), kPi);
@@ -109,7 +109,7 @@ TEST(WindowStlCostJacobian, BiasSplinePassesTheGradientChecker) {
 }
 
 // The checker is only worth something if it catches a wrong term at this precision: drop
-// the bias part of d r6 / d theta (-sqrt(w m0) u.(b - m)), the easiest term to forget.
+// the bias part of d r3 / d theta (-sqrt(w m0) u.(b - m)), the easiest term to forget.
 class ForgetfulWindowStlCost : public ceres::CostFunction {
  public:
   explicit ForgetfulWindowStlCost(const problems::WindowStlCost* inner) : inner_(inner) {
@@ -121,7 +121,7 @@ class ForgetfulWindowStlCost : public ceres::CostFunction {
     if (!inner_->Evaluate(parameters, residuals, jacobians)) return false;
     if (jacobians != nullptr) {
       for (int i = 0; i < 4; ++i) {
-        if (jacobians[i] != nullptr) jacobians[i][6] = 0.0;
+        if (jacobians[i] != nullptr) jacobians[i][3] = 0.0;
       }
     }
     return true;
@@ -161,11 +161,12 @@ TEST(WindowStlCost, WritesEveryOutputAndHonoursMissingJacobianBlocks) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::size_t blocks = cost.parameter_block_sizes().size();
 
-  std::vector<double> residuals(8, nan);
+  constexpr std::size_t kRows = problems::WindowStlCost::kResiduals;
+  std::vector<double> residuals(kRows, nan);
   std::vector<std::vector<double>> full(blocks);
   std::vector<double*> full_pointers;
   for (std::size_t i = 0; i < blocks; ++i) {
-    full[i].assign(8 * static_cast<std::size_t>(cost.parameter_block_sizes()[i]), nan);
+    full[i].assign(kRows * static_cast<std::size_t>(cost.parameter_block_sizes()[i]), nan);
     full_pointers.push_back(full[i].data());
   }
   ASSERT_TRUE(cost.Evaluate(parameters.data(), residuals.data(), full_pointers.data()));
@@ -175,9 +176,9 @@ TEST(WindowStlCost, WritesEveryOutputAndHonoursMissingJacobianBlocks) {
   }
 
   // Residuals alone are the same with and without Jacobians.
-  std::vector<double> plain(8, nan);
+  std::vector<double> plain(kRows, nan);
   ASSERT_TRUE(cost.Evaluate(parameters.data(), plain.data(), nullptr));
-  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(plain[i], residuals[i]);
+  for (std::size_t i = 0; i < kRows; ++i) EXPECT_EQ(plain[i], residuals[i]);
 
   // Every other block requested (theta knot 1 and 3, bias knot 1 and 3).
   std::vector<std::vector<double>> partial(blocks);

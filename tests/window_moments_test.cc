@@ -129,15 +129,16 @@ problems::WindowStlModel ModelFrom(const problems::WindowMoments& moments) {
 }
 
 // The bound as the calibration sees it: the squared norm of WindowStlCost's residual, all
-// four theta knots at theta (their weights sum to one) and a constant bias b.
+// four theta knots at theta (their weights sum to one) and a constant bias b, plus the
+// constant part the residual leaves out.
 double CostBound(const problems::WindowStlModel& model, double theta_rad,
                  const Eigen::Vector3d& bias) {
   const problems::WindowStlCost cost(&model, UniformCubicBSpline<1>::BlendingWeights(0.37),
                                      {1.0});
   const double* parameters[5] = {&theta_rad, &theta_rad, &theta_rad, &theta_rad, bias.data()};
-  Eigen::Matrix<double, 8, 1> residuals;
+  Eigen::Matrix<double, problems::WindowStlCost::kResiduals, 1> residuals;
   EXPECT_TRUE(cost.Evaluate(parameters, residuals.data(), nullptr));
-  return residuals.squaredNorm();
+  return residuals.squaredNorm() + problems::WindowStlCost::ConstantCost(model);
 }
 
 // a - b modulo 180 degrees, in (-90, 90].
@@ -294,9 +295,10 @@ TEST(Majorizer, IsTangentToTheSmoothedStlAtTheReweightingPoint) {
         ModelFrom(problems::ReweightedMoments(recording, window, theta0, bias0, kEpsilonRadS));
     const problems::WindowStlCost cost(&model, theta_weights, {1.0});
     const double* parameters[5] = {&theta0, &theta0, &theta0, &theta0, bias0.data()};
-    Eigen::Matrix<double, 8, 1> r;
-    Eigen::Matrix<double, 8, 1> j_theta[4];
-    Eigen::Matrix<double, 8, 3, Eigen::RowMajor> j_bias;
+    constexpr int kRows = problems::WindowStlCost::kResiduals;
+    Eigen::Matrix<double, kRows, 1> r;
+    Eigen::Matrix<double, kRows, 1> j_theta[4];
+    Eigen::Matrix<double, kRows, 3, Eigen::RowMajor> j_bias;
     double* jacobians[5] = {j_theta[0].data(), j_theta[1].data(), j_theta[2].data(),
                             j_theta[3].data(), j_bias.data()};
     ASSERT_TRUE(cost.Evaluate(parameters, r.data(), jacobians));
