@@ -766,9 +766,10 @@ Recording CsvParser::Parse() {
   recording.source = name_;
   ResizeLarge(recording.t_s, row_capacity);
   ResizeLarge(recording.gyro_rad_s, row_capacity);
-  if (has_accel_) ResizeLarge(recording.accel_m_s2, row_capacity);
+  const bool keep_accel = has_accel_ && options_.keep_accel;
+  if (keep_accel) ResizeLarge(recording.accel_m_s2, row_capacity);
   const RowDestination out{recording.t_s.data(), recording.gyro_rad_s.data(),
-                           has_accel_ ? recording.accel_m_s2.data() : nullptr};
+                           keep_accel ? recording.accel_m_s2.data() : nullptr};
 
   std::vector<ChunkResult> results(chunk_count);
   internal::ParallelForBlocks(
@@ -796,7 +797,7 @@ Recording CsvParser::Parse() {
   CheckGyroPlausible(largest);
   recording.t_s.resize(rows);
   recording.gyro_rad_s.resize(rows);
-  if (has_accel_) recording.accel_m_s2.resize(rows);
+  if (keep_accel) recording.accel_m_s2.resize(rows);
   return recording;
 }
 

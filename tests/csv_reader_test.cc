@@ -121,6 +121,20 @@ TEST(CsvReaderTest, EmptyFieldInIgnoredColumnIsFine) {
   EXPECT_EQ(recording.size(), 2u);
 }
 
+TEST(CsvReaderTest, AccelCanBeDroppedButIsStillChecked) {
+  CsvReadOptions options;
+  options.keep_accel = false;
+  const Recording recording =
+      ParseRecordingCsv("t,gx,gy,gz,ax,ay,az\n0,1,2,3,4,5,6\n0.01,1,2,3,4,5,6\n", "a.csv", options);
+  EXPECT_EQ(recording.size(), 2u);
+  EXPECT_FALSE(recording.has_accel());
+  EXPECT_EQ(recording.gyro_rad_s[1], Eigen::Vector3d(1, 2, 3));
+  const InputError error =
+      ParseExpectingError("t,gx,gy,gz,ax,ay,az\n0,1,2,3,4,5,6\n0.01,1,2,3,4,x,6\n", options);
+  EXPECT_EQ(error.line(), 3u);
+  EXPECT_EQ(error.column(), "ay");
+}
+
 TEST(CsvReaderTest, DegPerSecondConvertedToRadPerSecond) {
   CsvReadOptions options;
   options.gyro_unit = GyroUnit::kDegPerSecond;

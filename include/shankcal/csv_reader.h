@@ -43,6 +43,10 @@ struct CsvReadOptions {
   // Threads that parse a large file in chunks of whole lines (one per thread, at least
   // 4 MB each). The recording, and the first error reported, are the same for any count.
   int threads = 1;
+  // Whether the recording keeps the accelerometer columns. They are parsed and checked
+  // either way; `grid` and `calibrate` use the gyro only and drop them (about 120 MB of
+  // memory on a 14 h day).
+  bool keep_accel = true;
 };
 
 // Reads a recording. Required columns: t (s, strictly increasing), gx, gy, gz. Optional:

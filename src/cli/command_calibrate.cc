@@ -83,7 +83,8 @@ struct CalibrateCommand {
       throw UsageError("--bias-model must be 'constant' or 'spline', got '" + bias_model + "'");
     }
     options.Validate();
-    const CsvReadOptions read_options = input.ReadOptions(options.threads);
+    CsvReadOptions read_options = input.ReadOptions(options.threads);
+    read_options.keep_accel = false;  // the calibration reads the gyro only
     // --verbose prints Ceres' log on stdout, which a progress line would garble.
     Progress progress(quiet || options.verbose);
     progress.Step(0, 4, "reading " + input.path);

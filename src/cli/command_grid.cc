@@ -50,7 +50,9 @@ struct GridCommand {
     grid_options.Validate();
     Progress progress(false);
     progress.Step(0, 3, "reading " + input.path);
-    const Recording recording = ReadRecordingCsv(input.path, input.ReadOptions(threads));
+    CsvReadOptions read_options = input.ReadOptions(threads);
+    read_options.keep_accel = false;  // the grid reads the gyro only
+    const Recording recording = ReadRecordingCsv(input.path, read_options);
     const Segmentation segmentation = SegmentIntoWindows(recording.t_s, window_options);
     RequireAtLeastOneWindow(input.path, recording, segmentation, window_s);
     progress.Step(1, 3, "grid search over " + std::to_string(segmentation.windows.size()) + " windows");
