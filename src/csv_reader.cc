@@ -153,7 +153,6 @@ struct ChunkResult {
   double largest_gyro_abs = 0.0;
   std::size_t largest_gyro_line = 0;
   Role largest_gyro_role = kGx;
-  std::exception_ptr error;
 };
 
 // Where one chunk's parse stands, carried from block to block.
@@ -201,6 +200,24 @@ TextScan ScanText(const char* begin, const char* end) {
 // Below this many bytes per thread, a second thread costs more than it saves.
 constexpr std::size_t kMinBytesPerChunk = std::size_t{4} << 20;
 
+// Runs work(c) for every chunk c, one thread per chunk. What a chunk throws is kept in its
+// slot, for the caller to raise in file order.
+template <typename Work>
+std::vector<std::exception_ptr> RunPerChunk(std::size_t chunk_count, const Work& work) {
+  std::vector<std::exception_ptr> errors(chunk_count);
+  internal::ParallelForBlocks(chunk_count, static_cast<int>(chunk_count),
+                              [&](std::size_t first, std::size_t last) {
+                                for (std::size_t c = first; c < last; ++c) {
+                                  try {
+                                    work(c);
+                                  } catch (...) {
+                                    errors[c] = std::current_exception();
+                                  }
+                                }
+                              });
+  return errors;
+}
+
 // The bytes of a whole file. A regular file is mapped, for the header, the checks and the
 // messages, which look at a few of its pages; the rows are read with pread, a block at a
 // time into one small buffer per thread. Faulting in a mapping page by page costs more
@@ -243,11 +260,12 @@ class FileBytes {
   std::string_view view() const {
     return mapped_ != nullptr ? std::string_view(mapped_, mapped_size_) : read_;
   }
+  // Scan and ForEachLineBlock need a mapped file; bytes read into memory are parsed there.
+  bool mapped() const { return mapped_ != nullptr; }
 
   // ScanText over [begin, end) of view(), read with pread: nothing of the mapping is
   // touched.
   TextScan Scan(const char* begin, const char* end) const {
-    if (mapped_ == nullptr) return ScanText(begin, end);
     TextScan scan;
     std::vector<char> buffer(kBlockBytes);
     for (const char* at = begin; at != end;) {
@@ -267,10 +285,6 @@ class FileBytes {
   // visit returns false. text_at is where the block's bytes are in view().
   template <typename Visit>
   void ForEachLineBlock(const char* begin, const char* end, const Visit& visit) const {
-    if (mapped_ == nullptr) {
-      visit(begin, end, begin);
-      return;
-    }
     std::vector<char> buffer(kBlockBytes);
     std::size_t kept = 0;  // bytes of a partial line at the buffer's start
     const char* read_to = begin;
@@ -351,11 +365,17 @@ class FileBytes {
 
 class CsvParser {
  public:
-  // `file`: where `text` came from, for reading it without mapping it and for handing
-  // back parsed stretches; null for text in memory.
+  // `file`: the mapped file that `text` views, whose rows are then read with pread rather
+  // than through the mapping; null for text in memory.
   CsvParser(std::string_view text, const std::string& name, const CsvReadOptions& options,
             const FileBytes* file)
-      : text_(text), name_(name), options_(options), file_(file) {}
+      : text_(text),
+        name_(name),
+        options_(options),
+        file_(file),
+        sensor_from_file_(options.axes.sensor_from_file()),
+        gyro_rad_s_from_file_(sensor_from_file_ *
+                              (options.gyro_unit == GyroUnit::kDegPerSecond ? kRadPerDeg : 1.0)) {}
 
   Recording Parse();
 
@@ -399,6 +419,9 @@ class CsvParser {
   const std::string& name_;
   const CsvReadOptions& options_;
   const FileBytes* file_;
+  // The file's axes and unit onto the sensor frame, rad/s for the gyro.
+  const Eigen::Matrix3d sensor_from_file_;
+  const Eigen::Matrix3d gyro_rad_s_from_file_;
 
   const char* cursor_ = nullptr;
   const char* end_ = nullptr;
@@ -601,10 +624,6 @@ bool CsvParser::ParseLines(const char* block, const char* block_end, const char*
   const Role* roles = roles_.data();
   std::array<double, kRoleCount> row{};
   // Local copies, so the loop does not reload them through the options reference.
-  const Eigen::Matrix3d sensor_from_file = options_.axes.sensor_from_file();
-  const bool in_deg_s = options_.gyro_unit == GyroUnit::kDegPerSecond;
-  const Eigen::Matrix3d gyro_rad_s_from_file =
-      sensor_from_file * (in_deg_s ? kRadPerDeg : 1.0);
   const char* const end = block_end;
 
   const char* next = block;
@@ -663,9 +682,9 @@ bool CsvParser::ParseLines(const char* block, const char* block_end, const char*
 
     const std::size_t r = cursor.row;
     out.t_s[r] = row[kT];
-    out.gyro_rad_s[r] = gyro_rad_s_from_file * Eigen::Vector3d(row[kGx], row[kGy], row[kGz]);
+    out.gyro_rad_s[r] = gyro_rad_s_from_file_ * Eigen::Vector3d(row[kGx], row[kGy], row[kGz]);
     if (out.accel_m_s2 != nullptr) {
-      out.accel_m_s2[r] = sensor_from_file * Eigen::Vector3d(row[kAx], row[kAy], row[kAz]);
+      out.accel_m_s2[r] = sensor_from_file_ * Eigen::Vector3d(row[kAx], row[kAy], row[kAz]);
     }
     ++cursor.row;
     ++result.rows;
@@ -722,20 +741,10 @@ Recording CsvParser::Parse() {
   }
   chunk_begin.push_back(end_);
   std::vector<TextScan> scans(chunk_count);
-  std::vector<std::exception_ptr> scan_errors(chunk_count);
-  internal::ParallelForBlocks(chunk_count, static_cast<int>(chunk_count),
-                              [&](std::size_t first, std::size_t last) {
-                                for (std::size_t c = first; c < last; ++c) {
-                                  try {
-                                    scans[c] = file_ != nullptr
-                                                   ? file_->Scan(chunk_begin[c], chunk_begin[c + 1])
-                                                   : ScanText(chunk_begin[c], chunk_begin[c + 1]);
-                                  } catch (...) {
-                                    scan_errors[c] = std::current_exception();
-                                  }
-                                }
-                              });
-  for (const std::exception_ptr& error : scan_errors) {
+  for (const std::exception_ptr& error : RunPerChunk(chunk_count, [&](std::size_t c) {
+         scans[c] = file_ != nullptr ? file_->Scan(chunk_begin[c], chunk_begin[c + 1])
+                                     : ScanText(chunk_begin[c], chunk_begin[c + 1]);
+       })) {
     if (error) std::rethrow_exception(error);
   }
   const bool has_nul =
@@ -752,12 +761,11 @@ Recording CsvParser::Parse() {
   std::vector<std::size_t> first_line(chunk_count), first_row(chunk_count);
   std::size_t newlines_before = 0;
   for (std::size_t c = 0; c < chunk_count; ++c) {
-    first_line[c] = 1 + newlines_before;
+    first_line[c] = std::max<std::size_t>(1 + newlines_before, 2);
+    first_row[c] = first_line[c] - 2;
     newlines_before += scans[c].newlines;
     chunk_begin[c] = std::max(chunk_begin[c], cursor_);
-    if (chunk_begin[c + 1] < cursor_) chunk_begin[c + 1] = cursor_;
-    first_line[c] = std::max<std::size_t>(first_line[c], 2);
-    first_row[c] = first_line[c] - 2;
+    chunk_begin[c + 1] = std::max(chunk_begin[c + 1], cursor_);
   }
   // Every data line is a row, and the last may lack its line end.
   const std::size_t row_capacity = newlines_before + 1;
@@ -772,24 +780,16 @@ Recording CsvParser::Parse() {
                            keep_accel ? recording.accel_m_s2.data() : nullptr};
 
   std::vector<ChunkResult> results(chunk_count);
-  internal::ParallelForBlocks(
-      chunk_count, static_cast<int>(chunk_count), [&](std::size_t first, std::size_t last) {
-        for (std::size_t c = first; c < last; ++c) {
-          try {
-            ParseChunk(chunk_begin[c], chunk_begin[c + 1], first_line[c], first_row[c], out,
-                       results[c]);
-          } catch (...) {
-            results[c].error = std::current_exception();
-          }
-        }
-      });
+  const std::vector<std::exception_ptr> errors = RunPerChunk(chunk_count, [&](std::size_t c) {
+    ParseChunk(chunk_begin[c], chunk_begin[c + 1], first_line[c], first_row[c], out, results[c]);
+  });
 
   // The first problem in file order: a chunk's own, or t going back across a seam.
   std::size_t rows = 0;
   ChunkResult largest;
   for (std::size_t c = 0; c < chunk_count; ++c) {
     if (c > 0 && rows > 0 && results[c].rows > 0) CheckSeam(recording, first_row[c], first_line[c]);
-    if (results[c].error) std::rethrow_exception(results[c].error);
+    if (errors[c]) std::rethrow_exception(errors[c]);
     // A chunk ends early only at the blank lines that end the data: later ones are empty.
     if (results[c].rows > 0) rows = first_row[c] + results[c].rows;
     if (results[c].largest_gyro_abs > largest.largest_gyro_abs) largest = results[c];
@@ -818,7 +818,7 @@ Recording ParseRecordingCsv(std::string_view text, const std::string& name,
 Recording ReadRecordingCsv(const std::string& path, const CsvReadOptions& options) {
   try {
     const FileBytes file(path);
-    return CsvParser(file.view(), path, options, &file).Parse();
+    return CsvParser(file.view(), path, options, file.mapped() ? &file : nullptr).Parse();
   } catch (const std::bad_alloc&) {
     // A recording larger than the memory (or the address-space limit) available: say
     // which file and how much it needs, rather than dying on the allocation. The text
