@@ -228,14 +228,23 @@ struct BiasState {
 struct Piece {
   double t_begin_s = 0.0, t_end_s = 0.0;
   UniformCubicBSpline<1> spline;
+
+  // The offset at t, held at the spline's ends outside its span.
+  double OffsetRadAt(double t_s) const {
+    return spline.Evaluate(std::clamp(SecondsToNs(t_s), spline.start_ns(), spline.end_ns() - 1))[0];
+  }
 };
+
+// The piece whose span holds t; a time exactly at a step belongs to the later piece.
+std::size_t PieceIndexAt(const std::vector<Piece>& pieces, double t_s) {
+  std::size_t p = 0;
+  while (p + 1 < pieces.size() && t_s >= pieces[p + 1].t_begin_s) ++p;
+  return p;
+}
 
 // The jump between consecutive pieces, both evaluated at the step time.
 double StepSizeRad(const Piece& before, const Piece& after) {
-  auto at = [](const UniformCubicBSpline<1>& spline, double t_s) {
-    return spline.Evaluate(std::clamp(SecondsToNs(t_s), spline.start_ns(), spline.end_ns() - 1))[0];
-  };
-  return at(after.spline, after.t_begin_s) - at(before.spline, after.t_begin_s);
+  return after.OffsetRadAt(after.t_begin_s) - before.OffsetRadAt(after.t_begin_s);
 }
 
 // Everything the solve shares.
@@ -291,7 +300,6 @@ class PiecewiseSolve {
   // knots, which a few reweightings mend; elsewhere it is a far better start than the
   // grid's medians (measured on 2 days: 17 final reweightings from the grid, fewer so).
   void InitialiseFrom(const PiecewiseSolve& other);
-  double OffsetRadAt(double t_s) const;
   void BuildProblem();
   void Reweight();
   double Objective();
@@ -358,10 +366,8 @@ void PiecewiseSolve::LayOutParameters() {
     WindowLink link;
     link.window = w;
     const double t = windows[w].t_center_s();
-    // The piece whose span holds t; a window exactly at a step belongs to the later piece.
-    int p = 0;
-    while (p + 1 < static_cast<int>(pieces.size()) && t >= pieces[p + 1].t_begin_s) ++p;
-    link.piece = p;
+    const std::size_t p = PieceIndexAt(pieces, t);
+    link.piece = static_cast<int>(p);
     const auto& spline = pieces[p].spline;
     link.theta = spline.Weights(std::clamp(SecondsToNs(t), spline.start_ns(), spline.end_ns() - 1));
     bias.Link(t, link.bias_knots, link.bias_weights);
@@ -415,20 +421,14 @@ void PiecewiseSolve::InitialiseFromGrid() {
   for (auto& knot : bias.spline.mutable_knots()) knot = rest_mean;
 }
 
-double PiecewiseSolve::OffsetRadAt(double t_s) const {
-  std::size_t p = 0;
-  while (p + 1 < pieces.size() && t_s >= pieces[p + 1].t_begin_s) ++p;
-  const auto& spline = pieces[p].spline;
-  return spline.Evaluate(std::clamp(SecondsToNs(t_s), spline.start_ns(), spline.end_ns() - 1))[0];
-}
-
 void PiecewiseSolve::InitialiseFrom(const PiecewiseSolve& other) {
   for (Piece& piece : pieces) {
     auto& spline = piece.spline;
     for (int j = 0; j < spline.knot_count(); ++j) {
       const double knot_t = std::clamp(NsToSeconds(spline.knot_time_ns(j)), piece.t_begin_s,
                                        piece.t_end_s);
-      spline.mutable_knots()[j][0] = other.OffsetRadAt(knot_t);
+      const Piece& source = other.pieces[PieceIndexAt(other.pieces, knot_t)];
+      spline.mutable_knots()[j][0] = source.OffsetRadAt(knot_t);
     }
   }
   bias.constant = other.bias.constant;
