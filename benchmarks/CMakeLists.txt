@@ -19,4 +19,5 @@ shankcal_warnings(shankcal_parse_only)
 # (README, "Results"): shankcal_realdata_injection ../shared/realdata
 add_executable(shankcal_realdata_injection realdata_injection.cc)
 target_link_libraries(shankcal_realdata_injection PRIVATE shankcal)
+target_include_directories(shankcal_realdata_injection PRIVATE ${PROJECT_SOURCE_DIR})  # tests/ncsu_labels.h
 shankcal_warnings(shankcal_realdata_injection)

@@ -5,7 +5,7 @@ Usage: compare_grid.py GRID.csv NUMPY.csv [--tolerance-deg 1] [--show 10] [--req
 
 Both files have the columns t,grid_deg,stl_min_rad,stl_mean_rad (numpy_grid.py --out writes
 the same columns as `shankcal grid --out`). Windows are matched on their centre time t
-(rounded to 1 ms). A window is active, as in `shankcal grid`'s summary (src/cli/main.cc),
+(rounded to 1 ms). A window is active, as in `shankcal grid`'s summary (src/cli/command_grid.cc),
 when its STL averaged over the sweep reaches 20 deg and its single-axis score
 1 - stl_min / stl_mean reaches 0.3; activity is judged on the shankcal file. Angles are
 compared modulo 180 deg (theta and theta + 180 are the same axis).
@@ -19,17 +19,10 @@ import csv
 import math
 import sys
 
+from half_turn import wrap_half_turn
+
 MIN_MOTION_RAD = math.radians(20.0)
 MIN_SINGLE_AXIS_SCORE = 0.3
-
-
-def wrap_half_turn(d):
-    d = math.fmod(d, 180.0)
-    if d > 90.0:
-        d -= 180.0
-    if d <= -90.0:
-        d += 180.0
-    return d
 
 
 def load(path):

@@ -12,14 +12,7 @@ import json
 import math
 import sys
 
-
-def wrap_half_turn(d):
-    d = math.fmod(d, 180.0)
-    if d > 90.0:
-        d -= 180.0
-    if d <= -90.0:
-        d += 180.0
-    return d
+from half_turn import wrap_half_turn
 
 
 def main(argv):

@@ -17,28 +17,15 @@
 #include "shankcal/csv_reader.h"
 #include "shankcal/stl.h"
 
+#include "tests/ncsu_labels.h"
+
 namespace {
 
 using namespace shankcal;
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-std::map<long long, int> ReadLabels(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::map<long long, int> labels;
-  while (std::getline(in, line)) {
-    const auto comma = line.find(',');
-    labels[std::llround(std::stod(line.substr(0, comma)) * 10.0)] = std::stoi(line.substr(comma + 1));
-  }
-  return labels;
-}
-
-int LabelAt(const std::map<long long, int>& labels, double t_s) {
-  auto it = labels.lower_bound(std::llround(t_s * 10.0));
-  if (it == labels.end()) --it;
-  return it->second;
-}
+using shankcal::testing::NcsuLabelAt;
+using shankcal::testing::ReadNcsuLabels;
 
 double Median(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -64,7 +51,7 @@ int main(int argc, char** argv) {
     CsvReadOptions read;
     read.axes = AxisMapping::Parse("-z,y,x");
     const Recording clean = ReadRecordingCsv(path, read);
-    const auto labels = ReadLabels(directory + "/" + stem + ".labels.csv");
+    const auto labels = ReadNcsuLabels(directory + "/" + stem + ".labels.csv");
 
     // A ramp of 4 degrees over the recording and a 5-degree step at 55 % of it.
     const double t_end = clean.t_s.back();
@@ -89,7 +76,7 @@ int main(int argc, char** argv) {
     std::vector<double> level, stairs_spline, stairs_grid;
     for (std::size_t w = 0; w < a.windows.size(); ++w) {
       const WindowEstimate& e = a.windows[w];
-      const int label = LabelAt(labels, e.t_center_s);
+      const int label = NcsuLabelAt(labels, e.t_center_s);
       if (label == 0 && e.role == WindowRole::kInformative) level.push_back(e.offset_deg);
       if (label == 2) {
         stairs_spline.push_back(e.offset_deg);

@@ -26,6 +26,7 @@
 #include "shankcal/simulator.h"
 #include "shankcal/stl.h"
 #include "test_files.h"
+#include "test_seed.h"
 
 namespace shankcal {
 namespace {
@@ -33,13 +34,7 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-std::uint64_t SeedFromTestName() {
-  std::uint64_t hash = 1469598103934665603ull;
-  for (char c : std::string(::testing::UnitTest::GetInstance()->current_test_info()->name())) {
-    hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  }
-  return hash;
-}
+using testing::SeedFromTestName;
 
 using testing::ReadFile;
 using testing::TestDirectory;

@@ -11,6 +11,7 @@
 #include "shankcal/csv_reader.h"
 #include "shankcal/grid_search.h"
 #include "shankcal/stl.h"
+#include "ncsu_labels.h"
 
 namespace shankcal {
 namespace {
@@ -26,24 +27,8 @@ bool Exists(const std::string& path) { return std::ifstream(path).good(); }
 #define SKIP_IF_ABSENT(path) \
   if (!Exists(path)) GTEST_SKIP() << path << " is not here (../shared is not part of a clone)"
 
-// NCSU labels at 10 Hz: 0 standing or level walking, 1 stairs down, 2 stairs up, 3 grass.
-std::map<long long, int> ReadLabels(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::map<long long, int> labels;
-  while (std::getline(in, line)) {
-    const auto comma = line.find(',');
-    labels[std::llround(std::stod(line.substr(0, comma)) * 10.0)] = std::stoi(line.substr(comma + 1));
-  }
-  return labels;
-}
-
-int LabelAt(const std::map<long long, int>& labels, double t_s) {
-  auto it = labels.lower_bound(std::llround(t_s * 10.0));
-  if (it == labels.end()) --it;
-  return it->second;
-}
+using testing::NcsuLabelAt;
+using testing::ReadNcsuLabels;
 
 double Median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
@@ -64,12 +49,12 @@ TEST(RealData, NcsuLevelWalkingGivesATightPerWindowSpread) {
   const std::string path = RealDataPath("ncsu_terrain_s001_01_shin_40hz.csv");
   SKIP_IF_ABSENT(path);
   const Recording recording = ReadNcsu(path);
-  const auto labels = ReadLabels(RealDataPath("ncsu_terrain_s001_01_shin_40hz.labels.csv"));
+  const auto labels = ReadNcsuLabels(RealDataPath("ncsu_terrain_s001_01_shin_40hz.labels.csv"));
   const Segmentation segmentation = SegmentIntoWindows(recording.t_s, {});
   const auto grid = RunGridSearch(recording, segmentation);
   std::vector<double> level;
   for (const auto& w : grid) {
-    if (IsSwinging(w) && LabelAt(labels, w.t_center_s) == 0) level.push_back(w.grid_deg);
+    if (IsSwinging(w) && NcsuLabelAt(labels, w.t_center_s) == 0) level.push_back(w.grid_deg);
   }
   ASSERT_GT(level.size(), 300u);
   const double median = Median(level);
@@ -155,12 +140,12 @@ TEST(RealData, NcsuStairsUpDoNotMoveTheSpline) {
     const std::string path = RealDataPath(std::string(stem) + ".csv");
     SKIP_IF_ABSENT(path);
     const Recording recording = ReadNcsu(path);
-    const auto labels = ReadLabels(RealDataPath(std::string(stem) + ".labels.csv"));
+    const auto labels = ReadNcsuLabels(RealDataPath(std::string(stem) + ".labels.csv"));
     const CalibrationResult result = Calibrate(recording, CalibrationOptions{});
     ASSERT_TRUE(result.offset_observable) << stem;
     std::vector<double> level, stairs_up;
     for (const auto& e : result.windows) {
-      const int label = LabelAt(labels, e.t_center_s);
+      const int label = NcsuLabelAt(labels, e.t_center_s);
       if (label == 0 && e.role == WindowRole::kInformative) level.push_back(e.offset_deg);
       if (label == 2) stairs_up.push_back(e.offset_deg);
     }

@@ -24,6 +24,7 @@
 #include "shankcal/simulator.h"
 #include "shankcal/stl.h"
 #include "test_files.h"
+#include "test_seed.h"
 
 namespace shankcal {
 namespace {
@@ -31,14 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-// FNV-1a of the running test's name: each test's seed, so a failure reproduces.
-std::uint64_t SeedFromTestName() {
-  std::uint64_t hash = 1469598103934665603ull;
-  for (char c : std::string(::testing::UnitTest::GetInstance()->current_test_info()->name())) {
-    hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  }
-  return hash;
-}
+using testing::SeedFromTestName;
 
 ActivityBout Bout(Activity activity, double duration_s) {
   ActivityBout bout;

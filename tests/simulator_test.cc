@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "shankcal/errors.h"
+#include "test_seed.h"
 
 namespace shankcal {
 namespace {
@@ -22,15 +23,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 constexpr double kRadToDeg = 180.0 / kPi;
 
-// Each test's seed comes from its name, so a failure reproduces by name alone.
-std::uint64_t SeedFromTestName() {
-  const char* name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  std::uint64_t hash = 1469598103934665603ULL;  // FNV-1a
-  for (const char* c = name; *c != '\0'; ++c) {
-    hash = (hash ^ static_cast<unsigned char>(*c)) * 1099511628211ULL;
-  }
-  return hash;
-}
+using testing::SeedFromTestName;
 
 std::string DatasetPath(const std::string& file) {
   return std::string(SHANKCAL_SOURCE_DIR) + "/datasets/" + file;
