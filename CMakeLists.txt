@@ -18,21 +18,6 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
-# ---- library ---------------------------------------------------------------
-file(GLOB SHANKCAL_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cc)
-add_library(shankcal ${SHANKCAL_LIB_SOURCES})
-add_library(shankcal::shankcal ALIAS shankcal)
-target_include_directories(shankcal
-  PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:include>
-  PRIVATE
-    ${PROJECT_SOURCE_DIR})  # problems/ is private to the library
-target_link_libraries(shankcal
-  PUBLIC Eigen3::Eigen
-  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(shankcal PRIVATE SHANKCAL_VERSION="${PROJECT_VERSION}")
-
 function(shankcal_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
     -Wno-sign-conversion)
@@ -40,12 +25,57 @@ function(shankcal_warnings target)
     target_compile_options(${target} PRIVATE -march=native)
   endif()
 endfunction()
-shankcal_warnings(shankcal)
+
+# ---- layers ----------------------------------------------------------------
+# Each folder under src/ is one layer and one static library, shankcal::<layer>, linked
+# only to the layers below it (README, "Architecture"); scripts/check_layers.py, run as a
+# test, checks that no file includes or calls a layer it is not linked to.
+#   shankcal_layer(NAME DEPENDS <layers> [PRIVATE <targets>])
+set(SHANKCAL_LAYER_MAP "" CACHE INTERNAL "layer:dependency,dependency;...")
+function(shankcal_layer name)
+  cmake_parse_arguments(LAYER "" "" "DEPENDS;PRIVATE" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cc)
+  list(FILTER sources EXCLUDE REGEX "_test\\.cc$")
+  add_library(shankcal_${name} STATIC ${sources})
+  add_library(shankcal::${name} ALIAS shankcal_${name})
+  target_include_directories(shankcal_${name}
+    PUBLIC
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:include>
+    PRIVATE
+      ${PROJECT_SOURCE_DIR}/src)  # internal headers: "core/median.h"
+  set(targets)
+  foreach(dependency ${LAYER_DEPENDS})
+    list(APPEND targets shankcal_${dependency})
+  endforeach()
+  target_link_libraries(shankcal_${name} PUBLIC ${targets} Eigen3::Eigen PRIVATE ${LAYER_PRIVATE})
+  target_compile_definitions(shankcal_${name} PRIVATE SHANKCAL_VERSION="${PROJECT_VERSION}")
+  set_target_properties(shankcal_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  shankcal_warnings(shankcal_${name})
+  string(REPLACE ";" "," deps "${LAYER_DEPENDS}")
+  set(SHANKCAL_LAYER_MAP "${SHANKCAL_LAYER_MAP};${name}:${deps}" CACHE INTERNAL "")
+endfunction()
+
+set(SHANKCAL_LAYER_MAP "" CACHE INTERNAL "")
+shankcal_layer(core PRIVATE Threads::Threads)
+shankcal_layer(io DEPENDS core PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+shankcal_layer(estimators DEPENDS core PRIVATE Threads::Threads)
+shankcal_layer(calibration DEPENDS core estimators PRIVATE Ceres::ceres Threads::Threads)
+shankcal_layer(report DEPENDS core io estimators PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+shankcal_layer(sim DEPENDS core io PRIVATE nlohmann_json::nlohmann_json)
+
+# The whole library, for users: find_package(shankcal) then shankcal::shankcal.
+add_library(shankcal INTERFACE)
+add_library(shankcal::shankcal ALIAS shankcal)
+target_link_libraries(shankcal INTERFACE shankcal_core shankcal_io shankcal_estimators
+  shankcal_calibration shankcal_report shankcal_sim)
 
 # ---- command-line tool -----------------------------------------------------
 file(GLOB SHANKCAL_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cc)
+list(FILTER SHANKCAL_CLI_SOURCES EXCLUDE REGEX "_test\\.cc$")
 add_executable(shankcal_cli ${SHANKCAL_CLI_SOURCES})
 set_target_properties(shankcal_cli PROPERTIES OUTPUT_NAME shankcal)
+target_include_directories(shankcal_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(shankcal_cli PRIVATE shankcal CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(shankcal_cli PRIVATE SHANKCAL_VERSION="${PROJECT_VERSION}")
 shankcal_warnings(shankcal_cli)
@@ -53,7 +83,8 @@ shankcal_warnings(shankcal_cli)
 # ---- install / export ------------------------------------------------------
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS shankcal EXPORT shankcalTargets
+install(TARGETS shankcal shankcal_core shankcal_io shankcal_estimators shankcal_calibration
+  shankcal_report shankcal_sim EXPORT shankcalTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS shankcal_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -73,7 +104,7 @@ install(FILES ${PROJECT_BINARY_DIR}/shankcalConfig.cmake
 # ---- tests -----------------------------------------------------------------
 if(SHANKCAL_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(tests)
+  add_subdirectory(tests)  # one test program per layer, from the *_test.cc beside its code
 endif()
 if(SHANKCAL_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -8,7 +8,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(shankcal_micro_benchmarks micro_benchmarks.cc)
 target_link_libraries(shankcal_micro_benchmarks PRIVATE shankcal benchmark::benchmark Ceres::ceres)
-target_include_directories(shankcal_micro_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})  # problems/
+target_include_directories(shankcal_micro_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/src)  # calibration/problems/
 shankcal_warnings(shankcal_micro_benchmarks)
 
 add_executable(shankcal_parse_only parse_only.cc)
@@ -19,5 +19,5 @@ shankcal_warnings(shankcal_parse_only)
 # (README, "Results"): shankcal_realdata_injection ../shared/realdata
 add_executable(shankcal_realdata_injection realdata_injection.cc)
 target_link_libraries(shankcal_realdata_injection PRIVATE shankcal)
-target_include_directories(shankcal_realdata_injection PRIVATE ${PROJECT_SOURCE_DIR})  # tests/ncsu_labels.h
+target_include_directories(shankcal_realdata_injection PRIVATE ${PROJECT_SOURCE_DIR}/src)  # testing/ncsu_labels.h
 shankcal_warnings(shankcal_realdata_injection)

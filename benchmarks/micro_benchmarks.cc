@@ -39,9 +39,9 @@
 #include "shankcal/uniform_bspline.h"
 #include "shankcal/windows.h"
 
-#include "problems/priors.h"
-#include "problems/window_moments.h"
-#include "problems/window_stl_cost.h"
+#include "calibration/problems/priors.h"
+#include "calibration/problems/window_moments.h"
+#include "calibration/problems/window_stl_cost.h"
 
 namespace shankcal {
 namespace {

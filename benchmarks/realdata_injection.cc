@@ -13,16 +13,16 @@
 #include <string>
 #include <vector>
 
+#include "shankcal/angles.h"
 #include "shankcal/calibration.h"
 #include "shankcal/csv_reader.h"
 #include "shankcal/stl.h"
 
-#include "tests/ncsu_labels.h"
+#include "testing/ncsu_labels.h"
 
 namespace {
 
 using namespace shankcal;
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 using shankcal::testing::NcsuLabelAt;
 using shankcal::testing::ReadNcsuLabels;

@@ -30,29 +30,34 @@ add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 
 # What the fuzzers run, instrumented: the CSV reader, the axis mapping, and the window and
 # grid options' validation.
-set(CORE_SOURCES ${SHANKCAL_ROOT}/src/csv_reader.cc ${SHANKCAL_ROOT}/src/axis_mapping.cc
-  ${SHANKCAL_ROOT}/src/windows.cc ${SHANKCAL_ROOT}/src/grid_search.cc)
+set(CORE_SOURCES ${SHANKCAL_ROOT}/src/io/csv_reader.cc ${SHANKCAL_ROOT}/src/io/axis_mapping.cc
+  ${SHANKCAL_ROOT}/src/core/windows.cc ${SHANKCAL_ROOT}/src/estimators/grid_search.cc)
 add_library(fuzz_core STATIC ${CORE_SOURCES})
-target_include_directories(fuzz_core PUBLIC ${SHANKCAL_ROOT}/include)
+target_include_directories(fuzz_core PUBLIC ${SHANKCAL_ROOT}/include ${SHANKCAL_ROOT}/src)
 target_link_libraries(fuzz_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(fuzz_core PRIVATE ${SANITIZE} -fsanitize=fuzzer-no-link)
 
 # The rest of the library (the solver, simulator, writers) is linked by the option-parser
 # fuzzer but never run (nothing is run, only parsed and validated), so it is built
 # plainly, which keeps this build short.
-file(GLOB LIB_SOURCES CONFIGURE_DEPENDS ${SHANKCAL_ROOT}/src/*.cc)
+file(GLOB LIB_SOURCES CONFIGURE_DEPENDS ${SHANKCAL_ROOT}/src/core/*.cc
+  ${SHANKCAL_ROOT}/src/io/*.cc ${SHANKCAL_ROOT}/src/estimators/*.cc
+  ${SHANKCAL_ROOT}/src/calibration/*.cc ${SHANKCAL_ROOT}/src/report/*.cc
+  ${SHANKCAL_ROOT}/src/sim/*.cc)
+list(FILTER LIB_SOURCES EXCLUDE REGEX "_test\\.cc$")
 list(REMOVE_ITEM LIB_SOURCES ${CORE_SOURCES})
 add_library(fuzz_lib_plain STATIC ${LIB_SOURCES})
-target_include_directories(fuzz_lib_plain PUBLIC ${SHANKCAL_ROOT}/include PRIVATE ${SHANKCAL_ROOT})
+target_include_directories(fuzz_lib_plain PUBLIC ${SHANKCAL_ROOT}/include ${SHANKCAL_ROOT}/src)
 target_link_libraries(fuzz_lib_plain PUBLIC fuzz_core nlohmann_json::nlohmann_json
   Ceres::ceres)
 target_compile_options(fuzz_lib_plain PRIVATE -g0)
 target_compile_definitions(fuzz_lib_plain PRIVATE SHANKCAL_VERSION="fuzz")
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${SHANKCAL_ROOT}/src/cli/*.cc)
+list(FILTER CLI_SOURCES EXCLUDE REGEX "_test\\.cc$")
 list(REMOVE_ITEM CLI_SOURCES ${SHANKCAL_ROOT}/src/cli/main.cc)
 add_library(fuzz_cli STATIC ${CLI_SOURCES})
-target_include_directories(fuzz_cli PUBLIC ${SHANKCAL_ROOT}/src/cli PRIVATE ${SHANKCAL_ROOT})
+target_include_directories(fuzz_cli PUBLIC ${SHANKCAL_ROOT}/src/cli ${SHANKCAL_ROOT}/src)
 target_link_libraries(fuzz_cli PUBLIC fuzz_lib_plain CLI11::CLI11)
 target_compile_options(fuzz_cli PRIVATE ${SANITIZE} -fsanitize=fuzzer-no-link)
 target_compile_definitions(fuzz_cli PRIVATE SHANKCAL_VERSION="fuzz")

@@ -1,3 +1,5 @@
+# One GoogleTest program per layer, built from the *_test.cc files beside that layer's
+# code (src/<layer>/), plus the layer check. Test helpers live in src/testing/.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -5,14 +7,38 @@ include(GoogleTest)
 # cleanly when the folder is absent (a user's clone does not have it).
 get_filename_component(SHANKCAL_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 
-file(GLOB SHANKCAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-add_executable(shankcal_tests ${SHANKCAL_TEST_SOURCES})
-target_include_directories(shankcal_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(shankcal_tests PRIVATE shankcal Ceres::ceres nlohmann_json::nlohmann_json
-  GTest::gtest GTest::gtest_main)
-target_compile_definitions(shankcal_tests PRIVATE
-  SHANKCAL_SHARED_DIR="${SHANKCAL_SHARED_DIR}"
-  SHANKCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SHANKCAL_CLI_PATH="$<TARGET_FILE:shankcal_cli>")
-add_dependencies(shankcal_tests shankcal_cli)
-gtest_discover_tests(shankcal_tests DISCOVERY_TIMEOUT 60)
+# shankcal_layer_tests(LAYER LIBS <targets>): LIBS are what the tests use beyond the layer
+# (a calibration test simulates its data, say).
+function(shankcal_layer_tests layer)
+  cmake_parse_arguments(TESTS "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*_test.cc)
+  set(target shankcal_${layer}_tests)
+  add_executable(${target} ${sources})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${target} PRIVATE ${TESTS_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE
+    SHANKCAL_SHARED_DIR="${SHANKCAL_SHARED_DIR}"
+    SHANKCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SHANKCAL_CLI_PATH="$<TARGET_FILE:shankcal_cli>")
+  add_dependencies(${target} shankcal_cli)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+shankcal_layer_tests(core LIBS shankcal_core)
+shankcal_layer_tests(io LIBS shankcal_io shankcal_calibration shankcal_sim)
+shankcal_layer_tests(estimators LIBS shankcal_estimators)
+shankcal_layer_tests(calibration LIBS shankcal_calibration shankcal_io shankcal_sim
+  Ceres::ceres)
+shankcal_layer_tests(report LIBS shankcal_report shankcal_calibration shankcal_sim)
+shankcal_layer_tests(sim LIBS shankcal_sim shankcal_estimators)
+shankcal_layer_tests(cli LIBS shankcal_core nlohmann_json::nlohmann_json)
+
+# The layers: includes and linked symbols point down the map only.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(layer_libraries)
+foreach(layer core io estimators calibration report sim)
+  list(APPEND layer_libraries "${layer}=$<TARGET_FILE:shankcal_${layer}>")
+endforeach()
+add_test(NAME Architecture.LayersPointDown
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
+    --source ${PROJECT_SOURCE_DIR} --map "${SHANKCAL_LAYER_MAP}" ${layer_libraries})

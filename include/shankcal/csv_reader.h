@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "shankcal/axis_mapping.h"
 #include "shankcal/recording.h"
 
 namespace shankcal {
@@ -14,26 +15,6 @@ enum class GyroUnit { kRadPerSecond, kDegPerSecond };
 
 // Parses "rad/s" or "deg/s"; throws UsageError naming --gyro-unit otherwise.
 GyroUnit ParseGyroUnit(std::string_view text);
-
-// Maps the file's axes onto the sensor frame, with signs. "-z,y,x" means
-// S.x = -file.z, S.y = file.y, S.z = file.x. Only proper rotations are accepted: a
-// mirrored mapping would silently flip the sense of every rotation.
-class AxisMapping {
- public:
-  AxisMapping() : sensor_from_file_(Eigen::Matrix3d::Identity()) {}
-
-  // Throws UsageError naming --axes for a malformed, repeated or mirrored mapping.
-  static AxisMapping Parse(std::string_view spec);
-
-  const Eigen::Matrix3d& sensor_from_file() const { return sensor_from_file_; }
-  Eigen::Vector3d Apply(const Eigen::Vector3d& file_vector) const {
-    return sensor_from_file_ * file_vector;
-  }
-
- private:
-  explicit AxisMapping(const Eigen::Matrix3d& m) : sensor_from_file_(m) {}
-  Eigen::Matrix3d sensor_from_file_;
-};
 
 struct CsvReadOptions {
   // Unit of the gx,gy,gz columns. Default: rad/s (DESIGN.md).

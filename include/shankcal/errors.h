@@ -1,4 +1,4 @@
-// Error types that the CLI maps onto exit codes (README, "Exit codes").
+// The library's error types. The CLI maps each onto an exit code (README, "Exit codes").
 #pragma once
 
 #include <cstddef>
@@ -6,16 +6,6 @@
 #include <string>
 
 namespace shankcal {
-
-// Exit codes of the `shankcal` tool.
-enum class ExitCode : int {
-  kOk = 0,
-  kUsage = 1,          // bad command-line options
-  kBadInput = 2,       // unreadable or malformed input file
-  kUnobservable = 3,   // the recording holds no walking: the offset cannot be estimated
-  kSolverFailure = 4,  // the solver did not reach a usable solution
-  kOutputFailure = 5,  // an output could not be written
-};
 
 // A malformed input file. The message names the file, the 1-based line (the header is
 // line 1, so `sed -n Np` shows the culprit) and, where known, the column.

@@ -37,7 +37,4 @@ class AtomicFileWriter {
   bool committed_ = false;
 };
 
-// Appends `value` with `decimals` digits after the point, without locale or iostreams.
-void AppendFixed(std::string& out, double value, int decimals);
-
 }  // namespace shankcal

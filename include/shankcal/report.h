@@ -23,8 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "shankcal/calibration.h"
-#include "shankcal/grid_search.h"
+#include "shankcal/calibration_options.h"
+#include "shankcal/calibration_result.h"
+#include "shankcal/grid_result.h"
 #include "shankcal/recording.h"
 #include "shankcal/result_io.h"
 #include "shankcal/windows.h"

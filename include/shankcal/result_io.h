@@ -5,18 +5,16 @@
 #include <string>
 #include <vector>
 
-#include "shankcal/calibration.h"
-#include "shankcal/grid_search.h"
+#include "shankcal/calibration_options.h"
+#include "shankcal/calibration_result.h"
+#include "shankcal/grid_result.h"
 #include "shankcal/recording.h"
-#include "shankcal/simulator.h"
 
 namespace shankcal {
 
 // t,gx,gy,gz[,ax,ay,az]: rad/s and m/s^2, sensor frame.
 void WriteRecordingCsv(const std::string& path, const Recording& recording);
 
-// t,offset_deg,bx,by,bz,activity.
-void WriteTruthCsv(const std::string& path, const SimulationTruth& truth);
 
 // t,grid_deg,stl_min_rad,stl_mean_rad: one row per window.
 void WriteGridCsv(const std::string& path, const std::vector<GridWindowResult>& grid);

@@ -94,4 +94,7 @@ Simulation SimulateGait(const GaitScenario& scenario, std::uint64_t seed);
 // the field on bad content.
 GaitScenario LoadScenario(const std::string& path);
 
+// TRUTH.csv: t,offset_deg,bx,by,bz,activity, atomically (output_files.h).
+void WriteTruthCsv(const std::string& path, const SimulationTruth& truth);
+
 }  // namespace shankcal

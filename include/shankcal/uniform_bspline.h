@@ -12,6 +12,7 @@
 // the value is linear in the knots, and those weights are its exact knot Jacobian.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -77,6 +78,14 @@ class UniformCubicBSpline {
   }
 
   Vector Evaluate(std::int64_t t_ns) const { return Blend(Weights(t_ns)); }
+
+  // t held to the valid range: the spline is constant beyond its ends. The one place
+  // that clamps, for the evaluations that extend a spline past the data it was fit to.
+  std::int64_t ClampToRange(std::int64_t t_ns) const {
+    return std::clamp(t_ns, start_ns_, end_ns() - 1);
+  }
+  SplineWeights WeightsClamped(std::int64_t t_ns) const { return Weights(ClampToRange(t_ns)); }
+  Vector EvaluateClamped(std::int64_t t_ns) const { return Evaluate(ClampToRange(t_ns)); }
 
   // d value / dt, per second.
   Vector EvaluateRatePerSecond(std::int64_t t_ns) const {

@@ -57,11 +57,4 @@ CLI::Validator FiniteWithin(double min, double max) {
       description);
 }
 
-double MedianOf(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
-
 }  // namespace shankcal::cli

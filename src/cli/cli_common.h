@@ -8,6 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "exit_codes.h"
+#include "shankcal/angles.h"
 #include "shankcal/csv_reader.h"
 #include "shankcal/recording.h"
 #include "shankcal/windows.h"
@@ -18,7 +20,6 @@ constexpr const char* kExitCodesHelp =
     "Exit codes: 0 ok, 1 usage error, 2 bad input file, 3 offset unobservable (no walking),\n"
     "4 solver failure, 5 output could not be written.";
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 // The input file and how to read it, as every reading command takes them.
 struct InputOptions {
@@ -29,8 +30,6 @@ struct InputOptions {
   void AddTo(CLI::App& app);
   CsvReadOptions ReadOptions(int threads) const;
 };
-
-double MedianOf(std::vector<double> values);
 
 // A CLI11 check that the option's value is a finite number in [min, max]: NaN, infinities
 // and values that would overflow the library's integer-nanosecond time are usage errors

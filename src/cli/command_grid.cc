@@ -1,6 +1,9 @@
 #include "cli_common.h"
 #include "progress.h"
 
+#include "core/median.h"
+#include "io/text_format.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "shankcal/angles.h"
 #include "shankcal/errors.h"
 #include "shankcal/output_files.h"
 #include "shankcal/result_io.h"
@@ -70,11 +74,11 @@ struct GridCommand {
     std::printf("grid: %zu windows of %.2f s (%zu dropouts); %zu with swinging motion\n",
                 grid.size(), window_s, segmentation.gap_count, moving.size());
     if (!moving.empty()) {
-      const double median = MedianOf(moving);
+      const double median = internal::Median(moving);
       std::vector<double> deviations;
       for (double g : moving) deviations.push_back(std::abs(WrapHalfTurnDeg(g - median)));
       std::printf("grid offset: median %.0f deg, MAD %.1f deg over swinging windows\n", median,
-                  MedianOf(deviations));
+                  internal::Median(deviations));
     }
     std::printf("wrote %s\n", out_path.c_str());
     return 0;

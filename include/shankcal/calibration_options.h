@@ -1,0 +1,70 @@
+// Every option of the whole-day calibration, with its unit and default, in one struct
+// (the style of VQF's Params). Validate() checks them all; its messages name the
+// command-line flag where there is one, else the field.
+#pragma once
+
+#include "shankcal/calibration_model.h"
+#include "shankcal/windows.h"
+
+namespace shankcal {
+
+struct CalibrationOptions {
+  WindowOptions windows;
+
+  // Offset spline knot spacing, s. Default: 120 s (README, "Choosing the defaults").
+  double knot_spacing_s = 120.0;
+  // Random-walk smoothness prior of the offset, deg/sqrt(h). Default: 2.
+  double offset_random_walk_deg_sqrt_h = 2.0;
+
+  // Bias model. Default: a coarse spline, since a MEMS gyro's bias drifts with
+  // temperature over a day (a constant is the rest-weighted mean, which misses the
+  // recording's mean by 0.013 deg/s on a simulated 2 h day; the spline by 0.002).
+  BiasModel bias_model = BiasModel::kSpline;
+  // Bias spline knot spacing, s (kSpline only). Default: 3600 s.
+  double bias_knot_spacing_s = 3600.0;
+  // Random-walk prior of the bias spline, deg/s per sqrt(h). Default: 0.05.
+  double bias_random_walk_deg_s_sqrt_h = 0.05;
+  // Zero-mean prior on the bias, deg/s. It decides the bias component along the flexion
+  // axis (which STL cannot see) only when the recording has no rest. Default: 1.
+  double bias_prior_deg_s = 1.0;
+
+  // Pseudo-Huber scale of the smoothed STL, deg/s: |w x u| is replaced by
+  // sqrt(|w x u|^2 + eps^2) - eps. Default: 1 (a few times a MEMS gyro's noise).
+  double smoothing_deg_s = 1.0;
+
+  // A window is rest when its rate spread is below this, deg/s, and its mean rate below
+  // rest_mean_max_deg_s. Defaults: 2 and 5.
+  double rest_spread_max_deg_s = 2.0;
+  double rest_mean_max_deg_s = 5.0;
+  // A non-rest window informs the offset when the grid's single-axis score
+  // 1 - STL_min / STL_mean reaches this, and its mean STL this many degrees. Defaults:
+  // 0.3 and 20.
+  double min_single_axis_score = 0.3;
+  double min_motion_deg = 20.0;
+
+  // Tukey's biweight threshold on the standardised window residual. Default: 4.685.
+  double outlier_threshold = 4.685;
+
+  // A stretch of +-consistency_half_span_s whose windows' median disagrees with the
+  // spline by more than consistency_max_deg is rejected. Defaults: 10 s, 3 deg.
+  double consistency_half_span_s = 10.0;
+  double consistency_max_deg = 3.0;
+
+  // Re-seat step detection: the smallest step, deg (default 2.5), judged on medians of
+  // this many informative windows on each side (default 120).
+  bool detect_steps = true;
+  double min_step_deg = 2.5;
+  int step_window_count = 120;
+
+  // Fewest informative windows for the offset to count as observable. Default: 20.
+  int min_informative_windows = 20;
+
+  int max_reweightings = 30;  // outer (majorize-minimize) iterations. Default: 30.
+  int threads = 2;            // result does not depend on it
+  bool compute_covariance = true;
+  bool verbose = false;       // print Ceres' per-iteration log
+
+  void Validate() const;  // throws UsageError naming the option
+};
+
+}  // namespace shankcal

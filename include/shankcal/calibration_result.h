@@ -1,0 +1,70 @@
+// What the whole-day calibration returns: the calibration model, and per-window
+// estimates, counts, the grid cross-check and the solver's report (README, "OUT.json",
+// "OFF.csv").
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "shankcal/calibration_model.h"
+
+namespace shankcal {
+
+// kSaturated: the gyro clipped in the window, which is left out of the fit.
+enum class WindowRole { kRest, kInformative, kUninformative, kSaturated };
+const char* WindowRoleLabel(WindowRole role);
+
+struct WindowEstimate {
+  double t_center_s = 0.0;
+  double offset_deg = 0.0;   // the spline, unwrapped (continuous through +-90)
+  double sigma_deg = 0.0;    // 1-sigma of the spline at this time
+  std::optional<int> grid_deg;  // the window's own 1-degree grid minimiser
+  double weight = 0.0;       // robust weight in the fit, 0 = rejected
+  double objective_weight = 0.0;  // lambda_w: the window's smoothed STL's weight in J
+  WindowRole role = WindowRole::kUninformative;
+  bool used() const { return weight > 0.0; }
+  Eigen::Vector3d bias_rad_s = Eigen::Vector3d::Zero();
+};
+
+struct CrossCheck {
+  double within_5deg_fraction = 0.0;  // informative windows whose grid is within 5 deg
+  double median_difference_deg = 0.0; // grid minus spline, over informative windows
+  struct Span { double t_begin_s, t_end_s, median_difference_deg; };
+  std::vector<Span> disagreeing_spans;  // runs of >= 30 s where they differ by > 5 deg
+  bool systematic_disagreement = false;
+  std::string warning;
+};
+
+struct SolverReport {
+  int reweightings = 0;
+  int extrapolations = 0;  // accepted jumps along the reweighting steps
+  int ceres_iterations = 0;
+  double initial_cost = 0.0;  // the smoothed objective at the grid initialisation
+  double final_cost = 0.0;    // ... and at the solution (same weights)
+  std::string termination;
+  bool converged = false;
+  double time_s = 0.0;
+  double variance_factor = 0.0;       // a-posteriori, of the data term
+  double covariance_inflation = 1.0;  // for serially correlated window errors
+};
+
+// A calibration with what the fit saw on the way: per-window estimates, counts, the
+// grid cross-check and the solver's report.
+struct CalibrationResult : Calibration {
+  Eigen::Vector3d bias_mean_rad_s = Eigen::Vector3d::Zero();
+  bool bias_axis_from_rest = false;  // false: the along-axis bias comes from the prior
+
+  std::vector<WindowEstimate> windows;
+  std::size_t rest_windows = 0, informative_windows = 0, used_windows = 0;
+  std::size_t saturated_windows = 0;
+  std::size_t gap_count = 0;
+
+  CrossCheck cross_check;
+  SolverReport solver;
+};
+
+}  // namespace shankcal

@@ -1,0 +1,315 @@
+// Jacobian checks for every hand-written Ceres cost function in problems/: each one is
+// probed by ceres::GradientChecker (Ridders' finite differences) at several random points.
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <ceres/cost_function.h>
+#include <ceres/gradient_checker.h>
+#include <ceres/manifold.h>
+#include <ceres/numeric_diff_options.h>
+
+#include "calibration/problems/priors.h"
+#include "calibration/problems/window_stl_cost.h"
+#include "shankcal/angles.h"
+#include "shankcal/uniform_bspline.h"
+
+namespace shankcal {
+namespace {
+
+// Relative precision of every Jacobian check. Ridders' extrapolation reaches ~1e-10 on
+// these smooth residuals, so 1e-6 leaves room without hiding a wrong term.
+constexpr double kJacobianPrecision = 1e-6;
+constexpr int kProbesPerCase = 8;
+
+const std::vector<const ceres::Manifold*>* const kNoManifolds = nullptr;
+
+// Parameter storage for one probe: blocks of the cost's sizes, and the pointer array.
+struct ParameterBlocks {
+  std::vector<std::vector<double>> values;
+  std::vector<const double*> pointers;
+
+  ParameterBlocks(const ceres::CostFunction& cost, std::mt19937_64& rng, double scale) {
+    std::uniform_real_distribution<double> value(-scale, scale);
+    for (const int size : cost.parameter_block_sizes()) {
+      values.emplace_back(static_cast<std::size_t>(size));
+      for (double& v : values.back()) v = value(rng);
+    }
+    for (const auto& block : values) pointers.push_back(block.data());
+  }
+  const double* const* data() const { return pointers.data(); }
+};
+
+// Probes `cost` at kProbesPerCase random points (uniform in +-scale per parameter).
+void ExpectJacobiansMatch(const ceres::CostFunction& cost, std::uint64_t seed, double scale) {
+  std::mt19937_64 rng(seed);
+  const ceres::GradientChecker checker(&cost, kNoManifolds, ceres::NumericDiffOptions());
+  for (int probe = 0; probe < kProbesPerCase; ++probe) {
+    const ParameterBlocks parameters(cost, rng, scale);
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(parameters.data(), kJacobianPrecision, &results))
+        << "probe " << probe << ": " << results.error_log;
+    EXPECT_TRUE(results.return_value);
+    EXPECT_LT(results.maximum_relative_error, kJacobianPrecision);
+  }
+}
+
+// A window model shaped like a real one: L0 a symmetric root of a random PSD scatter,
+// m0 and the mean rate of gait magnitudes.
+problems::WindowStlModel RandomWindowModel(std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Eigen::Matrix3d a;
+  for (int i = 0; i < 9; ++i) a(i) = normal(rng);
+  problems::WindowStlModel model;
+  model.weight = 0.3 + 3.0 * uniform(rng);
+  model.scatter_root = 0.5 * (a + a.transpose());  // any L0 works; symmetric like the real one
+  model.m0 = 0.5 + 20.0 * uniform(rng);
+  model.mean_rate_rad_s = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+  return model;
+}
+
+std::vector<double> ToVector(const Eigen::Vector4d& weights) {
+  return {weights[0], weights[1], weights[2], weights[3]};
+}
+
+TEST(WindowStlCostJacobian, ConstantBiasPassesTheGradientChecker) {
+  constexpr std::uint64_t kSeed = 0x57c0417;
+  std::mt19937_64 rng(kSeed);
+  const Eigen::Vector4d theta_weights = UniformCubicBSpline<1>::BlendingWeights(0.37);
+  for (int trial = 0; trial < 4; ++trial) {
+    const problems::WindowStlModel model = RandomWindowModel(rng);
+    const problems::WindowStlCost cost(&model, theta_weights, {1.0});
+    ASSERT_EQ(cost.num_residuals(), problems::WindowStlCost::kResiduals);
+    ASSERT_EQ(cost.parameter_block_sizes(), (std::vector<std::int32_t>{1, 1, 1, 1, 3}));
+    // Knots over +-pi: the checker sees every quadrant of the offset.
+    ExpectJacobiansMatch(cost, kSeed + static_cast<std::uint64_t>(trial), kPi);
+  }
+}
+
+TEST(WindowStlCostJacobian, BiasSplinePassesTheGradientChecker) {
+  constexpr std::uint64_t kSeed = 0x5b11e4;
+  std::mt19937_64 rng(kSeed);
+  const Eigen::Vector4d theta_weights = UniformCubicBSpline<1>::BlendingWeights(0.81);
+  const std::vector<double> bias_weights =
+      ToVector(UniformCubicBSpline<1>::BlendingWeights(0.37));
+  for (int trial = 0; trial < 4; ++trial) {
+    const problems::WindowStlModel model = RandomWindowModel(rng);
+    const problems::WindowStlCost cost(&model, theta_weights, bias_weights);
+    ASSERT_EQ(cost.parameter_block_sizes(),
+              (std::vector<std::int32_t>{1, 1, 1, 1, 3, 3, 3, 3}));
+    ExpectJacobiansMatch(cost, kSeed + static_cast<std::uint64_t>(trial), kPi);
+  }
+}
+
+// The checker is only worth something if it catches a wrong term at this precision: drop
+// the bias part of d r3 / d theta (-sqrt(w m0) u.(b - m)), the easiest term to forget.
+class ForgetfulWindowStlCost : public ceres::CostFunction {
+ public:
+  explicit ForgetfulWindowStlCost(const problems::WindowStlCost* inner) : inner_(inner) {
+    set_num_residuals(inner->num_residuals());
+    *mutable_parameter_block_sizes() = inner->parameter_block_sizes();
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    if (!inner_->Evaluate(parameters, residuals, jacobians)) return false;
+    if (jacobians != nullptr) {
+      for (int i = 0; i < 4; ++i) {
+        if (jacobians[i] != nullptr) jacobians[i][3] = 0.0;
+      }
+    }
+    return true;
+  }
+
+ private:
+  const problems::WindowStlCost* inner_;
+};
+
+TEST(WindowStlCostJacobian, TheCheckerRejectsAJacobianWithAMissingTerm) {
+  constexpr std::uint64_t kSeed = 0xbad7e57;
+  std::mt19937_64 rng(kSeed);
+  const problems::WindowStlModel model = RandomWindowModel(rng);
+  const problems::WindowStlCost cost(&model, UniformCubicBSpline<1>::BlendingWeights(0.37),
+                                     {1.0});
+  const ForgetfulWindowStlCost wrong(&cost);
+  const ceres::GradientChecker checker(&wrong, kNoManifolds, ceres::NumericDiffOptions());
+  for (int probe = 0; probe < kProbesPerCase; ++probe) {
+    const ParameterBlocks parameters(wrong, rng, kPi);
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_FALSE(checker.Probe(parameters.data(), kJacobianPrecision, &results));
+    EXPECT_GT(results.maximum_relative_error, 1e-3);
+  }
+}
+
+// COLMAP's habit: NaN-filled buffers, so an entry the cost forgets to write shows up.
+// Requesting only some Jacobian blocks must not change the blocks that are requested.
+TEST(WindowStlCost, WritesEveryOutputAndHonoursMissingJacobianBlocks) {
+  constexpr std::uint64_t kSeed = 0xfa11ed;
+  std::mt19937_64 rng(kSeed);
+  const problems::WindowStlModel model = RandomWindowModel(rng);
+  const std::vector<double> bias_weights =
+      ToVector(UniformCubicBSpline<1>::BlendingWeights(0.37));
+  const problems::WindowStlCost cost(&model, UniformCubicBSpline<1>::BlendingWeights(0.62),
+                                     bias_weights);
+  const ParameterBlocks parameters(cost, rng, 1.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t blocks = cost.parameter_block_sizes().size();
+
+  constexpr std::size_t kRows = problems::WindowStlCost::kResiduals;
+  std::vector<double> residuals(kRows, nan);
+  std::vector<std::vector<double>> full(blocks);
+  std::vector<double*> full_pointers;
+  for (std::size_t i = 0; i < blocks; ++i) {
+    full[i].assign(kRows * static_cast<std::size_t>(cost.parameter_block_sizes()[i]), nan);
+    full_pointers.push_back(full[i].data());
+  }
+  ASSERT_TRUE(cost.Evaluate(parameters.data(), residuals.data(), full_pointers.data()));
+  for (double r : residuals) EXPECT_TRUE(std::isfinite(r));
+  for (const auto& block : full) {
+    for (double j : block) EXPECT_TRUE(std::isfinite(j));
+  }
+
+  // Residuals alone are the same with and without Jacobians.
+  std::vector<double> plain(kRows, nan);
+  ASSERT_TRUE(cost.Evaluate(parameters.data(), plain.data(), nullptr));
+  for (std::size_t i = 0; i < kRows; ++i) EXPECT_EQ(plain[i], residuals[i]);
+
+  // Every other block requested (theta knot 1 and 3, bias knot 1 and 3).
+  std::vector<std::vector<double>> partial(blocks);
+  std::vector<double*> partial_pointers(blocks, nullptr);
+  for (std::size_t i = 1; i < blocks; i += 2) {
+    partial[i].assign(full[i].size(), nan);
+    partial_pointers[i] = partial[i].data();
+  }
+  ASSERT_TRUE(cost.Evaluate(parameters.data(), plain.data(), partial_pointers.data()));
+  for (std::size_t i = 1; i < blocks; i += 2) {
+    for (std::size_t e = 0; e < full[i].size(); ++e) EXPECT_EQ(partial[i][e], full[i][e]);
+  }
+}
+
+TEST(RandomWalkPriorJacobian, OneAndThreeDimensionsPassTheGradientChecker) {
+  constexpr std::uint64_t kSeed = 0x4a1d3a;
+  const problems::RandomWalkPrior<1> scalar(0.02);
+  const problems::RandomWalkPrior<3> vector(0.7);
+  ExpectJacobiansMatch(scalar, kSeed, 1.5);
+  ExpectJacobiansMatch(vector, kSeed + 1, 0.1);
+
+  const double x0[3] = {0.1, -0.2, 0.3};
+  const double x1[3] = {0.4, 0.2, -0.1};
+  const double* parameters[2] = {x0, x1};
+  double residuals[3];
+  ASSERT_TRUE(vector.Evaluate(parameters, residuals, nullptr));
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(residuals[d], (x1[d] - x0[d]) / 0.7, 1e-15);
+  ASSERT_TRUE(scalar.Evaluate(parameters, residuals, nullptr));
+  EXPECT_NEAR(residuals[0], (x1[0] - x0[0]) / 0.02, 1e-13);
+}
+
+// A group of windows is the members' residuals stacked, with the same Jacobians.
+TEST(WindowGroupStlCost, StacksItsMembersAndPassesTheGradientChecker) {
+  constexpr std::uint64_t kSeed = 0x9a0b;
+  std::mt19937_64 rng(kSeed);
+  std::vector<problems::WindowStlModel> models;
+  for (int m = 0; m < 3; ++m) models.push_back(RandomWindowModel(rng));
+  const std::vector<double> bias_weights = ToVector(UniformCubicBSpline<1>::BlendingWeights(0.37));
+  std::vector<std::unique_ptr<problems::WindowStlCost>> members;
+  for (int m = 0; m < 3; ++m) {
+    members.push_back(std::make_unique<problems::WindowStlCost>(
+        &models[m], UniformCubicBSpline<1>::BlendingWeights(0.2 + 0.3 * m), bias_weights));
+  }
+  const problems::WindowStlCost second(&models[1], UniformCubicBSpline<1>::BlendingWeights(0.5),
+                                       bias_weights);
+  const problems::WindowGroupStlCost group(std::move(members));
+  ExpectJacobiansMatch(group, kSeed, 0.1);
+
+  const ParameterBlocks parameters(group, rng, 0.1);
+  std::vector<double> stacked(static_cast<std::size_t>(group.num_residuals()));
+  ASSERT_TRUE(group.Evaluate(parameters.data(), stacked.data(), nullptr));
+  double alone[problems::WindowStlCost::kResiduals];
+  ASSERT_TRUE(second.Evaluate(parameters.data(), alone, nullptr));
+  for (int r = 0; r < problems::WindowStlCost::kResiduals; ++r) {
+    EXPECT_EQ(stacked[problems::WindowStlCost::kResiduals + r], alone[r]);
+  }
+}
+
+// The summed rest term, against the rest windows it sums.
+TEST(RestGroupBiasCost, EqualsTheSumOverItsWindowsAndPassesTheGradientChecker) {
+  constexpr std::uint64_t kSeed = 0x7e57b1a5;
+  std::mt19937_64 rng(kSeed);
+  std::normal_distribution<double> normal(0.0, 0.01);
+  std::uniform_real_distribution<double> fraction(0.0, 1.0);
+  for (int block_count : {1, 4}) {
+    struct RestWindow { Eigen::Vector3d mean; double weight; std::vector<double> knots; };
+    std::vector<RestWindow> rest;
+    problems::RestGroupAccumulator accumulator(block_count);
+    for (int w = 0; w < 25; ++w) {
+      RestWindow window{Eigen::Vector3d(normal(rng), normal(rng), normal(rng)), 1e4 * (0.5 + fraction(rng)),
+                        block_count == 1 ? std::vector<double>{1.0}
+                                         : ToVector(UniformCubicBSpline<1>::BlendingWeights(fraction(rng)))};
+      accumulator.Add(window.mean, window.weight, window.knots);
+      rest.push_back(window);
+    }
+    const problems::RestGroupModel model = accumulator.Model();
+    const problems::RestGroupBiasCost cost(&model, block_count);
+    ExpectJacobiansMatch(cost, kSeed + static_cast<std::uint64_t>(block_count), 0.05);
+
+    // |r(x)|^2 - |r(y)|^2 equals the windows' sum at x minus at y.
+    auto direct = [&](const std::vector<Eigen::Vector3d>& knots) {
+      double sum = 0.0;
+      for (const RestWindow& window : rest) {
+        Eigen::Vector3d b = Eigen::Vector3d::Zero();
+        for (int j = 0; j < block_count; ++j) b += window.knots[j] * knots[j];
+        sum += window.weight * (window.mean - b).squaredNorm();
+      }
+      return sum;
+    };
+    auto grouped = [&](const std::vector<Eigen::Vector3d>& knots) {
+      std::vector<const double*> parameters;
+      for (const auto& knot : knots) parameters.push_back(knot.data());
+      Eigen::VectorXd residuals(3 * block_count);
+      EXPECT_TRUE(cost.Evaluate(parameters.data(), residuals.data(), nullptr));
+      return residuals.squaredNorm();
+    };
+    std::vector<Eigen::Vector3d> x(block_count), y(block_count);
+    for (int j = 0; j < block_count; ++j) {
+      x[j] = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+      y[j] = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    }
+    const double expected = direct(x) - direct(y);
+    EXPECT_NEAR(grouped(x) - grouped(y), expected, 1e-9 * std::abs(expected) + 1e-12);
+  }
+}
+
+TEST(ZeroMeanPriorJacobian, ThreeDimensionsPassTheGradientChecker) {
+  constexpr std::uint64_t kSeed = 0x2e40;
+  const problems::ZeroMeanPrior<3> prior(0.0175);
+  ExpectJacobiansMatch(prior, kSeed, 0.1);
+  const double x[3] = {0.0175, -0.035, 0.0};
+  const double* parameters[1] = {x};
+  double residuals[3];
+  ASSERT_TRUE(prior.Evaluate(parameters, residuals, nullptr));
+  EXPECT_NEAR(residuals[0], 1.0, 1e-14);
+  EXPECT_NEAR(residuals[1], -2.0, 1e-14);
+  EXPECT_EQ(residuals[2], 0.0);
+}
+
+TEST(WindowAxisObservationJacobian, PassesTheGradientChecker) {
+  constexpr std::uint64_t kSeed = 0xa815;
+  const Eigen::Vector4d weights = UniformCubicBSpline<1>::BlendingWeights(0.37);
+  const problems::WindowAxisObservation observation(0.21, 450.0, weights);
+  ExpectJacobiansMatch(observation, kSeed, 1.0);
+  // All knots at theta_window: zero residual (the weights sum to one).
+  const double knot = 0.21;
+  const double* parameters[4] = {&knot, &knot, &knot, &knot};
+  double residual = 1.0;
+  ASSERT_TRUE(observation.Evaluate(parameters, &residual, nullptr));
+  EXPECT_NEAR(residual, 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace shankcal

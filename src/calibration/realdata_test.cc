@@ -1,0 +1,159 @@
+// Checks on real recordings that nobody here made (../shared/realdata, see its
+// SOURCES.md). They are not part of the repository: every test skips when absent.
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "shankcal/angles.h"
+#include "shankcal/calibration.h"
+#include "shankcal/csv_reader.h"
+#include "shankcal/grid_search.h"
+#include "shankcal/stl.h"
+#include "testing/ncsu_labels.h"
+
+namespace shankcal {
+namespace {
+
+
+std::string RealDataPath(const std::string& name) {
+  return std::string(SHANKCAL_SHARED_DIR) + "/realdata/" + name;
+}
+
+bool Exists(const std::string& path) { return std::ifstream(path).good(); }
+
+#define SKIP_IF_ABSENT(path) \
+  if (!Exists(path)) GTEST_SKIP() << path << " is not here (../shared is not part of a clone)"
+
+using testing::NcsuLabelAt;
+using testing::ReadNcsuLabels;
+
+double Median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+bool IsSwinging(const GridWindowResult& w) {
+  return w.single_axis_score() >= 0.3 && w.stl_mean_rad >= 20.0 * kDegToRad;
+}
+
+Recording ReadNcsu(const std::string& path) {
+  CsvReadOptions options;
+  options.axes = AxisMapping::Parse("-z,y,x");
+  return ReadRecordingCsv(path, options);
+}
+
+TEST(RealData, NcsuLevelWalkingGivesATightPerWindowSpread) {
+  const std::string path = RealDataPath("ncsu_terrain_s001_01_shin_40hz.csv");
+  SKIP_IF_ABSENT(path);
+  const Recording recording = ReadNcsu(path);
+  const auto labels = ReadNcsuLabels(RealDataPath("ncsu_terrain_s001_01_shin_40hz.labels.csv"));
+  const Segmentation segmentation = SegmentIntoWindows(recording.t_s, {});
+  const auto grid = RunGridSearch(recording, segmentation);
+  std::vector<double> level;
+  for (const auto& w : grid) {
+    if (IsSwinging(w) && NcsuLabelAt(labels, w.t_center_s) == 0) level.push_back(w.grid_deg);
+  }
+  ASSERT_GT(level.size(), 300u);
+  const double median = Median(level);
+  std::vector<double> deviations;
+  for (double g : level) deviations.push_back(std::abs(WrapHalfTurnDeg(g - median)));
+  // SOURCES.md: level walking gives per-window spreads (MAD) of about 2 degrees.
+  EXPECT_LE(Median(deviations), 3.0);
+}
+
+TEST(RealData, GridAgreesWithTheAttitudeTrackingSweepOnRealWindows) {
+  for (const char* name : {"ncsu_terrain_s002_04_shin_40hz.csv", "realworld_s1_shin_walking_50hz.csv"}) {
+    const std::string path = RealDataPath(name);
+    SKIP_IF_ABSENT(path);
+    const Recording recording =
+        std::string(name).rfind("ncsu", 0) == 0 ? ReadNcsu(path) : ReadRecordingCsv(path);
+    const Segmentation segmentation = SegmentIntoWindows(recording.t_s, {});
+    const auto grid = RunGridSearch(recording, segmentation);
+    std::size_t active = 0, agree = 0;
+    for (std::size_t w = 0; w < grid.size() && active < 250; ++w) {
+      if (!IsSwinging(grid[w])) continue;
+      ++active;
+      int best_deg = 0;
+      double best = INFINITY;
+      for (int a = -89; a <= 90; ++a) {
+        const double stl =
+            WindowStlByAttitudeTrackingRad(recording, segmentation.windows[w], a * kDegToRad);
+        if (stl < best) {
+          best = stl;
+          best_deg = a;
+        }
+      }
+      if (std::abs(WrapHalfTurnDeg(grid[w].grid_deg - best_deg)) <= 1.0) ++agree;
+    }
+    ASSERT_GT(active, 100u) << name;
+    EXPECT_GE(static_cast<double>(agree), 0.97 * static_cast<double>(active)) << name;
+  }
+}
+
+// A known rotation about y (a ramp plus a step) and a constant bias, injected into a real
+// recording, come back out of the calibration as the difference against the clean run.
+TEST(RealData, InjectedRampStepAndBiasAreRecoveredOnNcsu) {
+  const std::string path = RealDataPath("ncsu_terrain_s002_04_shin_40hz.csv");
+  SKIP_IF_ABSENT(path);
+  const Recording clean = ReadNcsu(path);
+  const double t_end = clean.t_s.back();
+  const double step_t = 0.55 * t_end;
+  // The step goes into a pause of the walk, as a re-seat would.
+  const auto injected_deg = [&](double t) { return 4.0 * t / t_end + (t > step_t ? 5.0 : 0.0); };
+  const Eigen::Vector3d added_bias(0.003, -0.002, 0.004);
+  Recording injected = clean;
+  for (std::size_t k = 0; k < injected.size(); ++k) {
+    injected.gyro_rad_s[k] =
+        SensorFromLeg(injected_deg(injected.t_s[k]) * kDegToRad) * clean.gyro_rad_s[k] + added_bias;
+  }
+  CalibrationOptions options;
+  const CalibrationResult a = Calibrate(clean, options);
+  const CalibrationResult b = Calibrate(injected, options);
+  ASSERT_TRUE(a.offset_observable);
+  ASSERT_TRUE(b.offset_observable);
+  double error2 = 0.0;
+  std::size_t count = 0;
+  for (std::size_t w = 0; w < a.windows.size(); ++w) {
+    const double t = a.windows[w].t_center_s;
+    if (std::abs(t - step_t) < 60.0 || a.windows[w].role != WindowRole::kInformative) continue;
+    const double recovered = WrapHalfTurnDeg(b.windows[w].offset_deg - a.windows[w].offset_deg);
+    error2 += std::pow(recovered - injected_deg(t), 2);
+    ++count;
+  }
+  ASSERT_GT(count, 500u);
+  EXPECT_LT(std::sqrt(error2 / static_cast<double>(count)), 0.5);
+  // The clean run's bias seen through the injected rotation, plus the added bias.
+  Eigen::Vector3d expected_bias = added_bias;
+  for (const WindowEstimate& e : a.windows) {
+    expected_bias += SensorFromLeg(injected_deg(e.t_center_s) * kDegToRad) * e.bias_rad_s /
+                     static_cast<double>(a.windows.size());
+  }
+  EXPECT_LT((b.bias_mean_rad_s - expected_bias).norm(), 0.001);
+}
+
+TEST(RealData, NcsuStairsUpDoNotMoveTheSpline) {
+  for (const char* stem : {"ncsu_terrain_s001_01_shin_40hz", "ncsu_terrain_s002_04_shin_40hz",
+                           "ncsu_terrain_s003_02_shin_40hz"}) {
+    const std::string path = RealDataPath(std::string(stem) + ".csv");
+    SKIP_IF_ABSENT(path);
+    const Recording recording = ReadNcsu(path);
+    const auto labels = ReadNcsuLabels(RealDataPath(std::string(stem) + ".labels.csv"));
+    const CalibrationResult result = Calibrate(recording, CalibrationOptions{});
+    ASSERT_TRUE(result.offset_observable) << stem;
+    std::vector<double> level, stairs_up;
+    for (const auto& e : result.windows) {
+      const int label = NcsuLabelAt(labels, e.t_center_s);
+      if (label == 0 && e.role == WindowRole::kInformative) level.push_back(e.offset_deg);
+      if (label == 2) stairs_up.push_back(e.offset_deg);
+    }
+    ASSERT_GE(stairs_up.size(), 10u) << stem;
+    const double level_offset = Median(level);
+    for (double s : stairs_up) EXPECT_LT(std::abs(s - level_offset), 3.0) << stem;
+  }
+}
+
+}  // namespace
+}  // namespace shankcal

@@ -1,0 +1,232 @@
+// Reading OUT.json back (include/shankcal/calibration_file.h). The reader trusts nothing:
+// every field that applying needs is checked for type, finiteness and consistency, and
+// the first problem is reported with its path in the JSON ("offset.segments[1].start_s").
+#include "shankcal/calibration_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "shankcal/angles.h"
+#include "shankcal/errors.h"
+
+namespace shankcal {
+namespace {
+
+using Json = nlohmann::json;
+
+
+class CalibrationReader {
+ public:
+  explicit CalibrationReader(std::string name) : name_(std::move(name)) {}
+
+  [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
+    throw InputError(name_, 0, field, what);
+  }
+
+  const Json& Member(const Json& object, const std::string& parent, const char* key) const {
+    const std::string field = Join(parent, key);
+    if (!object.is_object()) Fail(parent, "must be an object, not " + TypeName(object));
+    const auto it = object.find(key);
+    if (it == object.end()) Fail(field, "is required");
+    return *it;
+  }
+
+  double Number(const Json& value, const std::string& field) const {
+    if (!value.is_number()) Fail(field, "must be a number, not " + TypeName(value));
+    const double x = value.get<double>();
+    if (!std::isfinite(x)) Fail(field, "must be finite");
+    return x;
+  }
+
+  double PositiveNumber(const Json& value, const std::string& field) const {
+    const double x = Number(value, field);
+    if (!(x > 0.0)) Fail(field, "must be positive");
+    return x;
+  }
+
+  std::vector<double> Numbers(const Json& value, const std::string& field) const {
+    if (!value.is_array()) Fail(field, "must be an array of numbers, not " + TypeName(value));
+    std::vector<double> numbers;
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      numbers.push_back(Number(value[i], field + "[" + std::to_string(i) + "]"));
+    }
+    return numbers;
+  }
+
+  Eigen::Vector3d Vector3(const Json& value, const std::string& field) const {
+    const std::vector<double> numbers = Numbers(value, field);
+    if (numbers.size() != 3) Fail(field, "must hold 3 numbers (x, y, z)");
+    return {numbers[0], numbers[1], numbers[2]};
+  }
+
+  std::string String(const Json& value, const std::string& field) const {
+    if (!value.is_string()) Fail(field, "must be a string, not " + TypeName(value));
+    return value.get<std::string>();
+  }
+
+  // knot_times_s is redundant with start and spacing; when present it must agree, which
+  // catches a hand-edited file whose knots no longer mean what their times say.
+  void CheckKnotTimes(const Json& parent_object, const std::string& parent, std::int64_t start_ns,
+                      std::int64_t spacing_ns, int knot_count) const {
+    const auto it = parent_object.find("knot_times_s");
+    if (it == parent_object.end()) return;
+    const std::string field = Join(parent, "knot_times_s");
+    const std::vector<double> times = Numbers(*it, field);
+    if (static_cast<int>(times.size()) != knot_count) {
+      Fail(field, "has " + std::to_string(times.size()) + " entries for " +
+                      std::to_string(knot_count) + " knots");
+    }
+    for (int j = 0; j < knot_count; ++j) {
+      const double expected_s =
+          NsToSeconds(start_ns + static_cast<std::int64_t>(j - 1) * spacing_ns);
+      if (std::abs(times[j] - expected_s) > 1e-6) {
+        Fail(field + "[" + std::to_string(j) + "]",
+             "does not match start_s + (j - 1) * knot_spacing_s");
+      }
+    }
+  }
+
+  static std::string Join(const std::string& parent, const std::string& key) {
+    return parent.empty() ? key : parent + "." + key;
+  }
+
+ private:
+  static std::string TypeName(const Json& value) { return value.type_name(); }
+  std::string name_;
+};
+
+OffsetSegment ReadSegment(const CalibrationReader& reader, const Json& value,
+                          const std::string& where, std::int64_t spacing_ns) {
+  OffsetSegment segment;
+  segment.t_begin_s = reader.Number(reader.Member(value, where, "t_begin_s"), where + ".t_begin_s");
+  segment.t_end_s = reader.Number(reader.Member(value, where, "t_end_s"), where + ".t_end_s");
+  if (segment.t_end_s < segment.t_begin_s) reader.Fail(where + ".t_end_s", "is before t_begin_s");
+  const std::int64_t start_ns =
+      SecondsToNs(reader.Number(reader.Member(value, where, "start_s"), where + ".start_s"));
+  const std::vector<double> knots_deg =
+      reader.Numbers(reader.Member(value, where, "knots_deg"), where + ".knots_deg");
+  if (knots_deg.size() < 4) reader.Fail(where + ".knots_deg", "a cubic spline needs 4 knots");
+  std::vector<Eigen::Matrix<double, 1, 1>> knots_rad;
+  for (double k : knots_deg) knots_rad.push_back(Eigen::Matrix<double, 1, 1>(k * kDegToRad));
+  segment.spline_rad = UniformCubicBSpline<1>(start_ns, spacing_ns, std::move(knots_rad));
+  reader.CheckKnotTimes(value, where, start_ns, spacing_ns, segment.spline_rad.knot_count());
+  const auto sigma = value.find("knot_sigma_deg");
+  if (sigma != value.end()) {
+    segment.knot_sigma_deg = reader.Numbers(*sigma, where + ".knot_sigma_deg");
+    if (!segment.knot_sigma_deg.empty() && segment.knot_sigma_deg.size() != knots_deg.size()) {
+      reader.Fail(where + ".knot_sigma_deg", "must be empty or hold one entry per knot");
+    }
+  }
+  return segment;
+}
+
+void ReadOffset(const CalibrationReader& reader, const Json& root, CalibrationFile& file) {
+  const Json& offset = reader.Member(root, "", "offset");
+  const double spacing_s = reader.PositiveNumber(reader.Member(offset, "offset", "knot_spacing_s"),
+                                                 "offset.knot_spacing_s");
+  const std::int64_t spacing_ns = SecondsToNs(spacing_s);
+  const Json& segments = reader.Member(offset, "offset", "segments");
+  if (!segments.is_array() || segments.empty()) {
+    reader.Fail("offset.segments", "must be a non-empty array of spline segments");
+  }
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const std::string where = "offset.segments[" + std::to_string(i) + "]";
+    file.offset.push_back(ReadSegment(reader, segments[i], where, spacing_ns));
+    if (i > 0 && file.offset[i].t_begin_s < file.offset[i - 1].t_begin_s) {
+      reader.Fail(where + ".t_begin_s", "segments must be in time order");
+    }
+  }
+}
+
+void ReadSteps(const CalibrationReader& reader, const Json& root, CalibrationFile& file) {
+  const auto it = root.find("steps");
+  if (it == root.end()) return;
+  if (!it->is_array()) reader.Fail("steps", "must be an array");
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    const std::string where = "steps[" + std::to_string(i) + "]";
+    ReseatStep step;
+    step.t_s = reader.Number(reader.Member((*it)[i], where, "t_s"), where + ".t_s");
+    step.size_deg = reader.Number(reader.Member((*it)[i], where, "size_deg"), where + ".size_deg");
+    file.steps.push_back(step);
+  }
+}
+
+void ReadBias(const CalibrationReader& reader, const Json& root, CalibrationFile& file) {
+  std::string model = root.contains("bias_spline") ? "spline" : "constant";
+  if (root.contains("bias_model")) model = reader.String(root["bias_model"], "bias_model");
+  if (model == "constant") {
+    file.bias_model = BiasModel::kConstant;
+    file.bias_constant_rad_s = reader.Vector3(reader.Member(root, "", "bias_rad_s"), "bias_rad_s");
+    return;
+  }
+  if (model != "spline")
+    reader.Fail("bias_model", "must be 'constant' or 'spline', got '" + model + "'");
+  file.bias_model = BiasModel::kSpline;
+  const Json& spline = reader.Member(root, "", "bias_spline");
+  const std::int64_t spacing_ns = SecondsToNs(reader.PositiveNumber(
+      reader.Member(spline, "bias_spline", "knot_spacing_s"), "bias_spline.knot_spacing_s"));
+  const std::int64_t start_ns = SecondsToNs(
+      reader.Number(reader.Member(spline, "bias_spline", "start_s"), "bias_spline.start_s"));
+  const Json& knots = reader.Member(spline, "bias_spline", "knots_rad_s");
+  if (!knots.is_array() || knots.size() < 4) {
+    reader.Fail("bias_spline.knots_rad_s", "must be an array of at least 4 [x, y, z] knots");
+  }
+  std::vector<Eigen::Vector3d> knots_rad_s;
+  for (std::size_t j = 0; j < knots.size(); ++j) {
+    knots_rad_s.push_back(
+        reader.Vector3(knots[j], "bias_spline.knots_rad_s[" + std::to_string(j) + "]"));
+  }
+  file.bias_spline_rad_s = UniformCubicBSpline<3>(start_ns, spacing_ns, std::move(knots_rad_s));
+  reader.CheckKnotTimes(spline, "bias_spline", start_ns, spacing_ns,
+                        file.bias_spline_rad_s.knot_count());
+}
+
+void ReadInput(const CalibrationReader& reader, const Json& root, CalibrationFile& file) {
+  const auto input = root.find("input");
+  if (input == root.end() || !input->is_object()) return;
+  if (input->contains("gyro_unit"))
+    file.gyro_unit = reader.String((*input)["gyro_unit"], "input.gyro_unit");
+  if (input->contains("axes")) file.axes = reader.String((*input)["axes"], "input.axes");
+}
+
+}  // namespace
+
+CalibrationFile ParseCalibrationJson(std::string_view text, const std::string& name) {
+  const CalibrationReader reader(name);
+  Json root;
+  try {
+    root = Json::parse(text.begin(), text.end());
+  } catch (const Json::parse_error& e) {
+    reader.Fail("", std::string("not valid JSON: ") + e.what());
+  }
+  if (!root.is_object()) reader.Fail("", "a calibration must be a JSON object");
+  CalibrationFile file;
+  file.path = name;
+  const Json& observable = reader.Member(root, "", "offset_observable");
+  if (!observable.is_boolean()) reader.Fail("offset_observable", "must be true or false");
+  file.offset_observable = observable.get<bool>();
+  ReadInput(reader, root, file);
+  if (!file.offset_observable) {
+    if (root.contains("unobservable_reason")) {
+      file.unobservable_reason = reader.String(root["unobservable_reason"], "unobservable_reason");
+    }
+    return file;
+  }
+  ReadOffset(reader, root, file);
+  ReadSteps(reader, root, file);
+  ReadBias(reader, root, file);
+  return file;
+}
+
+CalibrationFile LoadCalibrationJson(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open calibration file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseCalibrationJson(text.str(), path);
+}
+
+}  // namespace shankcal

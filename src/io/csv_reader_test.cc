@@ -1,0 +1,817 @@
+#include "shankcal/angles.h"
+#include "shankcal/csv_reader.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "shankcal/errors.h"
+#include "io/plain_decimal.h"
+
+namespace shankcal {
+namespace {
+
+
+// Parses `text` and returns the InputError it must raise.
+InputError ParseExpectingError(const std::string& text, const CsvReadOptions& options = {}) {
+  try {
+    ParseRecordingCsv(text, "test.csv", options);
+  } catch (const InputError& error) {
+    return error;
+  }
+  ADD_FAILURE() << "no InputError for:\n" << text.substr(0, 200);
+  return InputError("", 0, "", "no error");
+}
+
+bool Contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+// A valid file body: header and `rows` rows at 100 Hz with small gyro values.
+std::string GoodRows(int rows) {
+  std::string text = "t,gx,gy,gz\n";
+  for (int i = 0; i < rows; ++i) {
+    text += std::to_string(0.01 * i) + ",0.1,0.2,0.3\n";
+  }
+  return text;
+}
+
+// ---- accepted input ----------------------------------------------------------------------
+
+TEST(CsvReaderTest, HeaderInAnyOrderWithExtraColumns) {
+  const Recording recording = ParseRecordingCsv(
+      "label,gz,az,t,ay,gx,temp_c,ax,gy\n"
+      "walk,3,9.8,0.0,0.2,1,25.5,0.1,2\n"
+      "walk,6,9.7,0.5,0.4,4,25.6,0.3,5\n",
+      "order.csv");
+  ASSERT_EQ(recording.size(), 2u);
+  EXPECT_EQ(recording.source, "order.csv");
+  EXPECT_DOUBLE_EQ(recording.t_s[0], 0.0);
+  EXPECT_DOUBLE_EQ(recording.t_s[1], 0.5);
+  EXPECT_EQ(recording.gyro_rad_s[0], Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(recording.gyro_rad_s[1], Eigen::Vector3d(4, 5, 6));
+  ASSERT_TRUE(recording.has_accel());
+  EXPECT_EQ(recording.accel_m_s2[0], Eigen::Vector3d(0.1, 0.2, 9.8));
+  EXPECT_EQ(recording.accel_m_s2[1], Eigen::Vector3d(0.3, 0.4, 9.7));
+}
+
+TEST(CsvReaderTest, AccelIsOptional) {
+  const Recording recording = ParseRecordingCsv("t,gx,gy,gz\n0,1,2,3\n", "gyro_only.csv");
+  ASSERT_EQ(recording.size(), 1u);
+  EXPECT_FALSE(recording.has_accel());
+  EXPECT_TRUE(recording.accel_m_s2.empty());
+}
+
+TEST(CsvReaderTest, CrlfLineEnds) {
+  const Recording recording =
+      ParseRecordingCsv("t,gx,gy,gz\r\n0,1,2,3\r\n0.1,4,5,6\r\n", "crlf.csv");
+  ASSERT_EQ(recording.size(), 2u);
+  EXPECT_EQ(recording.gyro_rad_s[1], Eigen::Vector3d(4, 5, 6));
+}
+
+TEST(CsvReaderTest, Utf8ByteOrderMark) {
+  const Recording recording =
+      ParseRecordingCsv("\xEF\xBB\xBFt,gx,gy,gz\n0,1,2,3\n", "bom.csv");
+  ASSERT_EQ(recording.size(), 1u);
+  EXPECT_EQ(recording.gyro_rad_s[0], Eigen::Vector3d(1, 2, 3));
+}
+
+TEST(CsvReaderTest, NoFinalNewline) {
+  const Recording lf = ParseRecordingCsv("t,gx,gy,gz\n0,1,2,3\n0.1,4,5,6", "no_eol.csv");
+  ASSERT_EQ(lf.size(), 2u);
+  EXPECT_EQ(lf.gyro_rad_s[1], Eigen::Vector3d(4, 5, 6));
+  const Recording crlf = ParseRecordingCsv("t,gx,gy,gz\r\n0,1,2,3\r\n0.1,4,5,6", "x.csv");
+  ASSERT_EQ(crlf.size(), 2u);
+  EXPECT_EQ(crlf.gyro_rad_s[1], Eigen::Vector3d(4, 5, 6));
+}
+
+TEST(CsvReaderTest, TrailingEmptyLinesAccepted) {
+  const Recording recording =
+      ParseRecordingCsv("t,gx,gy,gz\n0,1,2,3\n0.1,4,5,6\n\n\r\n  \n", "trailing.csv");
+  EXPECT_EQ(recording.size(), 2u);
+}
+
+TEST(CsvReaderTest, SpacesAroundNamesAndFields) {
+  const Recording recording =
+      ParseRecordingCsv(" t , gx ,gy,\tgz \n 0 , 1 ,2,\t3 \n0.1, -4 , +5 ,6e0\n", "spaces.csv");
+  ASSERT_EQ(recording.size(), 2u);
+  EXPECT_EQ(recording.gyro_rad_s[0], Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(recording.gyro_rad_s[1], Eigen::Vector3d(-4, 5, 6));
+}
+
+TEST(CsvReaderTest, NumberFormats) {
+  const Recording recording =
+      ParseRecordingCsv("t,gx,gy,gz\n1e-3,.5,-2.5E-1,7.\n", "formats.csv");
+  ASSERT_EQ(recording.size(), 1u);
+  EXPECT_DOUBLE_EQ(recording.t_s[0], 0.001);
+  EXPECT_EQ(recording.gyro_rad_s[0], Eigen::Vector3d(0.5, -0.25, 7.0));
+}
+
+TEST(CsvReaderTest, EmptyFieldInIgnoredColumnIsFine) {
+  const Recording recording =
+      ParseRecordingCsv("t,note,gx,gy,gz,\n0,,1,2,3,\n0.1,x,4,5,6,\n", "ignored.csv");
+  EXPECT_EQ(recording.size(), 2u);
+}
+
+TEST(CsvReaderTest, AccelCanBeDroppedButIsStillChecked) {
+  CsvReadOptions options;
+  options.keep_accel = false;
+  const Recording recording =
+      ParseRecordingCsv("t,gx,gy,gz,ax,ay,az\n0,1,2,3,4,5,6\n0.01,1,2,3,4,5,6\n", "a.csv", options);
+  EXPECT_EQ(recording.size(), 2u);
+  EXPECT_FALSE(recording.has_accel());
+  EXPECT_EQ(recording.gyro_rad_s[1], Eigen::Vector3d(1, 2, 3));
+  const InputError error =
+      ParseExpectingError("t,gx,gy,gz,ax,ay,az\n0,1,2,3,4,5,6\n0.01,1,2,3,4,x,6\n", options);
+  EXPECT_EQ(error.line(), 3u);
+  EXPECT_EQ(error.column(), "ay");
+}
+
+TEST(CsvReaderTest, DegPerSecondConvertedToRadPerSecond) {
+  CsvReadOptions options;
+  options.gyro_unit = GyroUnit::kDegPerSecond;
+  const Recording recording =
+      ParseRecordingCsv("t,gx,gy,gz,ax,ay,az\n0,180,-90,1000,1,2,3\n", "deg.csv", options);
+  ASSERT_EQ(recording.size(), 1u);
+  EXPECT_NEAR(recording.gyro_rad_s[0].x(), kPi, 1e-12);
+  EXPECT_NEAR(recording.gyro_rad_s[0].y(), -kPi / 2, 1e-12);
+  EXPECT_NEAR(recording.gyro_rad_s[0].z(), 1000 * kPi / 180, 1e-12);
+  // The accelerometer is not a rate: it must not be scaled.
+  EXPECT_EQ(recording.accel_m_s2[0], Eigen::Vector3d(1, 2, 3));
+}
+
+TEST(CsvReaderTest, AxisMappingAppliedToGyroAndAccel) {
+  CsvReadOptions options;
+  options.axes = AxisMapping::Parse("-z,y,x");
+  const Recording recording =
+      ParseRecordingCsv("t,gx,gy,gz,ax,ay,az\n0,1,2,3,4,5,6\n", "axes.csv", options);
+  ASSERT_EQ(recording.size(), 1u);
+  EXPECT_EQ(recording.gyro_rad_s[0], Eigen::Vector3d(-3, 2, 1));
+  EXPECT_EQ(recording.accel_m_s2[0], Eigen::Vector3d(-6, 5, 4));
+}
+
+TEST(CsvReaderTest, AxisMappingAndDegPerSecondTogether) {
+  CsvReadOptions options;
+  options.axes = AxisMapping::Parse("y,-x,z");
+  options.gyro_unit = GyroUnit::kDegPerSecond;
+  const Recording recording = ParseRecordingCsv("t,gx,gy,gz\n0,90,180,0\n", "x.csv", options);
+  EXPECT_NEAR(recording.gyro_rad_s[0].x(), kPi, 1e-12);
+  EXPECT_NEAR(recording.gyro_rad_s[0].y(), -kPi / 2, 1e-12);
+  EXPECT_EQ(recording.gyro_rad_s[0].z(), 0.0);
+}
+
+TEST(CsvReaderTest, IrregularTimestampsAccepted) {
+  const Recording recording = ParseRecordingCsv(
+      "t,gx,gy,gz\n0,0,0,0\n0.001,0,0,0\n0.064,0,0,0\n1.5,0,0,0\n1.52,0,0,0\n", "burst.csv");
+  ASSERT_EQ(recording.size(), 5u);
+  EXPECT_DOUBLE_EQ(recording.t_s[3], 1.5);
+}
+
+TEST(CsvReaderTest, NegativeAndLargeTimestamps) {
+  // Unix-epoch timestamps with millisecond resolution, and a negative start.
+  const Recording epoch = ParseRecordingCsv(
+      "t,gx,gy,gz\n1700000000.000,0,0,0\n1700000000.001,0,0,0\n", "epoch.csv");
+  EXPECT_GT(epoch.t_s[1], epoch.t_s[0]);
+  const Recording negative = ParseRecordingCsv("t,gx,gy,gz\n-1,0,0,0\n0,0,0,0\n", "neg.csv");
+  EXPECT_EQ(negative.size(), 2u);
+}
+
+TEST(CsvReaderTest, GyroJustBelowPlausibleLimitAccepted) {
+  EXPECT_NO_THROW(ParseRecordingCsv("t,gx,gy,gz\n0,49.9,-49.9,0\n", "fast.csv"));
+}
+
+TEST(CsvReaderTest, ReadsFileFromDisk) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "shankcal_csv_reader_test_read.csv";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "t,gx,gy,gz\n0,1,2,3\n0.01,4,5,6\n";
+  }
+  const Recording recording = ReadRecordingCsv(path.string());
+  std::filesystem::remove(path);
+  ASSERT_EQ(recording.size(), 2u);
+  EXPECT_EQ(recording.source, path.string());
+  EXPECT_EQ(recording.gyro_rad_s[1], Eigen::Vector3d(4, 5, 6));
+}
+
+TEST(CsvReaderTest, ReadsFileErrorsNameThePath) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "shankcal_csv_reader_test_bad.csv";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "t,gx,gy,gz\n0,1,2,3\n0.01,4,oops,6\n";
+  }
+  try {
+    ReadRecordingCsv(path.string());
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.file(), path.string());
+    EXPECT_EQ(error.line(), 3u);
+    EXPECT_EQ(error.column(), "gy");
+  }
+  std::filesystem::remove(path);
+}
+
+// ---- refused input -----------------------------------------------------------------------
+
+TEST(CsvReaderErrorTest, CannotOpen) {
+  const std::string path = "/nonexistent/shankcal/no_such_file.csv";
+  try {
+    ReadRecordingCsv(path);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.file(), path);
+    EXPECT_EQ(error.line(), 0u);
+    EXPECT_EQ(error.column(), "");
+    EXPECT_TRUE(Contains(error.what(), "cannot open: No such file or directory")) << error.what();
+  }
+}
+
+TEST(CsvReaderErrorTest, DirectoryIsNotAFile) {
+  try {
+    ReadRecordingCsv(std::filesystem::temp_directory_path().string());
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.line(), 0u);
+    EXPECT_TRUE(Contains(error.what(), "cannot open: Is a directory")) << error.what();
+  }
+}
+
+TEST(CsvReaderErrorTest, EmptyFile) {
+  for (const std::string text : {"", "\n\n", "\xEF\xBB\xBF", "  \r\n"}) {
+    const InputError error = ParseExpectingError(text);
+    EXPECT_EQ(error.line(), 0u);
+    EXPECT_TRUE(Contains(error.what(), "empty file")) << error.what();
+  }
+}
+
+TEST(CsvReaderErrorTest, HeaderOnly) {
+  for (const std::string text : {"t,gx,gy,gz", "t,gx,gy,gz\n", "t,gx,gy,gz\r\n\r\n"}) {
+    const InputError error = ParseExpectingError(text);
+    EXPECT_TRUE(Contains(error.what(), "no data rows")) << error.what();
+  }
+}
+
+TEST(CsvReaderErrorTest, MissingRequiredColumnIsNamed) {
+  for (const std::string missing : {"t", "gx", "gy", "gz"}) {
+    std::string header;
+    for (const std::string name : {"t", "gx", "gy", "gz"}) {
+      if (name == missing) continue;
+      header += (header.empty() ? "" : ",") + name;
+    }
+    const InputError error = ParseExpectingError(header + ",other\n0,1,2,3\n");
+    EXPECT_EQ(error.line(), 1u);
+    EXPECT_EQ(error.column(), missing);
+    EXPECT_TRUE(Contains(error.what(), "missing required column '" + missing + "'"))
+        << error.what();
+  }
+}
+
+TEST(CsvReaderErrorTest, ColumnNamesAreCaseSensitive) {
+  const InputError error = ParseExpectingError("T,gx,gy,gz\n0,1,2,3\n");
+  EXPECT_EQ(error.column(), "t");
+}
+
+TEST(CsvReaderErrorTest, SemicolonSeparatorExplained) {
+  const InputError error = ParseExpectingError("t;gx;gy;gz\n0;1;2;3\n");
+  EXPECT_EQ(error.line(), 1u);
+  EXPECT_TRUE(Contains(error.what(), "commas")) << error.what();
+}
+
+TEST(CsvReaderErrorTest, PartialAccelColumns) {
+  const InputError error = ParseExpectingError("t,gx,gy,gz,ax,az\n0,1,2,3,4,5\n");
+  EXPECT_EQ(error.line(), 1u);
+  EXPECT_EQ(error.column(), "ay");
+}
+
+TEST(CsvReaderErrorTest, DuplicatedColumn) {
+  const InputError gyro = ParseExpectingError("t,gx,gy,gz,gx\n0,1,2,3,4\n");
+  EXPECT_EQ(gyro.line(), 1u);
+  EXPECT_EQ(gyro.column(), "gx");
+  EXPECT_TRUE(Contains(gyro.what(), "twice")) << gyro.what();
+  const InputError other = ParseExpectingError("t,label,gx,gy,gz,label\n0,a,1,2,3,b\n");
+  EXPECT_EQ(other.column(), "label");
+}
+
+TEST(CsvReaderErrorTest, NulBytesRefused) {
+  std::string text = "t,gx,gy,gz\n0,1,2,3\n0.1,4,5,6\n";
+  text[text.size() - 3] = '\0';  // inside line 3
+  const InputError error = ParseExpectingError(text);
+  EXPECT_EQ(error.line(), 3u);
+  EXPECT_TRUE(Contains(error.what(), "binary")) << error.what();
+}
+
+TEST(CsvReaderErrorTest, BinaryGarbageRefused) {
+  const std::string garbage("\x89PNG\r\n\x1a\n\x01\x02\x03\xff\xfe", 13);
+  const InputError png = ParseExpectingError(garbage);
+  EXPECT_EQ(png.line(), 1u);
+  EXPECT_TRUE(Contains(png.what(), "binary")) << png.what();
+
+  std::string random_bytes;
+  unsigned state = 12345;
+  for (int i = 0; i < 4096; ++i) {
+    state = state * 1103515245u + 12345u;
+    random_bytes += static_cast<char>((state >> 16) & 0xff);
+  }
+  const InputError random = ParseExpectingError(random_bytes);
+  EXPECT_TRUE(Contains(random.what(), "binary") || Contains(random.what(), "UTF-16"))
+      << random.what();
+
+  const InputError latin1 = ParseExpectingError("t,gx,gy,gz,temp_\xB0""C\n0,1,2,3,20\n");
+  EXPECT_EQ(latin1.line(), 1u);
+  EXPECT_TRUE(Contains(latin1.what(), "save it as UTF-8")) << latin1.what();
+  EXPECT_NO_THROW(ParseRecordingCsv("t,gx,gy,gz,temp_\xC2\xB0""C\n0,1,2,3,20\n", "utf8.csv"));
+
+  const InputError gzip = ParseExpectingError(std::string("\x1f\x8b\x08\x00rest", 8));
+  EXPECT_TRUE(Contains(gzip.what(), "gzip")) << gzip.what();
+  const InputError xlsx = ParseExpectingError(std::string("PK\x03\x04rest", 8));
+  EXPECT_TRUE(Contains(xlsx.what(), "export it as CSV")) << xlsx.what();
+}
+
+// `text` encoded as UTF-16 little- or big-endian (ASCII only).
+std::string AsUtf16(const std::string& text, bool little_endian, bool with_bom) {
+  std::string encoded;
+  if (with_bom) encoded += little_endian ? "\xFF\xFE" : "\xFE\xFF";
+  for (const char c : text) {
+    if (little_endian) {
+      encoded += c;
+      encoded += '\0';
+    } else {
+      encoded += '\0';
+      encoded += c;
+    }
+  }
+  return encoded;
+}
+
+TEST(CsvReaderErrorTest, Utf16Refused) {
+  const std::string text = GoodRows(3);
+  for (const bool little_endian : {true, false}) {
+    for (const bool with_bom : {true, false}) {
+      const InputError error = ParseExpectingError(AsUtf16(text, little_endian, with_bom));
+      EXPECT_EQ(error.line(), 0u);
+      EXPECT_TRUE(Contains(error.what(), "looks like UTF-16")) << error.what();
+      EXPECT_TRUE(Contains(error.what(), "save it as UTF-8")) << error.what();
+    }
+  }
+}
+
+TEST(CsvReaderErrorTest, OldMacLineEnds) {
+  const InputError error = ParseExpectingError("t,gx,gy,gz\r0,1,2,3\r0.1,4,5,6\r");
+  EXPECT_EQ(error.line(), 1u);
+  EXPECT_TRUE(Contains(error.what(), "CR-only")) << error.what();
+}
+
+TEST(CsvReaderErrorTest, NonNumericFieldNamesLineAndColumn) {
+  // Rows 2..56 are good, so the bad field sits on line 57.
+  std::string text = GoodRows(55);
+  text += "0.55,0.1,abc,0.3\n0.56,0.1,0.2,0.3\n";
+  const InputError error = ParseExpectingError(text);
+  EXPECT_EQ(error.line(), 57u);
+  EXPECT_EQ(error.column(), "gy");
+  EXPECT_TRUE(Contains(error.what(), "test.csv:57: column 'gy': 'abc' is not a number"))
+      << error.what();
+}
+
+TEST(CsvReaderErrorTest, TrailingJunkAfterNumber) {
+  const InputError unit = ParseExpectingError("t,gx,gy,gz\n0,1,2,3\n0.1,4,5rad,6\n");
+  EXPECT_EQ(unit.line(), 3u);
+  EXPECT_EQ(unit.column(), "gy");
+  const InputError two_numbers = ParseExpectingError("t,gx,gy,gz\n0,1 2,3,4\n");
+  EXPECT_EQ(two_numbers.line(), 2u);
+  EXPECT_EQ(two_numbers.column(), "gx");
+}
+
+TEST(CsvReaderErrorTest, ShortRow) {
+  const InputError error = ParseExpectingError("t,gx,gy,gz\n0,1,2,3\n0.1,4,5\n0.2,7,8,9\n");
+  EXPECT_EQ(error.line(), 3u);
+  EXPECT_EQ(error.column(), "gz");  // the first column the row lacks
+  EXPECT_TRUE(Contains(error.what(), "too few fields")) << error.what();
+  // A missing last field of an ignored column is still a short row.
+  const InputError ignored = ParseExpectingError("t,gx,gy,gz,note\n0,1,2,3,a\n0.1,4,5,6\n");
+  EXPECT_EQ(ignored.line(), 3u);
+  EXPECT_TRUE(Contains(ignored.what(), "too few fields")) << ignored.what();
+}
+
+TEST(CsvReaderErrorTest, LongRow) {
+  const InputError error = ParseExpectingError("t,gx,gy,gz\n0,1,2,3\n0.1,4,5,6,7,8\n");
+  EXPECT_EQ(error.line(), 3u);
+  EXPECT_TRUE(Contains(error.what(), "too many fields")) << error.what();
+  EXPECT_TRUE(Contains(error.what(), "this row has 6")) << error.what();
+  const InputError trailing_comma = ParseExpectingError("t,gx,gy,gz\n0,1,2,3,\n");
+  EXPECT_EQ(trailing_comma.line(), 2u);
+  EXPECT_TRUE(Contains(trailing_comma.what(), "too many fields")) << trailing_comma.what();
+}
+
+TEST(CsvReaderErrorTest, EmptyRequiredField) {
+  const InputError middle = ParseExpectingError("t,gx,gy,gz\n0,1,2,3\n0.1,,5,6\n");
+  EXPECT_EQ(middle.line(), 3u);
+  EXPECT_EQ(middle.column(), "gx");
+  EXPECT_TRUE(Contains(middle.what(), "empty field")) << middle.what();
+  const InputError last = ParseExpectingError("t,gx,gy,gz\r\n0,1,2,3\r\n0.1,4,5,\r\n");
+  EXPECT_EQ(last.line(), 3u);
+  EXPECT_EQ(last.column(), "gz");
+  const InputError blank = ParseExpectingError("t,gx,gy,gz\n   ,1,2,3\n");
+  EXPECT_EQ(blank.line(), 2u);
+  EXPECT_EQ(blank.column(), "t");
+}
+
+TEST(CsvReaderErrorTest, EmptyAccelField) {
+  const InputError error = ParseExpectingError("t,gx,gy,gz,ax,ay,az\n0,1,2,3,4,,6\n");
+  EXPECT_EQ(error.line(), 2u);
+  EXPECT_EQ(error.column(), "ay");
+}
+
+TEST(CsvReaderErrorTest, EmptyLineInsideData) {
+  const InputError error = ParseExpectingError("t,gx,gy,gz\n0,1,2,3\n\n0.1,4,5,6\n");
+  EXPECT_EQ(error.line(), 3u);
+  EXPECT_TRUE(Contains(error.what(), "empty line")) << error.what();
+}
+
+TEST(CsvReaderErrorTest, NanAndInfRefused) {
+  const struct {
+    std::string row;
+    std::string column;
+  } cases[] = {{"0.1,nan,5,6", "gx"},  {"0.1,4,NaN,6", "gy"},  {"0.1,4,5,inf", "gz"},
+               {"0.1,4,5,-inf", "gz"}, {"inf,4,5,6", "t"},     {"0.1,4,5,6,infinity", "ax"},
+               {"0.1,4,5,6,1,-nan", "ay"},   {"0.1,4,5,6,1,1,INF", "az"}};
+  for (const auto& test_case : cases) {
+    std::string row = test_case.row;
+    // Pad to the seven columns of the header.
+    while (std::count(row.begin(), row.end(), ',') < 6) row += ",1";
+    const InputError error =
+        ParseExpectingError("t,gx,gy,gz,ax,ay,az\n0,1,2,3,0,0,9.8\n" + row + "\n");
+    EXPECT_EQ(error.line(), 3u) << row;
+    EXPECT_EQ(error.column(), test_case.column) << row;
+    EXPECT_TRUE(Contains(error.what(), "not a finite number")) << error.what();
+  }
+}
+
+TEST(CsvReaderErrorTest, OutOfRangeNumber) {
+  const InputError error = ParseExpectingError("t,gx,gy,gz\n0,1e999,2,3\n");
+  EXPECT_EQ(error.line(), 2u);
+  EXPECT_EQ(error.column(), "gx");
+}
+
+TEST(CsvReaderErrorTest, RepeatedTimestamp) {
+  const InputError error =
+      ParseExpectingError("t,gx,gy,gz\n0,1,2,3\n0.1,1,2,3\n0.1,1,2,3\n0.2,1,2,3\n");
+  EXPECT_EQ(error.line(), 4u);
+  EXPECT_EQ(error.column(), "t");
+  EXPECT_TRUE(Contains(error.what(), "strictly increasing")) << error.what();
+}
+
+TEST(CsvReaderErrorTest, BackwardsTimestamp) {
+  const InputError error =
+      ParseExpectingError("gx,gy,gz,t\n1,2,3,0\n1,2,3,0.1\n1,2,3,0.2\n1,2,3,0.15\n");
+  EXPECT_EQ(error.line(), 5u);
+  EXPECT_EQ(error.column(), "t");
+}
+
+TEST(CsvReaderErrorTest, GyroInDegPerSecondReadAsRadPerSecond) {
+  std::string text = "t,gx,gy,gz\n";
+  const double gz_deg_s[] = {10, -120, 30, -310.5, 250, 5};  // largest on line 5
+  for (int i = 0; i < 6; ++i) {
+    text += std::to_string(0.01 * i) + ",2,-40," + std::to_string(gz_deg_s[i]) + "\n";
+  }
+  const InputError error = ParseExpectingError(text);
+  EXPECT_EQ(error.line(), 5u);
+  EXPECT_EQ(error.column(), "gz");
+  EXPECT_TRUE(Contains(error.what(), "look like deg/s")) << error.what();
+  EXPECT_TRUE(Contains(error.what(), "--gyro-unit deg/s")) << error.what();
+
+  CsvReadOptions options;
+  options.gyro_unit = GyroUnit::kDegPerSecond;
+  EXPECT_NO_THROW(ParseRecordingCsv(text, "deg.csv", options));
+}
+
+TEST(CsvReaderErrorTest, GyroLimitNamesTheFileColumnDespiteAxisMapping) {
+  CsvReadOptions options;
+  options.axes = AxisMapping::Parse("-z,y,x");
+  const InputError error = ParseExpectingError("t,gx,gy,gz\n0,0,0,1\n0.1,0,0,-90\n", options);
+  EXPECT_EQ(error.line(), 3u);
+  EXPECT_EQ(error.column(), "gz");
+}
+
+TEST(CsvReaderErrorTest, GyroImplausibleEvenInDegPerSecond) {
+  CsvReadOptions options;
+  options.gyro_unit = GyroUnit::kDegPerSecond;
+  const InputError error =
+      ParseExpectingError("t,gx,gy,gz\n0,1,2,3\n0.1,4000,2,3\n", options);
+  EXPECT_EQ(error.line(), 3u);
+  EXPECT_EQ(error.column(), "gx");
+  EXPECT_TRUE(Contains(error.what(), "check the gyro unit")) << error.what();
+}
+
+TEST(CsvReaderErrorTest, FirstProblemIsReported) {
+  // Line 3 is short and line 4 is not numeric: the earlier problem wins.
+  const InputError error = ParseExpectingError("t,gx,gy,gz\n0,1,2,3\n0.1,4\n0.2,x,5,6\n");
+  EXPECT_EQ(error.line(), 3u);
+}
+
+// ---- the plain-decimal fast path -------------------------------------------------------
+
+TEST(PlainDecimalTest, ReadsTheSameDoubleAsFromChars) {
+  std::mt19937_64 rng(17);
+  std::uniform_int_distribution<int> digit(0, 9), length(0, 9), coin(0, 1);
+  int accepted = 0;
+  for (int i = 0; i < 200000; ++i) {
+    std::string text = coin(rng) ? "-" : "";
+    const int integer_digits = length(rng), fraction_digits = length(rng) % 7;
+    for (int d = 0; d < integer_digits; ++d) text += static_cast<char>('0' + digit(rng));
+    if (coin(rng) || fraction_digits > 0) text += '.';
+    for (int d = 0; d < fraction_digits; ++d) text += static_cast<char>('0' + digit(rng));
+    text += ",";  // what follows a field
+    double fast = 0.0, reference = 0.0;
+    const char* end = text.data() + text.size();
+    const char* fast_end = internal::ParsePlainDecimal(text.data(), end, &fast);
+    const std::from_chars_result parsed = std::from_chars(text.data(), end, reference);
+    if (integer_digits + fraction_digits == 0) {
+      EXPECT_EQ(fast_end, nullptr) << text;
+      continue;
+    }
+    ASSERT_NE(fast_end, nullptr) << text;
+    ASSERT_EQ(parsed.ec, std::errc()) << text;
+    EXPECT_EQ(fast_end, parsed.ptr) << text;
+    EXPECT_EQ(std::memcmp(&fast, &reference, sizeof fast), 0) << text;  // bit for bit, -0 too
+    ++accepted;
+  }
+  EXPECT_GT(accepted, 150000);
+}
+
+TEST(PlainDecimalTest, DeclinesWhatItCannotReadExactly) {
+  double value = 42.0;
+  for (const std::string text : {"1234567890.123456", "0.0000000000000001", "1e5", "2.5E-3",
+                                 ".", "-", "", "nan", "inf", "+1"}) {
+    EXPECT_EQ(internal::ParsePlainDecimal(text.data(), text.data() + text.size(), &value),
+              nullptr)
+        << text;
+  }
+  EXPECT_EQ(value, 42.0);
+  // 15 digits is the most it takes; beyond, from_chars reads the file's number.
+  const std::string fifteen = "123456789.012345";
+  ASSERT_NE(internal::ParsePlainDecimal(fifteen.data(), fifteen.data() + fifteen.size(), &value),
+            nullptr);
+  EXPECT_EQ(value, 123456789.012345);
+  const Recording recording =
+      ParseRecordingCsv("t,gx,gy,gz\n0.1234567890123456,1e-3,2.5E1,-0\n", "long.csv");
+  EXPECT_EQ(recording.t_s[0], 0.1234567890123456);
+  EXPECT_EQ(recording.gyro_rad_s[0], Eigen::Vector3d(1e-3, 25.0, 0.0));
+}
+
+// ---- large files, parsed in chunks -------------------------------------------------------
+
+// A file large enough for several 4 MB chunks: fixed-width rows, so that a field can be
+// overwritten in place without moving any line.
+constexpr int kLargeRows = 400000;  // ~16 MB
+constexpr std::size_t kTWidth = 10;  // "0000.0000,"
+
+const std::string& LargeFile() {
+  static const std::string file = [] {
+    std::string text = "t,gx,gy,gz,ax,ay,az,note\n";
+    char row[96];
+    for (int i = 0; i < kLargeRows; ++i) {
+      std::snprintf(row, sizeof row, "%09.4f,%+.4f,%+.4f,%+.4f,%+.3f,%+.3f,%+.3f,x\n", 0.01 * i,
+                    0.5 * std::sin(0.001 * i), 0.25 * std::cos(0.002 * i), -0.1 + 1e-6 * i,
+                    9.81 * std::cos(0.0001 * i), 0.5, -0.25);
+      text += row;
+    }
+    return text;
+  }();
+  return file;
+}
+
+// The offset of file line `line` (1-based) in `text`.
+std::size_t LineOffset(const std::string& text, std::size_t line) {
+  std::size_t offset = 0;
+  for (std::size_t l = 1; l < line; ++l) offset = text.find('\n', offset) + 1;
+  return offset;
+}
+
+// The file line that starts first at or after `offset`.
+std::size_t LineStartingAfter(const std::string& text, std::size_t offset) {
+  return 2 + static_cast<std::size_t>(std::count(
+                 text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find('\n', offset)),
+                 '\n'));
+}
+
+CsvReadOptions WithThreads(int threads) {
+  CsvReadOptions options;
+  options.threads = threads;
+  return options;
+}
+
+TEST(CsvReaderChunkTest, EveryThreadCountReadsTheSameRecording) {
+  const std::string text = LargeFile();
+  const Recording one = ParseRecordingCsv(text, "large.csv", WithThreads(1));
+  ASSERT_EQ(one.size(), static_cast<std::size_t>(kLargeRows));
+  ASSERT_TRUE(one.has_accel());
+  EXPECT_DOUBLE_EQ(one.t_s.back(), 0.01 * (kLargeRows - 1));
+  for (int threads : {2, 3, 8}) {
+    const Recording many = ParseRecordingCsv(text, "large.csv", WithThreads(threads));
+    EXPECT_EQ(many.t_s, one.t_s) << threads << " threads";
+    EXPECT_TRUE(many.gyro_rad_s == one.gyro_rad_s) << threads << " threads";
+    EXPECT_TRUE(many.accel_m_s2 == one.accel_m_s2) << threads << " threads";
+  }
+}
+
+TEST(CsvReaderChunkTest, ALargeFileReadFromDiskEqualsTheTextInMemory) {
+  // From disk the chunks are mapped a stretch at a time and handed back once parsed.
+  const std::string& text = LargeFile();
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "shankcal_csv_reader_test_large.csv";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+  }
+  const Recording in_memory = ParseRecordingCsv(text, path.string(), WithThreads(1));
+  for (int threads : {1, 3}) {
+    const Recording from_disk = ReadRecordingCsv(path.string(), WithThreads(threads));
+    EXPECT_EQ(from_disk.t_s, in_memory.t_s) << threads << " threads";
+    EXPECT_TRUE(from_disk.gyro_rad_s == in_memory.gyro_rad_s) << threads << " threads";
+    EXPECT_TRUE(from_disk.accel_m_s2 == in_memory.accel_m_s2) << threads << " threads";
+  }
+  // An error far into the file still names its line.
+  {
+    std::string broken = text;
+    broken.replace(LineOffset(broken, kLargeRows - 3), 4, "oops");
+    std::ofstream out(path, std::ios::binary);
+    out << broken;
+  }
+  try {
+    ReadRecordingCsv(path.string(), WithThreads(3));
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.line(), static_cast<std::size_t>(kLargeRows - 3));
+    EXPECT_EQ(error.file(), path.string());
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(CsvReaderChunkTest, ALineLongerThanTheReadBufferIsReadWhole) {
+  // From disk rows are read 1 MB at a time; a 3 MB note grows the buffer.
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "shankcal_csv_reader_test_long_line.csv";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "t,gx,gy,gz,note\n0,1,2,3,short\n0.01,4,5,6," << std::string(3u << 20, 'x')
+        << "\n0.02,7,8,9,short";  // and no final newline
+  }
+  const Recording recording = ReadRecordingCsv(path.string());
+  std::filesystem::remove(path);
+  ASSERT_EQ(recording.size(), 3u);
+  EXPECT_EQ(recording.gyro_rad_s[1], Eigen::Vector3d(4, 5, 6));
+  EXPECT_EQ(recording.gyro_rad_s[2], Eigen::Vector3d(7, 8, 9));
+}
+
+TEST(CsvReaderChunkTest, TimeGoingBackAtASeamIsReportedOnItsLine) {
+  const std::string text = LargeFile();
+  // With 3 threads the second chunk starts at the first line after a third of the file.
+  const std::size_t seam_line = LineStartingAfter(text, text.size() / 3);
+  for (std::size_t line = seam_line - 1; line <= seam_line + 1; ++line) {
+    std::string broken = text;
+    broken.replace(LineOffset(broken, line), kTWidth - 1, "0000.0000");
+    for (int threads : {1, 3}) {
+      const InputError error = ParseExpectingError(broken, WithThreads(threads));
+      EXPECT_EQ(error.line(), line) << threads << " threads, seam at " << seam_line;
+      EXPECT_EQ(error.column(), "t");
+      EXPECT_TRUE(Contains(error.what(), "goes back")) << error.what();
+    }
+  }
+}
+
+TEST(CsvReaderChunkTest, TheFirstProblemInFileOrderWinsAcrossChunks) {
+  std::string text = LargeFile();
+  const std::size_t early = kLargeRows / 2,
+                    late = kLargeRows - 10;                        // chunks 2 and 3 of 3
+  text.replace(LineOffset(text, late), 4, "oops");                 // not a number
+  text.replace(LineOffset(text, early) + kTWidth, 7, "0.1\n0.2");  // a short row
+  for (int threads : {1, 3}) {
+    const InputError error = ParseExpectingError(text, WithThreads(threads));
+    EXPECT_EQ(error.line(), early) << threads << " threads";
+    EXPECT_TRUE(Contains(error.what(), "too few fields")) << error.what();
+  }
+}
+
+TEST(CsvReaderChunkTest, TheLargestGyroReadingIsFoundInAnyChunk) {
+  std::string text = LargeFile();
+  const std::size_t first = 1000, second = kLargeRows - 1000;
+  // gx holds 7 characters ("+0.1234"): implausible readings of the same width.
+  text.replace(LineOffset(text, first) + kTWidth, 7, "+75.000");
+  text.replace(LineOffset(text, second) + kTWidth, 7, "-90.000");
+  for (int threads : {1, 3}) {
+    const InputError error = ParseExpectingError(text, WithThreads(threads));
+    EXPECT_EQ(error.line(), second) << threads << " threads";
+    EXPECT_EQ(error.column(), "gx");
+  }
+  // On a tie the earlier reading is named.
+  text.replace(LineOffset(text, second) + kTWidth, 7, "-75.000");
+  for (int threads : {1, 3}) {
+    EXPECT_EQ(ParseExpectingError(text, WithThreads(threads)).line(), first) << threads;
+  }
+}
+
+TEST(CsvReaderChunkTest, BlankLinesAtTheEndMaySpanChunks) {
+  const std::string text = LargeFile() + std::string(12u << 20, '\n');
+  for (int threads : {1, 3, 8}) {
+    const Recording recording = ParseRecordingCsv(text, "large.csv", WithThreads(threads));
+    EXPECT_EQ(recording.size(), static_cast<std::size_t>(kLargeRows)) << threads << " threads";
+  }
+  // A blank line followed by more data is still refused, whichever chunk the data is in.
+  const std::string broken =
+      LargeFile() + std::string(12u << 20, '\n') + "9999.0000,0,0,0,0,0,0,x\n";
+  for (int threads : {1, 3}) {
+    const InputError error = ParseExpectingError(broken, WithThreads(threads));
+    EXPECT_EQ(error.line(), static_cast<std::size_t>(kLargeRows) + 2) << threads << " threads";
+    EXPECT_TRUE(Contains(error.what(), "empty line inside the data")) << error.what();
+  }
+}
+
+TEST(CsvReaderChunkTest, NulBytesAreFoundInAnyChunk) {
+  std::string text = LargeFile();
+  const std::size_t line = kLargeRows - 5;
+  text[LineOffset(text, line) + 3] = '\0';
+  for (int threads : {1, 3}) {
+    const InputError error = ParseExpectingError(text, WithThreads(threads));
+    EXPECT_EQ(error.line(), line) << threads << " threads";
+    EXPECT_TRUE(Contains(error.what(), "NUL")) << error.what();
+  }
+}
+
+TEST(GyroUnitTest, AcceptedSpellings) {
+  EXPECT_EQ(ParseGyroUnit("rad/s"), GyroUnit::kRadPerSecond);
+  EXPECT_EQ(ParseGyroUnit("rad_s"), GyroUnit::kRadPerSecond);
+  EXPECT_EQ(ParseGyroUnit("deg/s"), GyroUnit::kDegPerSecond);
+  EXPECT_EQ(ParseGyroUnit("deg_s"), GyroUnit::kDegPerSecond);
+}
+
+TEST(GyroUnitTest, UnknownUnitRefused) {
+  for (const char* text : {"", "dps", "rad", "RAD/S", "deg/s "}) {
+    try {
+      ParseGyroUnit(text);
+      ADD_FAILURE() << "accepted '" << text << "'";
+    } catch (const UsageError& error) {
+      const std::string message = error.what();
+      EXPECT_EQ(message.rfind("--gyro-unit", 0), 0u) << message;
+      EXPECT_TRUE(Contains(message, "rad/s") && Contains(message, "deg/s")) << message;
+    }
+  }
+}
+
+// ---- real recordings ---------------------------------------------------------------------
+
+std::string RealDataPath(const std::string& file_name) {
+  return std::string(SHANKCAL_SHARED_DIR) + "/realdata/" + file_name;
+}
+
+TEST(CsvReaderRealDataTest, NcsuShinWithAxisMapping) {
+  const std::string path = RealDataPath("ncsu_terrain_s001_01_shin_40hz.csv");
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "not present: " << path;
+  CsvReadOptions options;
+  options.axes = AxisMapping::Parse("-z,y,x");
+  const Recording recording = ReadRecordingCsv(path, options);
+  ASSERT_EQ(recording.size(), 37890u);
+  ASSERT_TRUE(recording.has_accel());
+  ASSERT_EQ(recording.accel_m_s2.size(), recording.size());
+  EXPECT_DOUBLE_EQ(recording.t_s[0], 0.0);
+  EXPECT_DOUBLE_EQ(recording.t_s[1], 0.025);
+  // First row in the file: gx,gy,gz = 0.014215,-0.039157,-0.016744; S = (-gz, gy, gx).
+  EXPECT_DOUBLE_EQ(recording.gyro_rad_s[0].x(), 0.016744);
+  EXPECT_DOUBLE_EQ(recording.gyro_rad_s[0].y(), -0.039157);
+  EXPECT_DOUBLE_EQ(recording.gyro_rad_s[0].z(), 0.014215);
+  // Standing at the start: gravity mostly along the shank (sensor y).
+  EXPECT_NEAR(recording.accel_m_s2[0].norm(), 9.8, 0.3);
+  EXPECT_GT(recording.accel_m_s2[0].y(), 7.0);
+  // 40 Hz exactly: 947 s long.
+  EXPECT_NEAR(recording.t_s.back(), 37889 * 0.025, 1e-6);
+}
+
+TEST(CsvReaderRealDataTest, RealWorldShinIrregularTimestamps) {
+  const std::string path = RealDataPath("realworld_s1_shin_walking_50hz.csv");
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "not present: " << path;
+  const Recording recording = ReadRecordingCsv(path);
+  ASSERT_GT(recording.size(), 25000u);
+  EXPECT_TRUE(recording.has_accel());
+  EXPECT_EQ(recording.source, path);
+  double shortest_dt_s = 1e9;
+  double longest_dt_s = 0.0;
+  for (std::size_t k = 0; k + 1 < recording.size(); ++k) {
+    const double dt_s = recording.t_s[k + 1] - recording.t_s[k];
+    shortest_dt_s = std::min(shortest_dt_s, dt_s);
+    longest_dt_s = std::max(longest_dt_s, dt_s);
+  }
+  EXPECT_GT(shortest_dt_s, 0.0);
+  EXPECT_GT(longest_dt_s, 0.8);  // the documented dropouts of 0.85-1.5 s
+  EXPECT_LT(longest_dt_s, 2.0);
+}
+
+}  // namespace
+}  // namespace shankcal

@@ -1,0 +1,187 @@
+#include "shankcal/result_io.h"
+
+#include <nlohmann/json.hpp>
+
+#include "io/text_format.h"
+#include "shankcal/angles.h"
+#include "shankcal/output_files.h"
+
+#ifndef SHANKCAL_VERSION
+#define SHANKCAL_VERSION "unknown"
+#endif
+
+namespace shankcal {
+namespace {
+
+nlohmann::json VectorJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+void WriteRecordingCsv(const std::string& path, const Recording& recording) {
+  AtomicFileWriter file(path);
+  file.Write(recording.has_accel() ? "t,gx,gy,gz,ax,ay,az\n" : "t,gx,gy,gz\n");
+  std::string row;
+  for (std::size_t k = 0; k < recording.size(); ++k) {
+    row.clear();
+    AppendFixed(row, recording.t_s[k], 5);
+    AppendVector(row, recording.gyro_rad_s[k], 7);
+    if (recording.has_accel()) AppendVector(row, recording.accel_m_s2[k], 5);
+    row.push_back('\n');
+    file.Write(row);
+  }
+  file.Commit();
+}
+
+void WriteGridCsv(const std::string& path, const std::vector<GridWindowResult>& grid) {
+  AtomicFileWriter file(path);
+  file.Write("t,grid_deg,stl_min_rad,stl_mean_rad\n");
+  std::string row;
+  for (const GridWindowResult& window : grid) {
+    row.clear();
+    AppendFixed(row, window.t_center_s, 4);
+    row.push_back(',');
+    AppendFixed(row, window.grid_deg, 0);
+    row.push_back(',');
+    AppendFixed(row, window.stl_min_rad, 7);
+    row.push_back(',');
+    AppendFixed(row, window.stl_mean_rad, 7);
+    row.push_back('\n');
+    file.Write(row);
+  }
+  file.Commit();
+}
+
+std::string CalibrationJson(const CalibrationResult& result, const CalibrationOptions& options,
+                            const RunInfo& run) {
+  using nlohmann::json;
+  json out;
+  out["shankcal_version"] = SHANKCAL_VERSION;
+  out["input"] = {{"path", run.input_path}, {"gyro_unit", run.gyro_unit}, {"axes", run.axes},
+                  {"command_line", run.command_line}};
+  out["options"] = {
+      {"window_s", options.windows.length_s},
+      {"gap_factor", options.windows.gap_factor},
+      {"knot_spacing_s", options.knot_spacing_s},
+      {"offset_random_walk_deg_sqrt_h", options.offset_random_walk_deg_sqrt_h},
+      {"bias_model", options.bias_model == BiasModel::kConstant ? "constant" : "spline"},
+      {"bias_knot_spacing_s", options.bias_knot_spacing_s},
+      {"bias_random_walk_deg_s_sqrt_h", options.bias_random_walk_deg_s_sqrt_h},
+      {"bias_prior_deg_s", options.bias_prior_deg_s},
+      {"smoothing_deg_s", options.smoothing_deg_s},
+      {"rest_spread_max_deg_s", options.rest_spread_max_deg_s},
+      {"min_single_axis_score", options.min_single_axis_score},
+      {"min_motion_deg", options.min_motion_deg},
+      {"outlier_threshold", options.outlier_threshold},
+      {"detect_steps", options.detect_steps},
+      {"min_step_deg", options.min_step_deg}};
+  out["offset_observable"] = result.offset_observable;
+  out["windows"] = {{"total", result.windows.size()},
+                    {"rest", result.rest_windows},
+                    {"informative", result.informative_windows},
+                    {"used", result.used_windows},
+                    {"saturated", result.saturated_windows},
+                    {"rejected", result.informative_windows - result.used_windows},
+                    {"gaps", result.gap_count}};
+  if (!result.offset_observable) {
+    out["unobservable_reason"] = result.unobservable_reason;
+    return out.dump(2) + "\n";
+  }
+  out["bias_rad_s"] = VectorJson(result.bias_mean_rad_s);
+  out["bias_model"] = result.bias_model == BiasModel::kConstant ? "constant" : "spline";
+  out["bias_along_axis_from"] = result.bias_axis_from_rest ? "rest" : "prior";
+  if (result.bias_model == BiasModel::kSpline) {
+    const auto& spline = result.bias_spline_rad_s;
+    json knots = json::array(), times = json::array();
+    for (int j = 0; j < spline.knot_count(); ++j) {
+      knots.push_back(VectorJson(spline.knots()[j]));
+      times.push_back(NsToSeconds(spline.knot_time_ns(j)));
+    }
+    out["bias_spline"] = {{"knot_spacing_s", NsToSeconds(spline.spacing_ns())},
+                          {"start_s", NsToSeconds(spline.start_ns())},
+                          {"knot_times_s", times},
+                          {"knots_rad_s", knots}};
+  }
+  json segments = json::array();
+  for (const OffsetSegment& segment : result.offset) {
+    const auto& spline = segment.spline_rad;
+    json knots = json::array(), times = json::array();
+    for (int j = 0; j < spline.knot_count(); ++j) {
+      knots.push_back(spline.knots()[j][0] * kRadToDeg);
+      times.push_back(NsToSeconds(spline.knot_time_ns(j)));
+    }
+    segments.push_back({{"t_begin_s", segment.t_begin_s},
+                        {"t_end_s", segment.t_end_s},
+                        {"start_s", NsToSeconds(spline.start_ns())},
+                        {"knot_times_s", times},
+                        {"knots_deg", knots},
+                        {"knot_sigma_deg", segment.knot_sigma_deg}});
+  }
+  out["offset"] = {{"model", "uniform cubic B-spline, one per segment between re-seat steps"},
+                   {"knot_spacing_s", options.knot_spacing_s},
+                   {"segments", segments}};
+  json steps = json::array();
+  for (const ReseatStep& step : result.steps) {
+    steps.push_back({{"t_s", step.t_s}, {"size_deg", step.size_deg}});
+  }
+  out["steps"] = steps;
+  json spans = json::array();
+  for (const auto& span : result.cross_check.disagreeing_spans) {
+    spans.push_back({{"t_begin_s", span.t_begin_s},
+                     {"t_end_s", span.t_end_s},
+                     {"median_difference_deg", span.median_difference_deg}});
+  }
+  out["cross_check"] = {{"within_5deg_fraction", result.cross_check.within_5deg_fraction},
+                        {"median_difference_deg", result.cross_check.median_difference_deg},
+                        {"disagreeing_spans", spans},
+                        {"systematic_disagreement", result.cross_check.systematic_disagreement},
+                        {"warning", result.cross_check.warning}};
+  const SolverReport& solver = result.solver;
+  out["solver"] = {{"reweightings", solver.reweightings},
+                   {"extrapolations", solver.extrapolations},
+                   {"iterations", solver.ceres_iterations},
+                   {"initial_cost", solver.initial_cost},
+                   {"final_cost", solver.final_cost},
+                   {"termination", solver.termination},
+                   {"converged", solver.converged},
+                   {"variance_factor", solver.variance_factor},
+                   {"covariance_inflation", solver.covariance_inflation},
+                   {"time_s", solver.time_s}};
+  return out.dump(2) + "\n";
+}
+
+void WriteCalibrationJson(const std::string& path, const CalibrationResult& result,
+                          const CalibrationOptions& options, const RunInfo& run) {
+  AtomicFileWriter file(path);
+  file.Write(CalibrationJson(result, options, run));
+  file.Commit();
+}
+
+void WriteOffsetCsv(const std::string& path, const CalibrationResult& result) {
+  AtomicFileWriter file(path);
+  file.Write("t,offset_deg,sigma_deg,grid_deg,weight,used,role,bx,by,bz\n");
+  std::string row;
+  for (const WindowEstimate& window : result.windows) {
+    row.clear();
+    AppendFixed(row, window.t_center_s, 4);
+    row.push_back(',');
+    if (result.offset_observable) AppendFixed(row, window.offset_deg, 4);
+    row.push_back(',');
+    if (result.offset_observable) AppendFixed(row, window.sigma_deg, 4);
+    row.push_back(',');
+    if (window.grid_deg) row.append(std::to_string(*window.grid_deg));
+    row.push_back(',');
+    AppendFixed(row, window.weight, 4);
+    row.append(window.used() ? ",1," : ",0,");
+    row.append(WindowRoleLabel(window.role));
+    if (result.offset_observable) {
+      AppendVector(row, window.bias_rad_s, 8);
+    } else {
+      row.append(",,,");
+    }
+    row.push_back('\n');
+    file.Write(row);
+  }
+  file.Commit();
+}
+
+}  // namespace shankcal
