@@ -1,0 +1,77 @@
+// The parameters of one solve (src/calibration/parameter_layout.h).
+#include "calibration/parameter_layout.h"
+
+#include <numeric>
+
+#include <gtest/gtest.h>
+
+namespace shankcal::internal {
+namespace {
+
+// One-second windows over [0, duration_s), all informative.
+struct Fixture {
+  explicit Fixture(double duration_s) {
+    for (double t = 0.0; t + 1.0 <= duration_s; t += 1.0) {
+      Window w;
+      w.t_start_s = t;
+      w.t_end_s = t + 1.0;
+      segmentation.windows.push_back(w);
+      informative.push_back(informative.size());
+    }
+  }
+  Segmentation segmentation;
+  std::vector<std::size_t> informative;
+};
+
+TEST(ParameterLayout, BreaksTheOffsetIntoPiecesAtTheStepTimes) {
+  const Fixture f(1200.0);
+  CalibrationOptions options;
+  const ParameterLayout layout(f.segmentation, f.informative, {400.0, 800.0}, options);
+  ASSERT_EQ(layout.pieces.size(), 3u);
+  EXPECT_DOUBLE_EQ(layout.pieces[0].t_begin_s, 0.5);
+  EXPECT_DOUBLE_EQ(layout.pieces[1].t_begin_s, 400.0);
+  EXPECT_DOUBLE_EQ(layout.pieces[2].t_end_s, 1199.5);
+  // A time exactly at a step belongs to the later piece.
+  EXPECT_EQ(PieceIndexAt(layout.pieces, 399.999), 0u);
+  EXPECT_EQ(PieceIndexAt(layout.pieces, 400.0), 1u);
+  EXPECT_EQ(PieceIndexAt(layout.pieces, 5000.0), 2u);
+  // Each window is linked to its piece, with weights that sum to one.
+  for (const WindowLink& link : layout.links) {
+    const double t = f.segmentation.windows[link.window].t_center_s();
+    EXPECT_EQ(static_cast<std::size_t>(link.piece), PieceIndexAt(layout.pieces, t));
+    EXPECT_NEAR(link.theta.weights.sum(), 1.0, 1e-12);
+    EXPECT_NEAR(std::accumulate(link.bias_weights.begin(), link.bias_weights.end(), 0.0), 1.0, 1e-12);
+  }
+}
+
+TEST(ParameterLayout, FlattenAndAssignRoundTripEveryKnot) {
+  const Fixture f(7300.0);
+  CalibrationOptions options;
+  ParameterLayout layout(f.segmentation, f.informative, {3000.0}, options);
+  std::vector<double> values = layout.Flatten();
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = 0.001 * static_cast<double>(i);
+  layout.Assign(values);
+  EXPECT_EQ(layout.Flatten(), values);
+  // Offset knots come first: the first piece's first knot, then the bias' last component.
+  EXPECT_DOUBLE_EQ(layout.pieces[0].spline.knots()[0][0], 0.0);
+  EXPECT_DOUBLE_EQ(layout.bias.spline.knots().back().z(), values.back());
+}
+
+TEST(ParameterLayout, AStepIsTheJumpBetweenThePiecesAtItsTime) {
+  const Fixture f(1200.0);
+  CalibrationOptions options;
+  options.bias_model = BiasModel::kConstant;
+  ParameterLayout layout(f.segmentation, f.informative, {600.0}, options);
+  for (auto& knot : layout.pieces[0].spline.mutable_knots()) knot[0] = 0.10;
+  for (auto& knot : layout.pieces[1].spline.mutable_knots()) knot[0] = 0.15;
+  EXPECT_NEAR(StepSizeRad(layout.pieces[0], layout.pieces[1]), 0.05, 1e-15);
+  // A later layout without the step starts from it: the offset at each knot's time.
+  ParameterLayout merged(f.segmentation, f.informative, {}, options);
+  merged.InitialiseFrom(layout);
+  EXPECT_NEAR(merged.pieces[0].OffsetRadAt(100.0), 0.10, 1e-12);
+  EXPECT_NEAR(merged.pieces[0].OffsetRadAt(1100.0), 0.15, 1e-12);
+  EXPECT_EQ(merged.bias.BlockCount(), 1);
+}
+
+}  // namespace
+}  // namespace shankcal::internal

@@ -1,0 +1,65 @@
+// One majorize-minimize solve with the offset broken at given step times (internal):
+// lay out the parameters, start them, build the problem, then alternate a reweighting and
+// a Ceres solve until no knot moves by more than the tolerance, jumping along steady steps
+// (a guarded geometric-series extrapolation). Ceres' pose_graph_3d splits its driver into
+// Build, Solve and IsSolutionUsable the same way: each part is its own file here.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "calibration/calibration_problem.h"
+#include "calibration/covariance.h"
+#include "calibration/parameter_layout.h"
+#include "calibration/reweighting.h"
+#include "estimators/window_classification.h"
+#include "shankcal/calibration_options.h"
+#include "shankcal/calibration_result.h"
+#include "shankcal/grid_result.h"
+#include "shankcal/recording.h"
+#include "shankcal/windows.h"
+
+namespace shankcal::internal {
+
+// What every solve of one calibration shares.
+struct SolveInputs {
+  const Recording& recording;
+  const Segmentation& segmentation;
+  const std::vector<GridWindowResult>& grid;
+  const CalibrationOptions& options;
+  const WindowClasses& classes;
+};
+
+class PiecewiseSolve {
+ public:
+  PiecewiseSolve(const SolveInputs& inputs, std::vector<double> step_times_s, bool consistency_gate);
+
+  // Starts from the grid, or from `warm_start` (its knots as they are when it has the
+  // same pieces, else its offset at each knot's time). Stops when no knot moves by more
+  // than tolerance_deg (bias: deg/s) in a reweighting, after at most max_reweightings.
+  // Throws SolverError when a Ceres solve fails or the solution is not finite.
+  void Run(const PiecewiseSolve* warm_start, double tolerance_deg, int max_reweightings);
+
+  const ParameterLayout& layout() const { return *layout_; }
+  const std::vector<double>& step_times_s() const { return step_times_s_; }
+  const WindowWeights& weights() const { return reweighter_.weights(); }
+  // The objective weight of window i (rho_i / s0^2) in the last reweighting.
+  double ObjectiveWeight(std::size_t i) const { return problem_->window_models()[i].weight; }
+  const KnotCovariance& covariance() const { return covariance_; }
+  SolverReport report;
+
+ private:
+  // J at the current parameters with the current weights (the smoothed STL itself, not
+  // its bound), so that costs at different parameters compare.
+  double Objective();
+
+  const SolveInputs& inputs_;
+  std::vector<double> step_times_s_;
+  Reweighter reweighter_;
+  // The layout owns the knots the problem points at: built first, destroyed last.
+  std::unique_ptr<ParameterLayout> layout_;
+  std::unique_ptr<CalibrationProblem> problem_;
+  KnotCovariance covariance_;
+};
+
+}  // namespace shankcal::internal

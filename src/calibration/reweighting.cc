@@ -1,0 +1,117 @@
+// One majorizer refresh (src/calibration/reweighting.h).
+#include "calibration/reweighting.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "calibration/problems/window_moments.h"
+#include "core/parallel_for.h"
+#include "estimators/robust_weights.h"
+#include "shankcal/angles.h"
+
+namespace shankcal::internal {
+namespace {
+
+// Reweightings after which the consistency gate's rejections stick.
+constexpr int kGateSettlingReweightings = 4;
+// Huber threshold on a rest window's standardised misfit.
+constexpr double kRestHuberThreshold = 2.0;
+
+}  // namespace
+
+Reweighter::Reweighter(const Recording& recording, const Segmentation& segmentation,
+                       const WindowClasses& classes, const CalibrationOptions& options,
+                       bool consistency_gate)
+    : recording_(recording), segmentation_(segmentation), classes_(classes), options_(options),
+      consistency_gate_(consistency_gate), epsilon_rad_s_(options.smoothing_deg_s * kDegToRad) {}
+
+void Reweighter::Reweight(const ParameterLayout& layout, CalibrationProblem& problem) {
+  const auto& windows = segmentation_.windows;
+  const auto& links = layout.links;
+  const std::size_t count = links.size();
+  std::vector<problems::WindowMoments> moments(count);
+  WindowWeights& out = weights_;
+  out.theta_star_rad.assign(count, 0.0);
+  out.curvature.assign(count, 0.0);
+  std::vector<double> deviation(count, 0.0);
+  ParallelForBlocks(count, options_.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const WindowLink& link = links[i];
+      const double theta = layout.ThetaAt(link);
+      const Eigen::Vector3d b = layout.BiasAt(link);
+      moments[i] = problems::ReweightedMoments(recording_, windows[link.window], theta, b,
+                                               epsilon_rad_s_);
+      const problems::WindowAxisFit fit = problems::FitWindowAxis(moments[i], b);
+      deviation[i] = WrapHalfTurnRad(fit.theta_rad - theta);
+      out.theta_star_rad[i] = theta + deviation[i];
+      out.curvature[i] = std::max(fit.curvature, 1e-12);
+    }
+  });
+
+  std::vector<double> window_t(count);
+  for (std::size_t i = 0; i < count; ++i) window_t[i] = windows[links[i].window].t_center_s();
+
+  // Reading the bound as a log-likelihood, window i's optimum has information h_i / 2 up
+  // to the variance factor. (Weighting windows by a fitted power of h instead was
+  // measured, and was worse: benchmarks/README.md.)
+  std::vector<double> scaled_residual2(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    scaled_residual2[i] = 0.5 * out.curvature[i] * deviation[i] * deviation[i];
+  }
+  out.variance_factor = VarianceFactorFromMedian(scaled_residual2);
+
+  out.robust_weight.assign(count, 0.0);
+  for (std::size_t i = 0; i < count; ++i) {
+    out.robust_weight[i] = TukeyWeight(std::sqrt(scaled_residual2[i] / out.variance_factor),
+                                       options_.outlier_threshold);
+  }
+  // Consistency: a stretch whose windows agree with each other but not with the spline
+  // (stairs, whose swing axis is not the level one) is rejected as a whole. One window
+  // cannot show this, since a stair window's minimum is broad.
+  // The gate is a hard switch, so a window on its edge can flip in and out at every
+  // reweighting and hold the knots near it in a 2-cycle (seen on 24 h days: one window of
+  // 1672, a knot moving 0.011 degrees back and forth for good). Once the first
+  // reweightings have settled the gate, a window it rejects stays rejected.
+  if (consistency_gate_) {
+    const std::vector<double> local = RollingMedian(deviation, window_t,
+                                                    options_.consistency_half_span_s);
+    const double limit_rad = options_.consistency_max_deg * kDegToRad;
+    const bool sticky = reweightings_done_ >= kGateSettlingReweightings;
+    gated_.resize(count, 0);
+    for (std::size_t i = 0; i < count; ++i) {
+      const bool gate = std::abs(local[i]) > limit_rad || (sticky && gated_[i] != 0);
+      gated_[i] = gate ? 1 : 0;
+      if (gate) out.robust_weight[i] = 0.0;
+    }
+  }
+  ++reweightings_done_;
+  // Rest windows: Huber weights (threshold 2 sigma) on their mean rate's misfit, so that a
+  // misread rest window does not pull hard, then the summed models.
+  const std::vector<RestGroup>& groups = problem.rest_groups();
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const RestGroup& group = groups[g];
+    problems::RestGroupAccumulator accumulator(static_cast<int>(group.knots.size()));
+    for (std::size_t r = 0; r < group.windows.size(); ++r) {
+      const std::size_t w = group.windows[r];
+      const double information = static_cast<double>(windows[w].step_count()) /
+                                 (classes_.rest_noise_rad_s * classes_.rest_noise_rad_s);
+      const Eigen::Vector3d misfit =
+          classes_.features[w].mean_rate_rad_s - layout.bias.At(group.knots, group.knot_weights[r]);
+      const double z = misfit.norm() * std::sqrt(information);
+      accumulator.Add(classes_.features[w].mean_rate_rad_s,
+                      HuberWeight(z, kRestHuberThreshold) * information, group.knot_weights[r]);
+    }
+    problem.rest_models()[g] = accumulator.Model();
+  }
+  out.information.assign(count, 0.0);
+  for (std::size_t i = 0; i < count; ++i) {
+    problems::WindowStlModel& model = problem.window_models()[i];
+    model.weight = out.robust_weight[i] / out.variance_factor;
+    model.scatter_root = problems::SymmetricSquareRoot(moments[i].scatter);
+    model.m0 = moments[i].m0;
+    model.mean_rate_rad_s = moments[i].mean_rate_rad_s;
+    out.information[i] = out.robust_weight[i] * out.curvature[i] / (2.0 * out.variance_factor);
+  }
+}
+
+}  // namespace shankcal::internal

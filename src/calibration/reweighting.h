@@ -1,0 +1,53 @@
+// One majorizer refresh (internal): at the current parameters, each informative window's
+// tangent bound (its rate moments), its own optimum theta*_w and curvature h_w, the
+// variance factor s0^2 and the robust weights; then the rest windows' Huber-weighted bias
+// models. Written into the problem's models, so the next Ceres solve minimises the new
+// bound (src/calibration/calibration.cc has the objective and why).
+#pragma once
+
+#include <vector>
+
+#include "calibration/calibration_problem.h"
+#include "calibration/parameter_layout.h"
+#include "estimators/window_classification.h"
+#include "shankcal/calibration_options.h"
+#include "shankcal/recording.h"
+#include "shankcal/windows.h"
+
+namespace shankcal::internal {
+
+// What each reweighting leaves, per informative window (parallel to the layout's links).
+struct WindowWeights {
+  std::vector<double> theta_star_rad;  // the window's own optimum, unwrapped near the fit
+  std::vector<double> curvature;       // h_w of its bound at that optimum
+  std::vector<double> robust_weight;   // rho_w in [0, 1]; 0 = rejected
+  // Information of the window's own optimum about theta, rad^-2 (0 when rejected).
+  std::vector<double> information;
+  double variance_factor = 1.0;        // s0^2
+};
+
+class Reweighter {
+ public:
+  // `consistency_gate`: reject stretches that disagree with the spline as a whole. Off
+  // for the first fit, where an undetected re-seat step would look like one.
+  Reweighter(const Recording& recording, const Segmentation& segmentation,
+             const WindowClasses& classes, const CalibrationOptions& options,
+             bool consistency_gate);
+
+  void Reweight(const ParameterLayout& layout, CalibrationProblem& problem);
+  const WindowWeights& weights() const { return weights_; }
+
+ private:
+  const Recording& recording_;
+  const Segmentation& segmentation_;
+  const WindowClasses& classes_;
+  const CalibrationOptions& options_;
+  bool consistency_gate_;
+  double epsilon_rad_s_;
+  WindowWeights weights_;
+  // The consistency gate's decisions, and the reweightings so far.
+  std::vector<char> gated_;
+  int reweightings_done_ = 0;
+};
+
+}  // namespace shankcal::internal
