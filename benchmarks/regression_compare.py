@@ -6,7 +6,8 @@ usage: regression_compare.py BEFORE_DIR AFTER_DIR
 Every file must be byte-identical, except:
 - OUT.json: solver.time_s is left out; under "options", a key that only AFTER has is
   listed as added (a newly recorded option), not as a difference;
-- the HTML reports and stdout/stderr: solver times are masked.
+- the HTML reports and stdout/stderr: solver times are masked, and in a report the rows
+  of the options that only AFTER's JSON records (its options table and embedded JSON).
 Prints one line per file that differs and a summary; exits 1 when anything differs.
 """
 import difflib, json, os, re, sys
@@ -29,6 +30,20 @@ def strip_json(doc, added, prefix=""):
     if isinstance(doc.get("solver"), dict):
         doc["solver"].pop("time_s", None)
     return doc
+
+def drop_options(html, keys):
+    for key in keys:
+        html = re.sub(r"<tr><th>%s</th><td[^>]*>[^<]*</td></tr>" % re.escape(key), "", html)
+        html = re.sub(r"\n\s*&quot;%s&quot;: [^\n]*" % re.escape(key), "", html)
+    return html
+
+def added_options(before, after, case):
+    try:
+        a = json.load(open(os.path.join(before, case + ".json"))).get("options", {})
+        b = json.load(open(os.path.join(after, case + ".json"))).get("options", {})
+    except (OSError, ValueError):
+        return []
+    return sorted(set(b) - set(a))
 
 def compare_json(a_text, b_text, name, notes):
     a, b = strip_json(a_text, None), strip_json(b_text, None)
@@ -73,6 +88,11 @@ def main():
             continue
         if name.endswith((".html", ".stdout", ".stderr")):
             ma, mb = mask(a.decode(errors="replace")), mask(b.decode(errors="replace"))
+            if name.endswith(".report.html"):
+                keys = added_options(before, after, name[: -len(".report.html")])
+                mb = drop_options(mb, keys)
+                # The embedded JSON's last option loses its comma when a later one goes.
+                ma, mb = re.sub(r",(\n\s*\})", r"\1", ma), re.sub(r",(\n\s*\})", r"\1", mb)
             if ma == mb:
                 same += 1
                 continue

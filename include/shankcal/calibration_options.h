@@ -1,6 +1,11 @@
 // Every option of the whole-day calibration, with its unit and default, in one struct
-// (the style of VQF's Params). Validate() checks them all; its messages name the
-// command-line flag where there is one, else the field.
+// (the style of VQF's Params). Validate() checks them all (finite; positive spacings,
+// priors, scales and thresholds; consistency_half_span_s and min_motion_deg >= 0;
+// 0 <= min_single_axis_score < 1; step_window_count >= 5; min_informative_windows,
+// max_reweightings and threads >= 1); its messages name the `shankcal calibrate` flag
+// where there is one, else the field ("CalibrationOptions::step_window_count"). A
+// calibration JSON records every field but threads and verbose, which cannot change a
+// result (`calibrate --options-from` reads them back).
 #pragma once
 
 #include "shankcal/calibration_model.h"

@@ -973,4 +973,123 @@ TEST_F(CliTest, ProgressNeverAppearsWhenStderrIsNotATerminal) {
   EXPECT_EQ(grid.err, "");
 }
 
+// ---- reproducing a run (--options-from) ------------------------------------------------
+
+// The JSON without solver.time_s and input.command_line, the two lines a re-run may change.
+std::string WithoutTimeAndCommandLine(const std::string& text) {
+  std::istringstream in(WithoutTime(text));
+  std::string kept, line;
+  while (std::getline(in, line)) {
+    if (!Contains(line, "\"command_line\":")) kept += line + "\n";
+  }
+  return kept;
+}
+
+// A copy of the recording `from` whose gyro columns are stored as (z, x, y): read with
+// --axes=y,z,x it is the same recording, read without it a different one.
+void WriteRotatedCopy(const std::string& from, const std::string& to) {
+  Table table = ReadTable(from);
+  const std::size_t gx = table.Column("gx"), gy = table.Column("gy"), gz = table.Column("gz");
+  for (auto& row : table.rows) {
+    const std::string x = row[gx], y = row[gy], z = row[gz];
+    row[gx] = z;
+    row[gy] = x;
+    row[gz] = y;
+  }
+  WriteFile(to, WriteTable(table));
+}
+
+TEST_F(CliTest, OptionsFromReproducesTheRunByteForByte) {
+  SimulateWalk(dir_ / "walk.csv");
+  WriteRotatedCopy(dir_ / "walk.csv", dir_ / "rotated.csv");
+  const RunResult first = RunCli(
+      {"calibrate", dir_ / "rotated.csv", "--out", dir_ / "first.json", "--offset-csv",
+       dir_ / "first.csv", "--axes=y,z,x", "--knot-spacing", "300", "--bias-model", "constant",
+       "--min-step", "3", "--outlier-threshold", "4", "--smoothing", "0.5", "--no-steps",
+       "--quiet"});
+  ASSERT_EQ(first.exit_code, kOk) << Describe(first);
+  // Neither the options nor the axes are given again: both come from first.json.
+  const RunResult again =
+      RunCli({"calibrate", dir_ / "rotated.csv", "--out", dir_ / "again.json", "--offset-csv",
+              dir_ / "again.csv", "--options-from", dir_ / "first.json", "--threads", "1",
+              "--quiet"});
+  ASSERT_EQ(again.exit_code, kOk) << Describe(again);
+  EXPECT_TRUE(ReadFile(dir_ / "again.csv") == ReadFile(dir_ / "first.csv"))
+      << "the offset CSV of the re-run differs";
+  const std::string first_json = ReadFile(dir_ / "first.json");
+  const std::string again_json = ReadFile(dir_ / "again.json");
+  EXPECT_EQ(WithoutTimeAndCommandLine(again_json), WithoutTimeAndCommandLine(first_json));
+  // The re-run's command line records where its options came from.
+  EXPECT_TRUE(Contains(json::parse(again_json)["input"]["command_line"].get<std::string>(),
+                       "--options-from"));
+  // The first run's options are recorded, not the defaults.
+  const json options = json::parse(first_json)["options"];
+  EXPECT_EQ(options["knot_spacing_s"], 300.0);
+  EXPECT_EQ(options["bias_model"], "constant");
+  EXPECT_EQ(options["detect_steps"], false);
+  EXPECT_EQ(json::parse(first_json)["input"]["axes"], "y,z,x");
+}
+
+TEST_F(CliTest, FlagsGivenWithOptionsFromOverrideTheFile) {
+  SimulateWalk(dir_ / "walk.csv");
+  const RunResult first =
+      RunCli({"calibrate", dir_ / "walk.csv", "--out", dir_ / "first.json", "--knot-spacing",
+              "300", "--bias-model", "constant", "--no-steps", "--smoothing", "0.5", "--quiet"});
+  ASSERT_EQ(first.exit_code, kOk) << Describe(first);
+  const RunResult again =
+      RunCli({"calibrate", dir_ / "walk.csv", "--out", dir_ / "again.json", "--options-from",
+              dir_ / "first.json", "--knot-spacing=200", "--bias-model", "spline", "--quiet"});
+  ASSERT_EQ(again.exit_code, kOk) << Describe(again);
+  const json options = json::parse(ReadFile(dir_ / "again.json"))["options"];
+  EXPECT_EQ(options["knot_spacing_s"], 200.0);    // from the command line
+  EXPECT_EQ(options["bias_model"], "spline");     // from the command line
+  EXPECT_EQ(options["smoothing_deg_s"], 0.5);     // from the file
+  EXPECT_EQ(options["detect_steps"], false);      // from the file
+  EXPECT_EQ(options["outlier_threshold"], 4.685); // the default, recorded in the file
+}
+
+TEST_F(CliTest, MalformedOptionsFileIsBadInputNamingTheFileAndField) {
+  const std::string input = dir_ / "in.csv";
+  WriteFile(input, GoodCsv(500));
+  const std::string options_path = dir_ / "options.json";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {R"({"options": {"knot_spacing_s": "abc"}})", {"options.knot_spacing_s"}},
+      {R"({"options": {"knot_spacing_s": -5}})", {"options.knot_spacing_s", "positive"}},
+      {R"({"options": {"knot_spacing_s": 1.5}})", {"options.knot_spacing_s", "two windows"}},
+      {R"({"options": {"min_informative_windows": 0}})", {"options.min_informative_windows"}},
+      {R"({"options": {"consistency_half_span_s": -1}})", {"options.consistency_half_span_s"}},
+      {R"({"options": {"step_window_count": 12.5}})", {"options.step_window_count", "integer"}},
+      {R"({"options": {"detect_steps": 1}})", {"options.detect_steps"}},
+      {R"({"options": {"bias_model": "quadratic"}})", {"options.bias_model", "quadratic"}},
+      {R"({"options": {"threads": 4}})", {"options.threads"}},  // not recorded, so unknown
+      {R"({"options": {"frobnicate": 1}})", {"options.frobnicate"}},
+      {R"({"options": 3})", {"options"}},
+      {R"({"offset_observable": true})", {"options", "required"}},
+      {R"({"options": {}, "input": {"axes": "x,x,z"}})", {"input.axes"}},
+      {R"({"options": {}, "input": {"gyro_unit": "rpm"}})", {"input.gyro_unit"}},
+      {R"({"options": {"knot_spacing_s": 1)", {"not valid JSON"}},
+  };
+  for (const auto& [content, needles] : cases) {
+    SCOPED_TRACE(content);
+    WriteFile(options_path, content);
+    std::vector<std::string> all_needles = needles;
+    all_needles.push_back(options_path);
+    ExpectRefused("calibrate", input, kBadInput, all_needles, {"--options-from", options_path});
+  }
+  fs::remove(options_path);
+  ExpectRefused("calibrate", input, kBadInput, {options_path},
+                {"--options-from", options_path});  // no such file
+  // The options file is an input: writing over it is refused like writing over IN.csv.
+  WriteFile(dir_ / "out.json", R"({"options": {}})");
+  ExpectRefused("calibrate", input, kOutputFailure, {"--out"},
+                {"--options-from", dir_ / "out.json"});
+}
+
+// A file of epoch milliseconds (t ~ 1.7e12 s) would overflow the splines' int64 nanosecond
+// clock: refused on its line, naming column t, before any output is written.
+TEST_F(CliTest, TimeBeyondTheNanosecondClockNamesLineAndColumn) {
+  ExpectBadInput("epoch_ms.csv", ReplaceLine(GoodCsv(300), 57, "1.7e12,0.1,0.2,0.3"),
+                 {"epoch_ms.csv:57: column 't'", "t = 1.7e+12 s is beyond the +-4e9 s"});
+}
+
 }  // namespace

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "io/options_json.h"
 #include "shankcal/errors.h"
 #include "shankcal/output_files.h"
 #include "shankcal/report.h"
@@ -24,9 +25,12 @@ struct CalibrateCommand {
   std::string out_path, offset_csv_path, report_path;
   CalibrationOptions options;
   std::string bias_model = "spline";
+  std::string options_from_path;
   bool quiet = false;
+  const CLI::App* app_ = nullptr;  // to ask which flags were given
 
   void AddTo(CLI::App& app) {
+    app_ = &app;
     input.AddTo(app);
     app.add_option("--out", out_path, "Calibration JSON to write")->required();
     app.add_option("--offset-csv", offset_csv_path, "Per-window CSV to write");
@@ -61,16 +65,52 @@ struct CalibrateCommand {
     app.add_option("--threads", options.threads, "Worker threads")->capture_default_str();
     app.add_flag("--verbose", options.verbose, "Print Ceres' iterations");
     app.add_flag("--quiet", quiet, "Print nothing but errors");
+    app.add_option("--options-from", options_from_path,
+                   "Calibration JSON whose recorded options (and input.gyro_unit, input.axes) "
+                   "to run with; flags given here override them");
+  }
+
+  bool Given(const char* flag) const { return app_->count(flag) > 0; }
+
+  // --options-from: the file's options, and the flags given on the command line over them.
+  // The options that have no flag always come from the file; threads and verbose, which
+  // it does not record, from the command line.
+  void TakeOptionsFrom(const std::string& path) {
+    const RecordedRun recorded = ReadRecordedRunJson(path);
+    CalibrationOptions merged = recorded.options;
+    const CalibrationOptions& given = options;
+    if (Given("--window")) merged.windows.length_s = given.windows.length_s;
+    if (Given("--knot-spacing")) merged.knot_spacing_s = given.knot_spacing_s;
+    if (Given("--offset-random-walk")) {
+      merged.offset_random_walk_deg_sqrt_h = given.offset_random_walk_deg_sqrt_h;
+    }
+    if (Given("--bias-model")) merged.bias_model = given.bias_model;
+    if (Given("--bias-knot-spacing")) merged.bias_knot_spacing_s = given.bias_knot_spacing_s;
+    if (Given("--bias-random-walk")) {
+      merged.bias_random_walk_deg_s_sqrt_h = given.bias_random_walk_deg_s_sqrt_h;
+    }
+    if (Given("--bias-prior")) merged.bias_prior_deg_s = given.bias_prior_deg_s;
+    if (Given("--smoothing")) merged.smoothing_deg_s = given.smoothing_deg_s;
+    if (Given("--outlier-threshold")) merged.outlier_threshold = given.outlier_threshold;
+    if (Given("--min-step")) merged.min_step_deg = given.min_step_deg;
+    if (Given("--no-steps")) merged.detect_steps = given.detect_steps;
+    merged.threads = given.threads;
+    merged.verbose = given.verbose;
+    options = merged;
+    if (!Given("--gyro-unit") && recorded.gyro_unit) input.gyro_unit = *recorded.gyro_unit;
+    if (!Given("--axes") && recorded.axes) input.axes = *recorded.axes;
   }
 
   int Run(const std::string& command_line) {
-    CheckOutputPath(out_path, "--out", {input.path});
+    std::vector<std::string> inputs = {input.path};
+    if (!options_from_path.empty()) inputs.push_back(options_from_path);
+    CheckOutputPath(out_path, "--out", inputs);
     if (!offset_csv_path.empty()) {
-      CheckOutputPath(offset_csv_path, "--offset-csv", {input.path});
+      CheckOutputPath(offset_csv_path, "--offset-csv", inputs);
       if (offset_csv_path == out_path) throw UsageError("--offset-csv and --out are the same file");
     }
     if (!report_path.empty()) {
-      CheckOutputPath(report_path, "--report", {input.path});
+      CheckOutputPath(report_path, "--report", inputs);
       if (report_path == out_path || report_path == offset_csv_path) {
         throw UsageError("--report must differ from --out and --offset-csv");
       }
@@ -82,6 +122,7 @@ struct CalibrateCommand {
     } else {
       throw UsageError("--bias-model must be 'constant' or 'spline', got '" + bias_model + "'");
     }
+    if (!options_from_path.empty()) TakeOptionsFrom(options_from_path);
     options.Validate();
     CsvReadOptions read_options = input.ReadOptions(options.threads);
     read_options.keep_accel = false;  // the calibration reads the gyro only

@@ -15,11 +15,13 @@ void WindowOptions::Validate() const {
     throw UsageError("--window must be a number of seconds in [0.01, 86400], got " +
                      std::to_string(length_s));
   }
-  if (!(gap_factor > 1.0)) {
-    throw UsageError("gap factor must be greater than 1, got " + std::to_string(gap_factor));
+  // No flag sets the other two: the messages name the fields.
+  if (!(gap_factor > 1.0) || !std::isfinite(gap_factor)) {
+    throw UsageError("WindowOptions::gap_factor must be a finite number greater than 1, got " +
+                     std::to_string(gap_factor));
   }
   if (!(min_fraction > 0.0 && min_fraction <= 1.0)) {
-    throw UsageError("minimum window fraction must be in (0, 1], got " +
+    throw UsageError("WindowOptions::min_fraction must be in (0, 1], got " +
                      std::to_string(min_fraction));
   }
 }

@@ -476,6 +476,42 @@ TEST(CsvReaderErrorTest, BackwardsTimestamp) {
   EXPECT_EQ(error.column(), "t");
 }
 
+// ---- t within the nanosecond clock (kMaxAbsTimeS = 4e9 s) ---------------------------------
+
+TEST(CsvReaderTest, EpochSecondsAreWithinTheClock) {
+  const Recording epoch = ParseRecordingCsv(
+      "t,gx,gy,gz\n1.7e9,0,0,0\n1700000000.01,0,0,0\n", "epoch_seconds.csv");
+  ASSERT_EQ(epoch.size(), 2u);
+  EXPECT_DOUBLE_EQ(epoch.t_s[0], 1.7e9);
+  // The bound itself is accepted, at either end.
+  EXPECT_EQ(ParseRecordingCsv("t,gx,gy,gz\n-4e9,0,0,0\n4e9,0,0,0\n", "bounds.csv").size(), 2u);
+}
+
+TEST(CsvReaderErrorTest, EpochMillisecondsRefusedNamingLineAndColumn) {
+  // Rows 2..56 are good, so the millisecond time sits on line 57.
+  std::string text = GoodRows(55);
+  text += "1.7e12,0.1,0.2,0.3\n1.70000000001e12,0.1,0.2,0.3\n";
+  const InputError error = ParseExpectingError(text);
+  EXPECT_EQ(error.line(), 57u);
+  EXPECT_EQ(error.column(), "t");
+  EXPECT_EQ(std::string(error.what()),
+            "test.csv:57: column 't': t = 1.7e+12 s is beyond the +-4e9 s that shankcal's "
+            "nanosecond clock holds (milliseconds? epoch milliseconds?)");
+  // A file that counts epoch milliseconds from its first row is refused on line 2.
+  const InputError first = ParseExpectingError(
+      "t,gx,gy,gz\n1700000000000,0,0,0\n1700000000010,0,0,0\n");
+  EXPECT_EQ(first.line(), 2u);
+  EXPECT_EQ(first.column(), "t");
+}
+
+TEST(CsvReaderErrorTest, HugeNegativeTimeRefused) {
+  const InputError error = ParseExpectingError("t,gx,gy,gz\n-5e9,0,0,0\n-4.9e9,0,0,0\n");
+  EXPECT_EQ(error.line(), 2u);
+  EXPECT_EQ(error.column(), "t");
+  EXPECT_TRUE(Contains(error.what(), "test.csv:2: column 't': t = -5e+09 s is beyond the +-4e9 s"))
+      << error.what();
+}
+
 TEST(CsvReaderErrorTest, GyroInDegPerSecondReadAsRadPerSecond) {
   std::string text = "t,gx,gy,gz\n";
   const double gz_deg_s[] = {10, -120, 30, -310.5, 250, 5};  // largest on line 5
@@ -699,6 +735,36 @@ TEST(CsvReaderChunkTest, TheFirstProblemInFileOrderWinsAcrossChunks) {
     EXPECT_EQ(error.line(), early) << threads << " threads";
     EXPECT_TRUE(Contains(error.what(), "too few fields")) << error.what();
   }
+}
+
+TEST(CsvReaderChunkTest, TimeBeyondTheClockIsFoundInAnyChunk) {
+  // t holds 9 characters ("0000.0000"): a millisecond time of the same width, in the last
+  // of 3 chunks, where its row is still later than the previous one.
+  std::string text = LargeFile();
+  const std::size_t late = kLargeRows - 10;
+  text.replace(LineOffset(text, late), 9, "1.700e+12");
+  for (int threads : {1, 3}) {
+    const InputError error = ParseExpectingError(text, WithThreads(threads));
+    EXPECT_EQ(error.line(), late) << threads << " threads";
+    EXPECT_EQ(error.column(), "t");
+    EXPECT_TRUE(Contains(error.what(), "beyond the +-4e9 s")) << error.what();
+  }
+  // The same from disk, where the rows are read with pread.
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "shankcal_csv_reader_test_clock.csv";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+  }
+  try {
+    ReadRecordingCsv(path.string(), WithThreads(3));
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.line(), late);
+    EXPECT_EQ(error.column(), "t");
+    EXPECT_EQ(error.file(), path.string());
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(CsvReaderChunkTest, TheLargestGyroReadingIsFoundInAnyChunk) {

@@ -73,7 +73,17 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
       {"min_motion_deg", options.min_motion_deg},
       {"outlier_threshold", options.outlier_threshold},
       {"detect_steps", options.detect_steps},
-      {"min_step_deg", options.min_step_deg}};
+      {"min_step_deg", options.min_step_deg},
+      // Every other option that can change a result, so that --options-from reproduces
+      // the run (src/io/options_json.cc reads them back); threads and verbose cannot.
+      {"window_min_fraction", options.windows.min_fraction},
+      {"rest_mean_max_deg_s", options.rest_mean_max_deg_s},
+      {"consistency_half_span_s", options.consistency_half_span_s},
+      {"consistency_max_deg", options.consistency_max_deg},
+      {"step_window_count", options.step_window_count},
+      {"min_informative_windows", options.min_informative_windows},
+      {"max_reweightings", options.max_reweightings},
+      {"compute_covariance", options.compute_covariance}};
   out["offset_observable"] = result.offset_observable;
   out["windows"] = {{"total", result.windows.size()},
                     {"rest", result.rest_windows},

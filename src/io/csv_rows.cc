@@ -1,0 +1,223 @@
+// Data lines to samples (csv_rows.h): a fast path for plain decimals (plain_decimal.h),
+// std::from_chars for other numbers.
+#include "io/csv_rows.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <system_error>
+
+#include "io/csv_text.h"
+#include "io/plain_decimal.h"
+#include "shankcal/errors.h"
+
+namespace shankcal::internal::csv {
+namespace {
+
+// No body-worn gyro measures more than this (about 2900 deg/s); a larger value almost
+// always means the file is in deg/s and was read as rad/s.
+constexpr double kMaxPlausibleGyroRadS = 50.0;
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+
+// Parses one number that starts at `field`; returns the position just past it and its
+// trailing blanks, which must be a field or line end. `end` bounds the text (a line end
+// always comes first, but for the file's last line). Otherwise calls fail(what), which
+// throws. A template of this file alone, so that it is inlined into ParseLines' loop (as
+// an out-of-line call it costs about 15% of the parse).
+template <typename FailField>
+const char* ParseNumber(const char* field, const char* end, double* value,
+                        const FailField& fail) {
+  const char* p = field;
+  while (p != end && IsBlank(*p)) ++p;
+  const char* number_start = p;
+  // std::from_chars refuses a leading '+', which some loggers write.
+  if (p != end && *p == '+' && p + 1 != end &&
+      (std::isdigit(static_cast<unsigned char>(p[1])) || p[1] == '.')) {
+    ++p;
+  }
+  std::from_chars_result parsed{};
+  if (const char* fast_end = internal::ParsePlainDecimal(p, end, value)) {
+    parsed = {fast_end, std::errc()};
+  } else {
+    parsed = std::from_chars(p, end, *value);
+  }
+  const char* after = parsed.ptr;
+  if (parsed.ec == std::errc()) {
+    while (after != end && IsBlank(*after)) ++after;
+  }
+  const bool at_field_end =
+      after == end || *after == ',' || *after == '\n' || *after == '\r';
+  if (parsed.ec == std::errc() && at_field_end) {
+    if (!std::isfinite(*value)) {
+      fail("'" + Printable(std::string_view(number_start,
+                                            static_cast<std::size_t>(after - number_start))) +
+           "' is not a finite number");
+    }
+    return after;
+  }
+
+  // Something is wrong with this field: say what, quoting it.
+  const char* field_end = number_start;
+  while (field_end != end && *field_end != ',' && *field_end != '\n' && *field_end != '\r') {
+    ++field_end;
+  }
+  const std::string_view field_text = TrimBlanks(
+      std::string_view(number_start, static_cast<std::size_t>(field_end - number_start)));
+  if (field_text.empty()) fail("empty field");
+  if (parsed.ec == std::errc::result_out_of_range) {
+    fail("'" + Printable(field_text) + "' is out of range for a double");
+  }
+  fail("'" + Printable(field_text) + "' is not a number");
+  return nullptr;  // not reached: fail throws
+}
+
+}  // namespace
+
+RowParser::RowParser(std::string_view text, const std::string& name, const CsvColumns& columns,
+                     const CsvReadOptions& options)
+    : text_(text),
+      name_(name),
+      columns_(columns),
+      sensor_from_file_(options.axes.sensor_from_file()),
+      gyro_rad_s_from_file_(sensor_from_file_ *
+                            (options.gyro_unit == GyroUnit::kDegPerSecond ? kRadPerDeg : 1.0)) {}
+
+void RowParser::Fail(std::size_t line, const std::string& column,
+                     const std::string& what) const {
+  throw InputError(name_, line, column, what);
+}
+
+std::size_t RowParser::CountFields(const char* line_start, const char* end) const {
+  const char* line_end = std::find(line_start, end, '\n');
+  return 1 + static_cast<std::size_t>(std::count(line_start, line_end, ','));
+}
+
+void RowParser::FailRowLength(std::size_t line, std::size_t found_fields) const {
+  const std::vector<std::string>& names = columns_.names;
+  const std::string expected = std::to_string(names.size());
+  if (found_fields > names.size()) {
+    Fail(line, "", "too many fields: the header has " + expected + " columns, this row has " +
+                       std::to_string(found_fields));
+  }
+  Fail(line, names[found_fields],
+       "too few fields: the header has " + expected + " columns, this row has " +
+           std::to_string(found_fields));
+}
+
+void RowParser::FailTimeBeyondClock(std::size_t line, double t_s) const {
+  Fail(line, kRoleNames[kT],
+       "t = " + FormatNumber(t_s) +
+           " s is beyond the +-4e9 s that shankcal's nanosecond clock holds (milliseconds? "
+           "epoch milliseconds?)");
+}
+
+bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t block_offset,
+                           ChunkCursor& cursor, const RowDestination& out,
+                           ChunkResult& result) const {
+  const std::size_t column_count = columns_.roles.size();
+  const Role* roles = columns_.roles.data();
+  std::array<double, kRoleCount> row{};
+  // Local copies, so the loop does not reload them through the options reference.
+  const char* const end = block_end;
+
+  const char* next = block;
+  while (next != end) {
+    const char* line_start = next;
+    const std::size_t line = cursor.line;
+    // A blank line ends the data if nothing but blank lines follows; inside the data it
+    // is a broken row. (The rest of the file is looked at through text_, rarely.)
+    const char* first_visible = line_start;
+    while (first_visible != end && (IsBlank(*first_visible) || *first_visible == '\r')) {
+      ++first_visible;
+    }
+    if (first_visible == end || *first_visible == '\n') {
+      if (OnlyBlankLinesFrom(text_, block_offset + static_cast<std::size_t>(line_start - block))) {
+        return false;
+      }
+      Fail(line, "", "empty line inside the data");
+    }
+
+    const char* p = line_start;
+    for (std::size_t column = 0; column < column_count; ++column) {
+      if (column > 0) {
+        if (p == end || *p != ',') FailRowLength(line, column);
+        ++p;
+      }
+      const Role role = roles[column];
+      if (role == kIgnored) {
+        while (p != end && *p != ',' && *p != '\n' && *p != '\r') ++p;
+      } else {
+        p = ParseNumber(p, end, &row[role], [&](const std::string& what) {
+          Fail(line, columns_.names[column], what);
+        });
+      }
+    }
+    if (p != end && *p == ',') FailRowLength(line, CountFields(line_start, end));
+    if (p != end && *p == '\r') ++p;
+    if (p != end) {
+      if (*p != '\n') {
+        Fail(line, "", "stray carriage return inside the row (old Mac line ends?)");
+      }
+      ++p;
+    }
+
+    // Finite, from ParseNumber; one comparison keeps it within the nanosecond clock.
+    if (std::abs(row[kT]) > kMaxAbsTimeS) FailTimeBeyondClock(line, row[kT]);
+    if (!(row[kT] > cursor.previous_t_s)) {
+      FailTimeNotIncreasing(name_, line, row[kT], cursor.previous_t_s);
+    }
+    cursor.previous_t_s = row[kT];
+
+    for (const Role gyro : {kGx, kGy, kGz}) {
+      if (std::abs(row[gyro]) > result.largest_gyro_abs) {
+        result.largest_gyro_abs = std::abs(row[gyro]);
+        result.largest_gyro_line = line;
+        result.largest_gyro_role = gyro;
+      }
+    }
+
+    const std::size_t r = cursor.row;
+    out.t_s[r] = row[kT];
+    out.gyro_rad_s[r] = gyro_rad_s_from_file_ * Eigen::Vector3d(row[kGx], row[kGy], row[kGz]);
+    if (out.accel_m_s2 != nullptr) {
+      out.accel_m_s2[r] = sensor_from_file_ * Eigen::Vector3d(row[kAx], row[kAy], row[kAz]);
+    }
+    ++cursor.row;
+    ++result.rows;
+    ++cursor.line;
+    next = p;
+  }
+  return true;
+}
+
+void FailTimeNotIncreasing(const std::string& name, std::size_t line, double t_s,
+                           double previous_t_s) {
+  throw InputError(name, line, kRoleNames[kT],
+                   "t = " + FormatNumber(t_s) +
+                       (t_s == previous_t_s ? " repeats" : " goes back from") +
+                       " the previous row's t = " + FormatNumber(previous_t_s) +
+                       "; timestamps must be strictly increasing");
+}
+
+void CheckGyroPlausible(const std::string& name, GyroUnit unit, const ChunkResult& largest) {
+  const bool in_deg_s = unit == GyroUnit::kDegPerSecond;
+  const double largest_gyro_rad_s = largest.largest_gyro_abs * (in_deg_s ? kRadPerDeg : 1.0);
+  if (largest_gyro_rad_s <= kMaxPlausibleGyroRadS) return;
+  const std::string column = kRoleNames[largest.largest_gyro_role];
+  const std::string reading =
+      "|" + column + "| = " + FormatNumber(largest.largest_gyro_abs) + (in_deg_s ? " deg/s" : "");
+  if (in_deg_s) {
+    throw InputError(name, largest.largest_gyro_line, column,
+                     reading + " is " + FormatNumber(largest_gyro_rad_s) +
+                         " rad/s, more than any body-worn gyro measures (" +
+                         FormatNumber(kMaxPlausibleGyroRadS) +
+                         " rad/s); check the gyro unit and the columns");
+  }
+  throw InputError(name, largest.largest_gyro_line, column,
+                   reading + " exceeds " + FormatNumber(kMaxPlausibleGyroRadS) +
+                       " rad/s, more than any body-worn gyro measures: the values look like "
+                       "deg/s; if so, pass --gyro-unit deg/s");
+}
+
+}  // namespace shankcal::internal::csv

@@ -1,0 +1,224 @@
+// Reading a calibration JSON's options back (src/io/options_json.h). The keys are those
+// that CalibrationJson (src/io/result_io.cc) writes; each is checked for its type here
+// and for its range by CalibrationOptions::Validate, whose message is reported against
+// the JSON field instead of the command-line flag it names.
+#include "io/options_json.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "shankcal/axis_mapping.h"
+#include "shankcal/csv_reader.h"
+#include "shankcal/errors.h"
+
+namespace shankcal {
+namespace {
+
+using Json = nlohmann::json;
+
+class OptionsReader {
+ public:
+  explicit OptionsReader(std::string name) : name_(std::move(name)) {}
+
+  [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
+    throw InputError(name_, 0, field, what);
+  }
+
+  double Number(const Json& value, const std::string& field) const {
+    if (!value.is_number()) Fail(field, "must be a number, not " + std::string(value.type_name()));
+    const double x = value.get<double>();
+    if (!std::isfinite(x)) Fail(field, "must be finite");
+    return x;
+  }
+
+  int Integer(const Json& value, const std::string& field) const {
+    if (!value.is_number_integer()) {
+      Fail(field, "must be an integer, got " + value.dump());
+    }
+    const auto x = value.get<long long>();
+    if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
+      Fail(field, "is out of range");
+    }
+    return static_cast<int>(x);
+  }
+
+  bool Bool(const Json& value, const std::string& field) const {
+    if (!value.is_boolean()) Fail(field, "must be true or false");
+    return value.get<bool>();
+  }
+
+  std::string String(const Json& value, const std::string& field) const {
+    if (!value.is_string()) Fail(field, "must be a string, not " + std::string(value.type_name()));
+    return value.get<std::string>();
+  }
+
+ private:
+  std::string name_;
+};
+
+// One recorded option: its key under `options`, the name CalibrationOptions::Validate
+// gives it in messages (its flag, else its field), and how it is read.
+struct RecordedOption {
+  const char* key;
+  const char* validate_name;
+  std::function<void(const OptionsReader&, const Json&, const std::string&, CalibrationOptions&)>
+      read;
+};
+
+template <typename Field>
+RecordedOption NumberOption(const char* key, const char* validate_name, Field field) {
+  return {key, validate_name,
+          [field](const OptionsReader& r, const Json& v, const std::string& f,
+                  CalibrationOptions& o) { field(o) = r.Number(v, f); }};
+}
+template <typename Field>
+RecordedOption IntegerOption(const char* key, const char* validate_name, Field field) {
+  return {key, validate_name,
+          [field](const OptionsReader& r, const Json& v, const std::string& f,
+                  CalibrationOptions& o) { field(o) = r.Integer(v, f); }};
+}
+template <typename Field>
+RecordedOption BoolOption(const char* key, const char* validate_name, Field field) {
+  return {key, validate_name,
+          [field](const OptionsReader& r, const Json& v, const std::string& f,
+                  CalibrationOptions& o) { field(o) = r.Bool(v, f); }};
+}
+
+#define SHANKCAL_FIELD(member) [](CalibrationOptions& o) -> auto& { return o.member; }
+
+const std::vector<RecordedOption>& RecordedOptions() {
+  static const std::vector<RecordedOption> options = {
+      NumberOption("window_s", "--window", SHANKCAL_FIELD(windows.length_s)),
+      NumberOption("gap_factor", "WindowOptions::gap_factor", SHANKCAL_FIELD(windows.gap_factor)),
+      NumberOption("window_min_fraction", "WindowOptions::min_fraction",
+                   SHANKCAL_FIELD(windows.min_fraction)),
+      NumberOption("knot_spacing_s", "--knot-spacing", SHANKCAL_FIELD(knot_spacing_s)),
+      NumberOption("offset_random_walk_deg_sqrt_h", "--offset-random-walk",
+                   SHANKCAL_FIELD(offset_random_walk_deg_sqrt_h)),
+      {"bias_model", "--bias-model",
+       [](const OptionsReader& r, const Json& v, const std::string& f, CalibrationOptions& o) {
+         const std::string model = r.String(v, f);
+         if (model == "constant") {
+           o.bias_model = BiasModel::kConstant;
+         } else if (model == "spline") {
+           o.bias_model = BiasModel::kSpline;
+         } else {
+           r.Fail(f, "must be 'constant' or 'spline', got '" + model + "'");
+         }
+       }},
+      NumberOption("bias_knot_spacing_s", "--bias-knot-spacing",
+                   SHANKCAL_FIELD(bias_knot_spacing_s)),
+      NumberOption("bias_random_walk_deg_s_sqrt_h", "--bias-random-walk",
+                   SHANKCAL_FIELD(bias_random_walk_deg_s_sqrt_h)),
+      NumberOption("bias_prior_deg_s", "--bias-prior", SHANKCAL_FIELD(bias_prior_deg_s)),
+      NumberOption("smoothing_deg_s", "--smoothing", SHANKCAL_FIELD(smoothing_deg_s)),
+      NumberOption("rest_spread_max_deg_s", "CalibrationOptions::rest_spread_max_deg_s",
+                   SHANKCAL_FIELD(rest_spread_max_deg_s)),
+      NumberOption("rest_mean_max_deg_s", "CalibrationOptions::rest_mean_max_deg_s",
+                   SHANKCAL_FIELD(rest_mean_max_deg_s)),
+      NumberOption("min_single_axis_score", "CalibrationOptions::min_single_axis_score",
+                   SHANKCAL_FIELD(min_single_axis_score)),
+      NumberOption("min_motion_deg", "CalibrationOptions::min_motion_deg",
+                   SHANKCAL_FIELD(min_motion_deg)),
+      NumberOption("outlier_threshold", "--outlier-threshold", SHANKCAL_FIELD(outlier_threshold)),
+      NumberOption("consistency_half_span_s", "CalibrationOptions::consistency_half_span_s",
+                   SHANKCAL_FIELD(consistency_half_span_s)),
+      NumberOption("consistency_max_deg", "CalibrationOptions::consistency_max_deg",
+                   SHANKCAL_FIELD(consistency_max_deg)),
+      BoolOption("detect_steps", "--no-steps", SHANKCAL_FIELD(detect_steps)),
+      NumberOption("min_step_deg", "--min-step", SHANKCAL_FIELD(min_step_deg)),
+      IntegerOption("step_window_count", "CalibrationOptions::step_window_count",
+                    SHANKCAL_FIELD(step_window_count)),
+      IntegerOption("min_informative_windows", "CalibrationOptions::min_informative_windows",
+                    SHANKCAL_FIELD(min_informative_windows)),
+      IntegerOption("max_reweightings", "CalibrationOptions::max_reweightings",
+                    SHANKCAL_FIELD(max_reweightings)),
+      BoolOption("compute_covariance", "CalibrationOptions::compute_covariance",
+                 SHANKCAL_FIELD(compute_covariance)),
+  };
+  return options;
+}
+
+#undef SHANKCAL_FIELD
+
+// Validate's message names the option first ("--knot-spacing must be ..."): report it
+// against that option's JSON field, without the flag the file does not use.
+[[noreturn]] void FailValidation(const OptionsReader& reader, const std::string& message) {
+  for (const RecordedOption& option : RecordedOptions()) {
+    const std::string prefix = std::string(option.validate_name) + " ";
+    if (message.rfind(prefix, 0) == 0) {
+      reader.Fail(std::string("options.") + option.key, message.substr(prefix.size()));
+    }
+  }
+  reader.Fail("options", message);
+}
+
+}  // namespace
+
+RecordedRun ParseRecordedRunJson(std::string_view text, const std::string& name) {
+  const OptionsReader reader(name);
+  Json root;
+  try {
+    root = Json::parse(text.begin(), text.end());
+  } catch (const Json::parse_error& e) {
+    reader.Fail("", std::string("not valid JSON: ") + e.what());
+  }
+  if (!root.is_object()) reader.Fail("", "a calibration must be a JSON object");
+  const auto options = root.find("options");
+  if (options == root.end()) reader.Fail("options", "is required");
+  if (!options->is_object()) reader.Fail("options", "must be an object");
+
+  RecordedRun run;
+  for (const auto& [key, value] : options->items()) {
+    const std::string field = "options." + key;
+    const RecordedOption* known = nullptr;
+    for (const RecordedOption& option : RecordedOptions()) {
+      if (key == option.key) known = &option;
+    }
+    if (known == nullptr) reader.Fail(field, "is not an option of this shankcal");
+    known->read(reader, value, field, run.options);
+  }
+  try {
+    run.options.Validate();
+  } catch (const UsageError& e) {
+    FailValidation(reader, e.what());
+  }
+
+  const auto input = root.find("input");
+  if (input != root.end()) {
+    if (!input->is_object()) reader.Fail("input", "must be an object");
+    if (const auto unit = input->find("gyro_unit"); unit != input->end()) {
+      run.gyro_unit = reader.String(*unit, "input.gyro_unit");
+      try {
+        ParseGyroUnit(*run.gyro_unit);
+      } catch (const UsageError& e) {
+        reader.Fail("input.gyro_unit", e.what());
+      }
+    }
+    if (const auto axes = input->find("axes"); axes != input->end()) {
+      run.axes = reader.String(*axes, "input.axes");
+      try {
+        AxisMapping::Parse(*run.axes);
+      } catch (const UsageError& e) {
+        reader.Fail("input.axes", e.what());
+      }
+    }
+  }
+  return run;
+}
+
+RecordedRun ReadRecordedRunJson(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open options file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseRecordedRunJson(text.str(), path);
+}
+
+}  // namespace shankcal

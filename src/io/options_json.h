@@ -1,0 +1,29 @@
+// Reading back what a calibration JSON (README, "OUT.json") records of the run that wrote
+// it: its `options` object and the way its input was read (`input.gyro_unit`,
+// `input.axes`), so that `shankcal calibrate IN --options-from OUT.json` repeats the run.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "shankcal/calibration_options.h"
+
+namespace shankcal {
+
+struct RecordedRun {
+  // The default options with every key of `options` applied. A key that the file leaves
+  // out (one written before that option was recorded) keeps its default. threads and
+  // verbose are not recorded, since they cannot change a result.
+  CalibrationOptions options;
+  std::optional<std::string> gyro_unit;  // input.gyro_unit, when recorded
+  std::optional<std::string> axes;       // input.axes, when recorded
+};
+
+// Throws InputError naming `name` and the JSON field ("options.knot_spacing_s") for text
+// that is not JSON, a value of the wrong type or out of range (CalibrationOptions::
+// Validate's rules), and an unknown key under `options`.
+RecordedRun ParseRecordedRunJson(std::string_view text, const std::string& name);
+RecordedRun ReadRecordedRunJson(const std::string& path);
+
+}  // namespace shankcal
