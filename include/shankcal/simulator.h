@@ -70,6 +70,22 @@ struct GaitScenario {
   double fidget_amplitude_deg_s = 30.0;
   // Accelerometer white noise std per sample. Default: 0.02 m/s^2.
   double accel_noise_m_s2 = 0.02;
+
+  // Which gait model moves the shank: "a" (default; symmetric off-axis motion with
+  // random phase, so the STL optimum is the mount angle: src/sim/motion_model.h) or "b"
+  // (written for testing: phase-locked, coning off-axis motion, continuous heading
+  // drift; its STL optimum is tilted by a small angle that the simulator computes and
+  // adds to TRUTH's offset_deg: src/sim/gait_model_b.h). Default: "a".
+  std::string gait_model = "a";
+  // Model B only: peak-ish rate of the slow heading drift while walking (gentle curves
+  // on top of the schedule's), deg/s. Default: 3.0 deg/s.
+  double gait_b_heading_drift_deg_s = 3.0;
+  // Model B only: amplitude of the axial rotation locked to the swing (its coning with
+  // the flexion gives the mean body rate on S.x), deg. Default: 6.5 deg.
+  double gait_b_axial_coupling_deg = 6.5;
+  // Model B only: amplitude of the ab/adduction locked to the swing, deg.
+  // Default: 3.0 deg.
+  double gait_b_abduction_coupling_deg = 3.0;
 };
 
 // Truth sampled on a regular grid (TRUTH.csv rows).
@@ -80,6 +96,14 @@ struct SimulationTruth {
   std::vector<double> offset_deg;
   std::vector<Eigen::Vector3d> bias_rad_s;
   std::vector<Activity> activity;
+  // Model B only (empty for model A): the times at which each stride begins (stride
+  // phase crosses a whole number; the heel strike), s, over the whole recording. Between
+  // two of them in steady level walking the shank returns to its attitude apart from
+  // the heading change.
+  std::vector<double> stride_start_s;
+  // Model B only (0 for model A): the functional-axis tilt c, deg, that TRUTH's
+  // offset_deg includes (offset_deg = mount angle + c).
+  double functional_axis_tilt_deg = 0.0;
 };
 
 struct Simulation {

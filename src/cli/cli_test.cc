@@ -1093,3 +1093,17 @@ TEST_F(CliTest, TimeBeyondTheNanosecondClockNamesLineAndColumn) {
 }
 
 }  // namespace
+
+TEST_F(CliTest, GaitModelFlagPicksTheSecondModelAndRefusesOthers) {
+  const RunResult a = RunCli({"simulate", "--hours", "0.02", "--out", dir_ / "a.csv"});
+  const RunResult b = RunCli({"simulate", "--hours", "0.02", "--gait-model", "b", "--out",
+                              dir_ / "b.csv"});
+  ASSERT_EQ(a.exit_code, 0) << Describe(a);
+  ASSERT_EQ(b.exit_code, 0) << Describe(b);
+  EXPECT_NE(ReadFile(dir_ / "a.csv"), ReadFile(dir_ / "b.csv"));
+  const RunResult bad = RunCli({"simulate", "--hours", "0.02", "--gait-model", "c", "--out",
+                                dir_ / "c.csv"});
+  EXPECT_EQ(bad.exit_code, kUsage) << Describe(bad);
+  EXPECT_TRUE(Contains(bad.err, "--gait-model")) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "c.csv"));
+}

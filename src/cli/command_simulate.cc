@@ -22,6 +22,7 @@ struct SimulateCommand {
   double offset_deg = NAN;
   double drift_deg_per_h = NAN;
   int reseat_steps = -1;
+  std::string gait_model;
   std::string out_path, truth_path;
 
   void AddTo(CLI::App& app) {
@@ -35,6 +36,10 @@ struct SimulateCommand {
         ->check(FiniteWithin(-360.0, 360.0));
     app.add_option("--reseat-steps", reseat_steps, "Number of sudden re-seat steps")
         ->check(FiniteWithin(0.0, 1000.0));
+    app.add_option("--gait-model", gait_model,
+                   "Gait model: a (symmetric, the default) or b (phase-locked coning, "
+                   "for testing; overrides the scenario's)")
+        ->check(CLI::IsMember({"a", "b"}));
     app.add_option("--out", out_path, "Recording CSV to write")->required();
     app.add_option("--truth", truth_path, "Truth CSV to write (t,offset_deg,bx,by,bz,activity)");
   }
@@ -54,6 +59,7 @@ struct SimulateCommand {
     if (!std::isnan(offset_deg)) scenario.offset_initial_deg = offset_deg;
     if (!std::isnan(drift_deg_per_h)) scenario.offset_drift_deg_per_h = drift_deg_per_h;
     if (reseat_steps >= 0) scenario.reseat_steps = reseat_steps;
+    if (!gait_model.empty()) scenario.gait_model = gait_model;
     const Simulation simulation = SimulateGait(scenario, seed);
     WriteRecordingCsv(out_path, simulation.recording);
     if (!truth_path.empty()) WriteTruthCsv(truth_path, simulation.truth);
@@ -62,6 +68,10 @@ struct SimulateCommand {
     std::printf("simulated '%s': %zu samples, %.2f h at %.0f Hz; offset %.2f -> %.2f deg\n",
                 scenario.name.c_str(), t.size(), (t.back() - t.front()) / 3600.0,
                 scenario.sample_rate_hz, truth.offset_deg.front(), truth.offset_deg.back());
+    if (scenario.gait_model == "b") {
+      std::printf("gait model b: functional-axis tilt %.3f deg (in the truth's offset)\n",
+                  truth.functional_axis_tilt_deg);
+    }
     std::printf("wrote %s%s%s\n", out_path.c_str(), truth_path.empty() ? "" : " and ",
                 truth_path.c_str());
     return 0;

@@ -22,7 +22,10 @@ inline std::uint64_t SplitMix64(std::uint64_t x) {
 
 // Independent streams per purpose (schedule, strides, noise, ...), so that changing
 // how often one part draws does not reshuffle the others.
-enum class Stream : std::uint64_t { kPlan = 1, kStride, kEvent, kNoise, kBias, kSway };
+// kGaitB* are model B's (gait_model_b.h); model A never draws from them.
+enum class Stream : std::uint64_t {
+  kPlan = 1, kStride, kEvent, kNoise, kBias, kSway, kGaitBStride, kGaitBEvent, kGaitBDrift
+};
 
 class Random {
  public:

@@ -2,7 +2,8 @@
 //
 // The file is one JSON object whose keys are the GaitScenario field names; "bouts" is
 // an array of objects with the ActivityBout field names and "activity" spelled as in
-// TRUTH.csv ("walk", "stairs_up", ...). Absent keys keep their defaults. Unknown keys
+// TRUTH.csv ("walk", "stairs_up", ...); "gait_model" is "a" or "b". Absent keys keep
+// their defaults. Unknown keys
 // are refused, so a typo such as "offset_inital_deg" fails loudly instead of silently
 // simulating the default.
 
@@ -49,6 +50,10 @@ constexpr NumberField kNumberFields[] = {
     {"sitting_probability", &GaitScenario::sitting_probability, 0.0, 1.0},
     {"fidget_amplitude_deg_s", &GaitScenario::fidget_amplitude_deg_s, 0.0, 500.0},
     {"accel_noise_m_s2", &GaitScenario::accel_noise_m_s2, 0.0, 100.0},
+    {"gait_b_heading_drift_deg_s", &GaitScenario::gait_b_heading_drift_deg_s, -30.0, 30.0},
+    {"gait_b_axial_coupling_deg", &GaitScenario::gait_b_axial_coupling_deg, -30.0, 30.0},
+    {"gait_b_abduction_coupling_deg", &GaitScenario::gait_b_abduction_coupling_deg, -30.0,
+     30.0},
 };
 
 constexpr Activity kActivities[] = {
@@ -56,7 +61,7 @@ constexpr Activity kActivities[] = {
     Activity::kStairsDown, Activity::kRest,  Activity::kFidget};
 
 std::string KnownScenarioKeys() {
-  std::string keys = "name, description, bouts, reseat_steps";
+  std::string keys = "name, description, gait_model, bouts, reseat_steps";
   for (const NumberField& f : kNumberFields) keys += std::string(", ") + f.key;
   return keys;
 }
@@ -168,6 +173,11 @@ GaitScenario LoadScenario(const std::string& path) {
       scenario.name = reader.String(value, key);
     } else if (key == "description") {
       scenario.description = reader.String(value, key);
+    } else if (key == "gait_model") {
+      scenario.gait_model = reader.String(value, key);
+      if (scenario.gait_model != "a" && scenario.gait_model != "b") {
+        reader.Fail(key, "must be \"a\" or \"b\", got \"" + scenario.gait_model + "\"");
+      }
     } else if (key == "reseat_steps") {
       scenario.reseat_steps = reader.Count(value, key, 1000);
     } else if (key == "bouts") {

@@ -5,8 +5,10 @@
 //   gait_plan.h        the schedule (given, or a drawn daily life) as timed bouts with
 //                      motion targets and headings;
 //   stride_template.h  the sagittal swing over one stride;
-//   motion_model.h     world_from_band(t): the shank's motion, the frames, and why the
-//                      truth offset is the angle the STL criterion finds;
+//   motion_model.h     world_from_band(t) of gait model A: the shank's motion, the
+//                      frames, and why the truth offset is the angle the STL finds;
+//   gait_model_b.h     gait model B, for testing: phase-locked, coning off-axis motion
+//                      and heading drift, and why its truth offset is tilted;
 //   mounting_offset.h  theta(t): drift and re-seats;
 //   error_models.h     the gyro bias and the white noise;
 //   sim_math.h         rotations, Exp/Log on SO(3), smooth steps.
@@ -25,9 +27,13 @@
 //
 // Truth
 // -----
-// TRUTH offset_deg is theta(t) itself: the gait is designed so that the offset that the
-// STL criterion finds in level walking is the mounting angle (motion_model.h, "Why the
-// truth offset is theta(t) itself"). The bias column is the bias model's value.
+// Model A ("gait_model": "a", the default): TRUTH offset_deg is theta(t) itself: the gait
+// is designed so that the offset that the STL criterion finds in level walking is the
+// mounting angle (motion_model.h, "Why the truth offset is theta(t) itself").
+// Model B ("b", gait_model_b.h): its phase-locked off-axis motion tilts the functional
+// swing axis by a small angle c, so TRUTH offset_deg is theta(t) + c, with c computed
+// here from a long noise-free level walk of model B (FunctionalAxisTiltDeg).
+// The bias column is the bias model's value, for either model.
 
 #include "shankcal/simulator.h"
 
@@ -35,6 +41,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -43,7 +50,10 @@
 #include <Eigen/Geometry>  // cross products
 
 #include "shankcal/angles.h"
+#include "shankcal/stl.h"
+#include "shankcal/windows.h"
 #include "sim/error_models.h"
+#include "sim/gait_model_b.h"
 #include "sim/gait_plan.h"
 #include "sim/motion_model.h"
 #include "sim/mounting_offset.h"
@@ -110,6 +120,14 @@ void ValidateScenario(const GaitScenario& s) {
           "turn angles need 0 <= turn_angle_min_deg <= turn_angle_max_deg <= 360");
   Require(s.sitting_probability >= 0.0 && s.sitting_probability <= 1.0,
           "sitting_probability must be in [0, 1]");
+  Require(s.gait_model == "a" || s.gait_model == "b", "gait_model must be \"a\" or \"b\"");
+  Require(std::isfinite(s.gait_b_heading_drift_deg_s) &&
+              std::abs(s.gait_b_heading_drift_deg_s) <= 30.0 &&
+              std::isfinite(s.gait_b_axial_coupling_deg) &&
+              std::abs(s.gait_b_axial_coupling_deg) <= 30.0 &&
+              std::isfinite(s.gait_b_abduction_coupling_deg) &&
+              std::abs(s.gait_b_abduction_coupling_deg) <= 30.0,
+          "gait_b_* fields must be within +-30");
 }
 
 }  // namespace
@@ -134,18 +152,15 @@ const char* ActivityLabel(Activity activity) {
   return "unknown";
 }
 
-Simulation SimulateGait(const GaitScenario& scenario, std::uint64_t seed) {
-  ValidateScenario(scenario);
-  Random plan_rng(seed, Stream::kPlan);
-  const std::vector<ActivityBout> bouts =
-      scenario.hours > 0.0 ? DrawDailySchedule(scenario.hours, plan_rng) : scenario.bouts;
-  const std::vector<BoutPlan> plan = BuildPlan(scenario, bouts, plan_rng);
-  const OffsetModel offset(scenario, plan, plan_rng);
-  Random bias_rng(seed, Stream::kBias);
-  const BiasModel bias(scenario, bias_rng);
-  WhiteNoise noise(seed);
-  MotionModel motion(scenario, plan, seed);
+namespace {
 
+// The samples and the truth rows, driven by one motion model (MotionModel for "a",
+// GaitModelB for "b"). TRUTH offset_deg here is theta(t); SimulateGait adds model B's
+// tilt.
+template <typename Motion>
+Simulation SimulateWith(const GaitScenario& scenario, const std::vector<BoutPlan>& plan,
+                        const OffsetModel& offset, const BiasModel& bias, WhiteNoise& noise,
+                        Motion& motion) {
   const double rate_hz = scenario.sample_rate_hz;
   const double duration_s = plan.back().end_s;
   const std::size_t n = static_cast<std::size_t>(std::floor(duration_s * rate_hz + 1e-6));
@@ -211,6 +226,96 @@ Simulation SimulateGait(const GaitScenario& scenario, std::uint64_t seed) {
     truth.offset_deg.push_back(offset.OffsetRad(t) / kDegToRad);
     truth.bias_rad_s.push_back(bias.BiasRadS(t));
     truth.activity.push_back(plan[bout].activity);
+  }
+  return sim;
+}
+
+bool IsModelB(const GaitScenario& scenario) { return scenario.gait_model == "b"; }
+
+// The recording and truth with TRUTH offset_deg = theta(t) (no tilt added).
+Simulation SimulateMounted(const GaitScenario& scenario, std::uint64_t seed) {
+  Random plan_rng(seed, Stream::kPlan);
+  const std::vector<ActivityBout> bouts =
+      scenario.hours > 0.0 ? DrawDailySchedule(scenario.hours, plan_rng) : scenario.bouts;
+  const std::vector<BoutPlan> plan = BuildPlan(scenario, bouts, plan_rng);
+  const OffsetModel offset(scenario, plan, plan_rng);
+  Random bias_rng(seed, Stream::kBias);
+  const BiasModel bias(scenario, bias_rng);
+  WhiteNoise noise(seed);
+  if (IsModelB(scenario)) {
+    sim::GaitModelB motion(scenario, plan, seed);
+    Simulation result = SimulateWith(scenario, plan, offset, bias, noise, motion);
+    result.truth.stride_start_s = motion.stride_start_s();
+    return result;
+  }
+  MotionModel motion(scenario, plan, seed);
+  return SimulateWith(scenario, plan, offset, bias, noise, motion);
+}
+
+// Model B's functional-axis tilt c, deg (gait_model_b.h, "Why the truth offset is not
+// the mount angle"): the minimiser of the summed exact STL of a 600 s noise-free,
+// bias-free level walk at theta = 0 and 1.3 m/s, with a fixed seed. The scenario's own
+// gait settings (sample rate, amplitudes, variability, drift) are kept.
+double FunctionalAxisTiltDeg(const GaitScenario& scenario) {
+  constexpr double kWalk_s = 600.0;
+  constexpr double kEdge_s = 5.0;  // leave out the gait start and stop
+  constexpr std::uint64_t kTiltSeed = 0x7e11u;
+  GaitScenario level = scenario;
+  level.name = scenario.name + ":tilt";
+  level.hours = 0.0;
+  ActivityBout walk;
+  walk.activity = Activity::kWalk;
+  walk.duration_s = kWalk_s;
+  walk.speed_m_s = 1.3;
+  level.bouts = {walk};
+  level.offset_initial_deg = 0.0;
+  level.offset_drift_deg_per_h = 0.0;
+  level.reseat_steps = 0;
+  level.bias_initial_deg_s = 0.0;
+  level.bias_drift_deg_s = 0.0;
+  level.noise_density_deg_s = 0.0;
+  level.accel_noise_m_s2 = 0.0;
+  const Recording rec = SimulateMounted(level, kTiltSeed).recording;
+  std::vector<Window> windows;
+  for (const Window& w : SegmentIntoWindows(rec.t_s, WindowOptions{}).windows) {
+    if (w.t_start_s >= kEdge_s && w.t_end_s <= kWalk_s - kEdge_s) windows.push_back(w);
+  }
+  auto summed_stl = [&](double theta_deg) {
+    double sum = 0.0;
+    for (const Window& w : windows) sum += WindowStlRad(rec, w, theta_deg * kDegToRad);
+    return sum;
+  };
+  // Sweep, then refine around the best step twice.
+  double best_deg = 0.0;
+  double step_deg = 0.25;
+  double lo_deg = -20.0, hi_deg = 20.0;
+  for (int pass = 0; pass < 3; ++pass) {
+    double best_stl = std::numeric_limits<double>::infinity();
+    const int steps = static_cast<int>(std::lround((hi_deg - lo_deg) / step_deg));
+    for (int i = 0; i <= steps; ++i) {
+      const double theta_deg = lo_deg + i * step_deg;
+      const double stl = summed_stl(theta_deg);
+      if (stl < best_stl) {
+        best_stl = stl;
+        best_deg = theta_deg;
+      }
+    }
+    lo_deg = best_deg - step_deg;
+    hi_deg = best_deg + step_deg;
+    step_deg /= pass == 0 ? 10.0 : 5.0;  // 0.25, 0.025, 0.005 deg
+  }
+  return best_deg;
+}
+
+}  // namespace
+
+Simulation SimulateGait(const GaitScenario& scenario, std::uint64_t seed) {
+  ValidateScenario(scenario);
+  Simulation sim = SimulateMounted(scenario, seed);
+  if (IsModelB(scenario)) {
+    const double tilt_deg = FunctionalAxisTiltDeg(scenario);
+    sim.truth.functional_axis_tilt_deg = tilt_deg;
+    for (double& offset_deg : sim.truth.offset_deg) offset_deg += tilt_deg;
   }
   return sim;
 }
