@@ -3,6 +3,7 @@
 // "OFF.csv").
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -56,7 +57,12 @@ struct SolverReport {
 // grid cross-check and the solver's report.
 struct CalibrationResult : Calibration {
   Eigen::Vector3d bias_mean_rad_s = Eigen::Vector3d::Zero();
-  bool bias_axis_from_rest = false;  // false: the along-axis bias comes from the prior
+  // 1-sigma of bias_mean_rad_s per axis, and what decided each axis: "rest" (the rest
+  // windows carry at least 90 % of the information) or "prior" (the zero-mean prior).
+  // The STL never does: gait biases it (src/calibration/bias_estimate.h).
+  Eigen::Vector3d bias_sigma_rad_s = Eigen::Vector3d::Zero();
+  std::array<std::string, 3> bias_source = {"prior", "prior", "prior"};
+  bool bias_axis_from_rest = false;  // x and z (the flexion axis' plane) both from rest
 
   std::vector<WindowEstimate> windows;
   std::size_t rest_windows = 0, informative_windows = 0, used_windows = 0;
@@ -66,5 +72,9 @@ struct CalibrationResult : Calibration {
   CrossCheck cross_check;
   SolverReport solver;
 };
+
+// Where the bias came from, in words, for messages: "from 12 rest windows", "from the
+// zero-mean prior: the recording has no rest windows", or per axis when they differ.
+std::string BiasSourceText(const CalibrationResult& result);
 
 }  // namespace shankcal

@@ -11,7 +11,8 @@
 //   windows (path#stl-curve-typical, path#stl-curve-most-informative,
 //   path#stl-curve-rejected) and the summed objective as the whole spline is shifted
 //   (path#stl-objective-shift);
-// - the bias over time, svg#bias-plot (path#bias-x, path#bias-y, path#bias-z);
+// - the bias over time, svg#bias-plot (path#bias-x, path#bias-y, path#bias-z) with the
+//   1-sigma of its mean as bands (path#bias-sigma-band-x, -y, -z);
 // - an hour-by-hour table, table#hourly-table;
 // - inputs, options, solver and version, section#run-info (from CalibrationJson).
 // An unobservable offset still gives a report, one that says so (p#unobservable).

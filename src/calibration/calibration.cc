@@ -30,6 +30,7 @@
 
 #include <ceres/ceres.h>
 
+#include "calibration/bias_estimate.h"
 #include "calibration/offset_objective.h"
 #include "calibration/piecewise_solve.h"
 #include "calibration/problems/window_moments.h"
@@ -59,6 +60,23 @@ constexpr double kFirstFitToleranceDeg = 1e-2;
 // leave it within a fraction of a degree.
 constexpr int kFirstFitMaxReweightings = 10;
 constexpr double kFinalToleranceDeg = 1e-4;
+
+// A prior whose sigma squares to zero or infinity makes no problem Ceres can solve (a
+// random walk of 1e-300 deg/sqrt(h) once gave null costs and exit 0): refuse it first.
+void CheckPriorsAreFinite(const CalibrationOptions& options) {
+  const double offset_step_rad = options.offset_random_walk_deg_sqrt_h *
+                                 std::sqrt(options.knot_spacing_s / 3600.0) * kDegToRad;
+  const double bias_step_rad_s = options.bias_random_walk_deg_s_sqrt_h *
+                                 std::sqrt(options.bias_knot_spacing_s / 3600.0) * kDegToRad;
+  const double bias_prior_rad_s = options.bias_prior_deg_s * kDegToRad;
+  for (double sigma : {offset_step_rad, bias_step_rad_s, bias_prior_rad_s}) {
+    const double information = 1.0 / (sigma * sigma);
+    if (!std::isfinite(information) || !(information > 0.0)) {
+      throw SolverError("the priors are not finite: 1 / sigma^2 overflows double precision; "
+                        "check --offset-random-walk, --bias-random-walk and --bias-prior");
+    }
+  }
+}
 
 // The first fit's windows, as evidence for re-seat steps.
 std::vector<double> ProposeSteps(const Segmentation& segmentation, const PiecewiseSolve& solve,
@@ -123,9 +141,11 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   if (grid.size() != segmentation.windows.size()) {
     throw std::invalid_argument("grid and segmentation differ in length");
   }
+  CheckPriorsAreFinite(options);
   const WindowClasses classes = ClassifyWindows(recording, segmentation, grid, options);
   const auto& windows = segmentation.windows;
-  const SolveInputs inputs{recording, segmentation, grid, options, classes};
+  const internal::BiasEstimate bias = internal::EstimateBias(segmentation, classes, options);
+  const SolveInputs inputs{recording, segmentation, grid, options, classes, bias.bias};
 
   CalibrationResult result;
   result.bias_model = options.bias_model;
@@ -133,7 +153,9 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   result.rest_windows = classes.rest.size();
   result.saturated_windows = classes.saturated_count;
   result.informative_windows = classes.informative.size();
-  result.bias_axis_from_rest = classes.rest.size() >= 10;
+  result.bias_sigma_rad_s = bias.sigma_rad_s;
+  result.bias_source = bias.source;
+  result.bias_axis_from_rest = bias.source[0] == "rest" && bias.source[2] == "rest";
   result.windows.resize(windows.size());
   for (std::size_t w = 0; w < windows.size(); ++w) {
     WindowEstimate& e = result.windows[w];

@@ -7,15 +7,12 @@
 
 namespace shankcal::internal {
 
-CalibrationProblem::CalibrationProblem(ParameterLayout& layout, const Segmentation& segmentation,
-                                       const std::vector<std::size_t>& rest,
-                                       const CalibrationOptions& options)
+CalibrationProblem::CalibrationProblem(ParameterLayout& layout, const CalibrationOptions& options)
     : window_models_(layout.links.size()) {
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::TAKE_OWNERSHIP;
   problem_ = std::make_unique<ceres::Problem>(problem_options);
-  const auto& windows = segmentation.windows;
   auto& links = layout.links;
   auto& bias = layout.bias;
 
@@ -44,24 +41,9 @@ CalibrationProblem::CalibrationProblem(ParameterLayout& layout, const Segmentati
   }
   flush();
 
-  // Rest windows measure the bias, summed per set of bias knots (problems/priors.h).
-  for (std::size_t w : rest) {
-    RestGroup window_group;
-    std::vector<double> weights;
-    bias.Link(windows[w].t_center_s(), window_group.knots, weights);
-    if (rest_groups_.empty() || rest_groups_.back().knots != window_group.knots) {
-      rest_groups_.push_back(std::move(window_group));
-    }
-    rest_groups_.back().windows.push_back(w);
-    rest_groups_.back().knot_weights.push_back(std::move(weights));
-  }
-  rest_models_ = FixedArray<problems::RestGroupModel>(rest_groups_.size());
-  for (std::size_t g = 0; g < rest_groups_.size(); ++g) {
-    std::vector<double*> blocks;
-    for (int knot : rest_groups_[g].knots) blocks.push_back(bias.Block(knot));
-    auxiliary_blocks_.push_back(problem_->AddResidualBlock(
-        new problems::RestGroupBiasCost(&rest_models_[g], static_cast<int>(blocks.size())),
-        nullptr, blocks));
+  // The bias is estimated before (bias_estimate.h) and held here.
+  for (int j = 0; j < bias.BlockCount(); ++j) {
+    if (problem_->HasParameterBlock(bias.Block(j))) problem_->SetParameterBlockConstant(bias.Block(j));
   }
 
   // Offset smoothness: a random walk between consecutive knots of each piece.
@@ -74,22 +56,6 @@ CalibrationProblem::CalibrationProblem(ParameterLayout& layout, const Segmentati
       auxiliary_blocks_.push_back(problem_->AddResidualBlock(
           new problems::RandomWalkPrior<1>(sigma_step_rad), nullptr, knots[j].data(),
           knots[j + 1].data()));
-    }
-  }
-
-  const double bias_prior_rad_s = options.bias_prior_deg_s * kDegToRad;
-  for (int j = 0; j < bias.BlockCount(); ++j) {
-    auxiliary_blocks_.push_back(problem_->AddResidualBlock(
-        new problems::ZeroMeanPrior<3>(bias_prior_rad_s), nullptr, bias.Block(j)));
-  }
-  if (bias.model == BiasModel::kSpline) {
-    const double bias_spacing_h = options.bias_knot_spacing_s / 3600.0;
-    const double sigma_bias_step = options.bias_random_walk_deg_s_sqrt_h *
-                                   std::sqrt(bias_spacing_h) * kDegToRad;
-    for (int j = 0; j + 1 < bias.BlockCount(); ++j) {
-      auxiliary_blocks_.push_back(problem_->AddResidualBlock(
-          new problems::RandomWalkPrior<3>(sigma_bias_step), nullptr, bias.Block(j),
-          bias.Block(j + 1)));
     }
   }
 }

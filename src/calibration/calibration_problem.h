@@ -1,11 +1,13 @@
-// The Ceres problem of one solve (internal; the only place besides the covariance that
-// builds one): the informative windows' STL bounds, stacked per knot set, the rest
-// windows' bias terms, summed per bias-knot set, and the priors (problems/).
+// The Ceres problem of one offset solve (internal; the only place besides the covariance
+// that builds one): the informative windows' STL bounds, stacked per knot set, and the
+// offset's random-walk prior (problems/). The bias enters each bound at its estimate
+// (bias_estimate.h): its parameter blocks are held constant, so the STL, which gait
+// biases, never pulls on it.
 //
 // The cost functions read their window's current model (weight and moments) at every
 // evaluation, so that each reweighting changes the bound without rebuilding the problem.
-// The models live in arrays sized once here, which never grow, so a cost function's
-// pointer into them stays valid for the problem's life.
+// The models live in an array sized once here, which never grows, so a cost function's
+// pointer into it stays valid for the problem's life.
 #pragma once
 
 #include <cstddef>
@@ -37,34 +39,22 @@ class FixedArray {
   std::size_t size_ = 0;
 };
 
-// Rest windows in time order, grouped by the bias knots they blend.
-struct RestGroup {
-  std::vector<int> knots;
-  std::vector<std::size_t> windows;
-  std::vector<std::vector<double>> knot_weights;
-};
-
 class CalibrationProblem {
  public:
   // `layout` must outlive the problem: its knots are the parameter blocks.
-  CalibrationProblem(ParameterLayout& layout, const Segmentation& segmentation,
-                     const std::vector<std::size_t>& rest, const CalibrationOptions& options);
+  CalibrationProblem(ParameterLayout& layout, const CalibrationOptions& options);
 
   ceres::Problem& problem() { return *problem_; }
   // One per layout link, read by its window's cost at each evaluation.
   FixedArray<problems::WindowStlModel>& window_models() { return window_models_; }
   const FixedArray<problems::WindowStlModel>& window_models() const { return window_models_; }
-  const std::vector<RestGroup>& rest_groups() const { return rest_groups_; }
-  FixedArray<problems::RestGroupModel>& rest_models() { return rest_models_; }
 
-  // Everything but the window terms (rest terms and priors) at the current parameters.
+  // Everything but the window terms (the offset prior) at the current parameters.
   double AuxiliaryCost();
 
  private:
-  // Declared before problem_, so destroyed after the cost functions that point into them.
+  // Declared before problem_, so destroyed after the cost functions that point into it.
   FixedArray<problems::WindowStlModel> window_models_;
-  std::vector<RestGroup> rest_groups_;
-  FixedArray<problems::RestGroupModel> rest_models_;
   std::unique_ptr<ceres::Problem> problem_;
   std::vector<ceres::ResidualBlockId> auxiliary_blocks_;
 };

@@ -238,66 +238,6 @@ TEST(WindowGroupStlCost, StacksItsMembersAndPassesTheGradientChecker) {
 }
 
 // The summed rest term, against the rest windows it sums.
-TEST(RestGroupBiasCost, EqualsTheSumOverItsWindowsAndPassesTheGradientChecker) {
-  constexpr std::uint64_t kSeed = 0x7e57b1a5;
-  std::mt19937_64 rng(kSeed);
-  std::normal_distribution<double> normal(0.0, 0.01);
-  std::uniform_real_distribution<double> fraction(0.0, 1.0);
-  for (int block_count : {1, 4}) {
-    struct RestWindow { Eigen::Vector3d mean; double weight; std::vector<double> knots; };
-    std::vector<RestWindow> rest;
-    problems::RestGroupAccumulator accumulator(block_count);
-    for (int w = 0; w < 25; ++w) {
-      RestWindow window{Eigen::Vector3d(normal(rng), normal(rng), normal(rng)), 1e4 * (0.5 + fraction(rng)),
-                        block_count == 1 ? std::vector<double>{1.0}
-                                         : ToVector(UniformCubicBSpline<1>::BlendingWeights(fraction(rng)))};
-      accumulator.Add(window.mean, window.weight, window.knots);
-      rest.push_back(window);
-    }
-    const problems::RestGroupModel model = accumulator.Model();
-    const problems::RestGroupBiasCost cost(&model, block_count);
-    ExpectJacobiansMatch(cost, kSeed + static_cast<std::uint64_t>(block_count), 0.05);
-
-    // |r(x)|^2 - |r(y)|^2 equals the windows' sum at x minus at y.
-    auto direct = [&](const std::vector<Eigen::Vector3d>& knots) {
-      double sum = 0.0;
-      for (const RestWindow& window : rest) {
-        Eigen::Vector3d b = Eigen::Vector3d::Zero();
-        for (int j = 0; j < block_count; ++j) b += window.knots[j] * knots[j];
-        sum += window.weight * (window.mean - b).squaredNorm();
-      }
-      return sum;
-    };
-    auto grouped = [&](const std::vector<Eigen::Vector3d>& knots) {
-      std::vector<const double*> parameters;
-      for (const auto& knot : knots) parameters.push_back(knot.data());
-      Eigen::VectorXd residuals(3 * block_count);
-      EXPECT_TRUE(cost.Evaluate(parameters.data(), residuals.data(), nullptr));
-      return residuals.squaredNorm();
-    };
-    std::vector<Eigen::Vector3d> x(block_count), y(block_count);
-    for (int j = 0; j < block_count; ++j) {
-      x[j] = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
-      y[j] = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
-    }
-    const double expected = direct(x) - direct(y);
-    EXPECT_NEAR(grouped(x) - grouped(y), expected, 1e-9 * std::abs(expected) + 1e-12);
-  }
-}
-
-TEST(ZeroMeanPriorJacobian, ThreeDimensionsPassTheGradientChecker) {
-  constexpr std::uint64_t kSeed = 0x2e40;
-  const problems::ZeroMeanPrior<3> prior(0.0175);
-  ExpectJacobiansMatch(prior, kSeed, 0.1);
-  const double x[3] = {0.0175, -0.035, 0.0};
-  const double* parameters[1] = {x};
-  double residuals[3];
-  ASSERT_TRUE(prior.Evaluate(parameters, residuals, nullptr));
-  EXPECT_NEAR(residuals[0], 1.0, 1e-14);
-  EXPECT_NEAR(residuals[1], -2.0, 1e-14);
-  EXPECT_EQ(residuals[2], 0.0);
-}
-
 TEST(WindowAxisObservationJacobian, PassesTheGradientChecker) {
   constexpr std::uint64_t kSeed = 0xa815;
   const Eigen::Vector4d weights = UniformCubicBSpline<1>::BlendingWeights(0.37);

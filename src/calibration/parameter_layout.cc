@@ -52,6 +52,22 @@ int BiasState::BlockCount() const {
   return model == BiasModel::kConstant ? 1 : spline.knot_count();
 }
 
+BiasState MakeBiasState(const Segmentation& segmentation, const CalibrationOptions& options) {
+  const auto& windows = segmentation.windows;
+  BiasState bias;
+  bias.model = options.bias_model;
+  if (bias.model == BiasModel::kSpline) {
+    const double t_begin = windows.front().t_center_s();
+    const double t_end = windows.back().t_center_s();
+    const auto bias_spacing_ns = SecondsToNs(options.bias_knot_spacing_s);
+    const int count = UniformCubicBSpline<3>::KnotCountToCover(
+        SecondsToNs(t_begin), SecondsToNs(t_end), bias_spacing_ns);
+    bias.spline = UniformCubicBSpline<3>(SecondsToNs(t_begin), bias_spacing_ns,
+                                         std::vector<Eigen::Vector3d>(count, Eigen::Vector3d::Zero()));
+  }
+  return bias;
+}
+
 ParameterLayout::ParameterLayout(const Segmentation& segmentation,
                                  const std::vector<std::size_t>& informative,
                                  const std::vector<double>& step_times_s,
@@ -76,16 +92,7 @@ ParameterLayout::ParameterLayout(const Segmentation& segmentation,
     pieces.push_back(std::move(piece));
   }
 
-  bias.model = options.bias_model;
-  if (bias.model == BiasModel::kSpline) {
-    const double t_begin = windows.front().t_center_s();
-    const double t_end = windows.back().t_center_s();
-    const auto bias_spacing_ns = SecondsToNs(options.bias_knot_spacing_s);
-    const int count = UniformCubicBSpline<3>::KnotCountToCover(
-        SecondsToNs(t_begin), SecondsToNs(t_end), bias_spacing_ns);
-    bias.spline = UniformCubicBSpline<3>(SecondsToNs(t_begin), bias_spacing_ns,
-                                         std::vector<Eigen::Vector3d>(count, Eigen::Vector3d::Zero()));
-  }
+  bias = MakeBiasState(segmentation, options);
 
   for (std::size_t w : informative) {
     WindowLink link;

@@ -45,6 +45,9 @@ struct BiasState {
   int BlockCount() const;
 };
 
+// The bias model the options ask for, over all windows (its knots zero).
+BiasState MakeBiasState(const Segmentation& segmentation, const CalibrationOptions& options);
+
 // How one informative window ties into the parameters.
 struct WindowLink {
   std::size_t window = 0;  // index into the segmentation

@@ -20,8 +20,7 @@ namespace shankcal::internal {
 PiecewiseSolve::PiecewiseSolve(const SolveInputs& inputs, std::vector<double> step_times_s,
                                bool consistency_gate)
     : inputs_(inputs), step_times_s_(std::move(step_times_s)),
-      reweighter_(inputs.recording, inputs.segmentation, inputs.classes, inputs.options,
-                  consistency_gate) {}
+      reweighter_(inputs.recording, inputs.segmentation, inputs.options, consistency_gate) {}
 
 double PiecewiseSolve::Objective() {
   const auto& windows = inputs_.segmentation.windows;
@@ -55,9 +54,10 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg,
   } else {
     layout_->InitialiseFromGrid(inputs_.segmentation, inputs_.grid, inputs_.classes);
   }
+  layout_->bias.constant = inputs_.bias.constant;
+  layout_->bias.spline = inputs_.bias.spline;
   // After the knots have their storage for good: their addresses are the blocks.
-  problem_ = std::make_unique<CalibrationProblem>(*layout_, inputs_.segmentation,
-                                                  inputs_.classes.rest, options);
+  problem_ = std::make_unique<CalibrationProblem>(*layout_, options);
 
   // The initial parameters, to report the cost there with the final weights.
   const std::vector<double> initial = layout_->Flatten();

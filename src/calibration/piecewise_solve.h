@@ -28,6 +28,7 @@ struct SolveInputs {
   const std::vector<GridWindowResult>& grid;
   const CalibrationOptions& options;
   const WindowClasses& classes;
+  const BiasState& bias;  // estimated before the offset (bias_estimate.h), held fixed
 };
 
 class PiecewiseSolve {

@@ -14,15 +14,12 @@ namespace {
 
 // Reweightings after which the consistency gate's rejections stick.
 constexpr int kGateSettlingReweightings = 4;
-// Huber threshold on a rest window's standardised misfit.
-constexpr double kRestHuberThreshold = 2.0;
 
 }  // namespace
 
 Reweighter::Reweighter(const Recording& recording, const Segmentation& segmentation,
-                       const WindowClasses& classes, const CalibrationOptions& options,
-                       bool consistency_gate)
-    : recording_(recording), segmentation_(segmentation), classes_(classes), options_(options),
+                       const CalibrationOptions& options, bool consistency_gate)
+    : recording_(recording), segmentation_(segmentation), options_(options),
       consistency_gate_(consistency_gate), epsilon_rad_s_(options.smoothing_deg_s * kDegToRad) {}
 
 void Reweighter::Reweight(const ParameterLayout& layout, CalibrationProblem& problem) {
@@ -85,24 +82,6 @@ void Reweighter::Reweight(const ParameterLayout& layout, CalibrationProblem& pro
     }
   }
   ++reweightings_done_;
-  // Rest windows: Huber weights (threshold 2 sigma) on their mean rate's misfit, so that a
-  // misread rest window does not pull hard, then the summed models.
-  const std::vector<RestGroup>& groups = problem.rest_groups();
-  for (std::size_t g = 0; g < groups.size(); ++g) {
-    const RestGroup& group = groups[g];
-    problems::RestGroupAccumulator accumulator(static_cast<int>(group.knots.size()));
-    for (std::size_t r = 0; r < group.windows.size(); ++r) {
-      const std::size_t w = group.windows[r];
-      const double information = static_cast<double>(windows[w].step_count()) /
-                                 (classes_.rest_noise_rad_s * classes_.rest_noise_rad_s);
-      const Eigen::Vector3d misfit =
-          classes_.features[w].mean_rate_rad_s - layout.bias.At(group.knots, group.knot_weights[r]);
-      const double z = misfit.norm() * std::sqrt(information);
-      accumulator.Add(classes_.features[w].mean_rate_rad_s,
-                      HuberWeight(z, kRestHuberThreshold) * information, group.knot_weights[r]);
-    }
-    problem.rest_models()[g] = accumulator.Model();
-  }
   out.information.assign(count, 0.0);
   for (std::size_t i = 0; i < count; ++i) {
     problems::WindowStlModel& model = problem.window_models()[i];

@@ -1,7 +1,6 @@
 // One majorizer refresh (internal): at the current parameters, each informative window's
 // tangent bound (its rate moments), its own optimum theta*_w and curvature h_w, the
-// variance factor s0^2 and the robust weights; then the rest windows' Huber-weighted bias
-// models. Written into the problem's models, so the next Ceres solve minimises the new
+// variance factor s0^2 and the robust weights. Written into the problem's models, so the next Ceres solve minimises the new
 // bound (src/calibration/calibration.cc has the objective and why).
 #pragma once
 
@@ -9,7 +8,6 @@
 
 #include "calibration/calibration_problem.h"
 #include "calibration/parameter_layout.h"
-#include "estimators/window_classification.h"
 #include "shankcal/calibration_options.h"
 #include "shankcal/recording.h"
 #include "shankcal/windows.h"
@@ -31,8 +29,7 @@ class Reweighter {
   // `consistency_gate`: reject stretches that disagree with the spline as a whole. Off
   // for the first fit, where an undetected re-seat step would look like one.
   Reweighter(const Recording& recording, const Segmentation& segmentation,
-             const WindowClasses& classes, const CalibrationOptions& options,
-             bool consistency_gate);
+             const CalibrationOptions& options, bool consistency_gate);
 
   void Reweight(const ParameterLayout& layout, CalibrationProblem& problem);
   const WindowWeights& weights() const { return weights_; }
@@ -40,7 +37,6 @@ class Reweighter {
  private:
   const Recording& recording_;
   const Segmentation& segmentation_;
-  const WindowClasses& classes_;
   const CalibrationOptions& options_;
   bool consistency_gate_;
   double epsilon_rad_s_;

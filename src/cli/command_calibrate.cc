@@ -181,9 +181,11 @@ struct CalibrateCommand {
     for (const ReseatStep& step : result.steps) {
       std::printf("; re-seat step %+.2f deg at %.0f s", step.size_deg, step.t_s);
     }
-    std::printf("\nbias: (%.4f, %.4f, %.4f) deg/s%s\n", result.bias_mean_rad_s.x() * kRadToDeg,
-                result.bias_mean_rad_s.y() * kRadToDeg, result.bias_mean_rad_s.z() * kRadToDeg,
-                result.bias_axis_from_rest ? "" : " (along-axis part from the prior: no rest)");
+    const Eigen::Vector3d bias_deg_s = result.bias_mean_rad_s * kRadToDeg;
+    const Eigen::Vector3d sigma_deg_s = result.bias_sigma_rad_s * kRadToDeg;
+    std::printf("\nbias: (%.4f, %.4f, %.4f) +- (%.4f, %.4f, %.4f) deg/s, %s\n", bias_deg_s.x(),
+                bias_deg_s.y(), bias_deg_s.z(), sigma_deg_s.x(), sigma_deg_s.y(), sigma_deg_s.z(),
+                BiasSourceText(result).c_str());
     std::printf("grid cross-check: %.1f%% of informative windows within 5 deg, median "
                 "difference %+.2f deg\n",
                 100.0 * result.cross_check.within_5deg_fraction,

@@ -1,6 +1,8 @@
 // Labels of the calibration's result (include/shankcal/calibration_result.h).
 #include "shankcal/calibration_result.h"
 
+#include <string>
+
 namespace shankcal {
 
 const char* WindowRoleLabel(WindowRole role) {
@@ -11,6 +13,33 @@ const char* WindowRoleLabel(WindowRole role) {
     case WindowRole::kSaturated: return "saturated";
   }
   return "unknown";
+}
+
+std::string BiasSourceText(const CalibrationResult& result) {
+  const std::string rest = "from " + std::to_string(result.rest_windows) + " rest window" +
+                           (result.rest_windows == 1 ? "" : "s");
+  const auto& source = result.bias_source;
+  if (source[0] == source[1] && source[1] == source[2]) {
+    if (source[0] == "rest") return rest;
+    return result.rest_windows == 0
+               ? "from the zero-mean prior: the recording has no rest windows"
+               : "from the zero-mean prior: its " + std::to_string(result.rest_windows) +
+                     " rest window" + (result.rest_windows == 1 ? " says" : "s say") +
+                     " too little";
+  }
+  std::string text;
+  for (const char* wanted : {"rest", "prior"}) {
+    std::string axes;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (source[axis] != wanted) continue;
+      if (!axes.empty()) axes += ", ";
+      axes += "xyz"[axis];
+    }
+    if (axes.empty()) continue;
+    if (!text.empty()) text += "; ";
+    text += axes + (std::string(wanted) == "rest" ? " " + rest : " from the zero-mean prior");
+  }
+  return text;
 }
 
 }  // namespace shankcal

@@ -97,6 +97,8 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
     return out.dump(2) + "\n";
   }
   out["bias_rad_s"] = VectorJson(result.bias_mean_rad_s);
+  out["bias_sigma_rad_s"] = VectorJson(result.bias_sigma_rad_s);
+  out["bias_source"] = {result.bias_source[0], result.bias_source[1], result.bias_source[2]};
   out["bias_model"] = result.bias_model == BiasModel::kConstant ? "constant" : "spline";
   out["bias_along_axis_from"] = result.bias_axis_from_rest ? "rest" : "prior";
   if (result.bias_model == BiasModel::kSpline) {

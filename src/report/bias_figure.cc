@@ -53,14 +53,17 @@ std::string BiasFigure(const ReportData& d) {
   const int samples = static_cast<int>(kPlotWidthPx / 2.0);
   std::vector<Points> lines(3);
   std::vector<std::vector<double>> values(3);
+  // The 1-sigma of the mean bias, drawn as a band about each axis' curve: how well the
+  // rest windows (or, without them, only the zero-mean prior) pin it down.
+  const Eigen::Vector3d sigma_deg_s = d.result.bias_sigma_rad_s * kRadToDeg;
   double lo = 1e300, hi = -1e300;
   for (int i = 0; i <= samples; ++i) {
     const double t = d.t_begin_s + (d.t_end_s - d.t_begin_s) * i / samples;
     const Eigen::Vector3d b_deg_s = d.result.BiasRadS(t) * kRadToDeg;
     for (int c = 0; c < 3; ++c) {
       values[c].push_back(b_deg_s[c]);
-      lo = std::min(lo, b_deg_s[c]);
-      hi = std::max(hi, b_deg_s[c]);
+      lo = std::min(lo, b_deg_s[c] - sigma_deg_s[c]);
+      hi = std::max(hi, b_deg_s[c] + sigma_deg_s[c]);
     }
   }
   const double pad = std::max(0.05, 0.25 * (hi - lo));
@@ -86,7 +89,7 @@ std::string BiasFigure(const ReportData& d) {
   const char* names[3] = {"x", "y", "z"};
   std::vector<LegendEntry> legend;
   for (int c = 0; c < 3; ++c) {
-    legend.push_back({Swatch::kLine, kAxisColours[c], std::string("b") + names[c]});
+    legend.push_back({Swatch::kLine, kAxisColours[c], std::string("b") + names[c] + " \u00b11\u03c3"});
   }
   std::string rest_label = "rest-window mean rate (faint dots)";
   if (rest_outside > 0) rest_label += ", " + std::to_string(rest_outside) + " off the axis";
@@ -104,6 +107,19 @@ std::string BiasFigure(const ReportData& d) {
           "<circle cx=\"" + Px(point.first) + "\" cy=\"" + Px(f.Y(point.second)) + "\" r=\"1.5\"/>";
     }
     svg += "</g>";
+  }
+  for (int c = 0; c < 3; ++c) {
+    Points band;
+    for (int i = 0; i <= samples; ++i) {
+      const double t = d.t_begin_s + (d.t_end_s - d.t_begin_s) * i / samples;
+      band.emplace_back(f.X(d.time(t)), f.Y(values[c][i] + sigma_deg_s[c]));
+    }
+    for (int i = samples; i >= 0; --i) {
+      const double t = d.t_begin_s + (d.t_end_s - d.t_begin_s) * i / samples;
+      band.emplace_back(f.X(d.time(t)), f.Y(values[c][i] - sigma_deg_s[c]));
+    }
+    svg += std::string("<path id=\"bias-sigma-band-") + names[c] + "\" d=\"" + PolylineData(band) +
+           "Z\" fill=\"" + kAxisColours[c] + "\" fill-opacity=\"0.15\" stroke=\"none\"/>";
   }
   for (int c = 0; c < 3; ++c) {
     svg += std::string("<path id=\"bias-") + names[c] + "\" d=\"" + PolylineData(lines[c]) +

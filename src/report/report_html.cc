@@ -85,11 +85,11 @@ std::string SummaryList(const ReportData& d) {
     const Eigen::Vector3d b = r.bias_mean_rad_s * kRadToDeg;
     html += "<li><b>Gyro bias</b> (mean over the recording) (" + Fixed(b.x(), 4) + ", " +
             Fixed(b.y(), 4) + ", " + Fixed(b.z(), 4) + ") \u00b0/s, " +
-            (r.bias_model == BiasModel::kSpline ? "a spline" : "constant") +
-            "; its part along the flexion axis comes from " +
-            (r.bias_axis_from_rest ? "rest windows"
-                                   : "the zero-mean prior (the recording has no rest)") +
-            ".</li>";
+            (r.bias_model == BiasModel::kSpline ? "a spline" : "constant") + ", 1\u03c3 (" +
+            Fixed(r.bias_sigma_rad_s.x() * kRadToDeg, 4) + ", " +
+            Fixed(r.bias_sigma_rad_s.y() * kRadToDeg, 4) + ", " +
+            Fixed(r.bias_sigma_rad_s.z() * kRadToDeg, 4) + ") \u00b0/s, " +
+            Escape(BiasSourceText(r)) + " (the STL, which gait biases, is not used for it).</li>";
   }
   html += "<li><b>Windows</b> " + std::to_string(r.windows.size()) + ": " +
           std::to_string(r.informative_windows) + " informative (walking), " +
@@ -180,11 +180,11 @@ std::string BiasSection(const ReportData& d) {
   html +=
       "<figure>" + BiasFigure(d) + "<figcaption>The estimated bias b(t) per sensor axis (" +
       std::string(d.result.bias_model == BiasModel::kSpline ? "a coarse spline" : "a constant") +
-      "). The calibration reports no uncertainty for the bias, so none is drawn. The faint dots "
-      "are "
-      "the mean rates of rest windows (binned), which read the bias directly while the leg is "
-      "still; "
-      "the STL itself sees only the part across the flexion axis.</figcaption></figure></section>";
+      "), " + Escape(BiasSourceText(d.result)) +
+      ", with the 1\u03c3 of its mean as a band. The faint dots are the mean rates of rest "
+      "windows (binned), which read the bias directly while the leg is still. The STL is not "
+      "used for the bias: real gait's mean off-axis rate (coning, turning) would pass for "
+      "bias.</figcaption></figure></section>";
   return html;
 }
 

@@ -166,7 +166,7 @@ TEST(ReportTest, TagsBalanceAndEverySeriesIsThere) {
   for (const char* path_id :
        {"offset-spline", "offset-sigma-band", "flexion-rate-trace", "stl-curve-typical",
         "stl-curve-most-informative", "stl-curve-rejected", "stl-objective-shift", "bias-x",
-        "bias-y", "bias-z"}) {
+        "bias-y", "bias-z", "bias-sigma-band-x", "bias-sigma-band-y", "bias-sigma-band-z"}) {
     EXPECT_FALSE(PathData(html, path_id).empty()) << "path#" << path_id;
   }
   for (const char* id :
@@ -204,7 +204,9 @@ TEST(ReportTest, AxesHaveUnitsAndTheRunCanBeReproduced) {
   EXPECT_TRUE(Contains(html, "knot_spacing_s"));
   EXPECT_TRUE(Contains(html, "termination"));
   EXPECT_TRUE(Contains(html, "shankcal_version"));
-  EXPECT_TRUE(Contains(html, "no uncertainty for the bias"));
+  // The bias comes with its uncertainty and where it came from.
+  EXPECT_TRUE(Contains(html, "1\u03c3 of its mean as a band"));
+  EXPECT_TRUE(Contains(html, "rest window"));
 }
 
 TEST(ReportTest, HourlyTableAgreesWithTheResult) {

@@ -1,0 +1,52 @@
+// The gyro bias from the sources that gait does not bias (internal).
+//
+// Why not the STL. Real walking has a mean off-axis body rate of 6-11 deg/s (coning,
+// turning, asymmetric twist; DESIGN.md, "Measured on real gait"), and the summed STL gets
+// smaller by calling it bias: with the rest cut out of real recordings a free bias came
+// out 2-9 deg/s wrong. So the STL does not inform the bias at all: the offset is fit
+// at the bias (each window's bound is evaluated at it), but its pull on the bias is cut.
+// The bias comes from:
+//  - rest windows, each weighted by its own measured noise: a window of T seconds with
+//    per-axis noise sigma_w measures the bias to sigma_w^2 tau / T (tau, the correlation
+//    time of sway, kRestCorrelationTimeS), with Huber weights among the rest windows;
+//  - the zero-mean prior on the recording's mean bias (bias_prior_deg_s), and the bias
+//    spline's random walk.
+// These terms do not depend on theta, so the bias is one linear least-squares problem
+// (3 unknowns per bias knot), solved before the offset by iteratively reweighted least
+// squares, with its covariance in closed form.
+//
+//   minimise  sum_w rho_w I_w |m_w - b(t_w)|^2 + sum_j |b_{j+1} - b_j|^2 / s_step^2
+//             + |mean_t b(t)|^2 / s_prior^2,     I_w = min(n_w, T_w / tau) / sigma_w^2.
+//
+// The covariance of the mean bias is scaled by the a-posteriori variance factor of the
+// rest windows (at least 1), so real rest, which sways more than white noise, reports
+// the spread it shows.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "calibration/parameter_layout.h"
+#include "estimators/window_classification.h"
+#include "shankcal/calibration_options.h"
+#include "shankcal/recording.h"
+#include "shankcal/windows.h"
+
+namespace shankcal::internal {
+
+struct BiasEstimate {
+  BiasState bias;  // the estimate, in the layout the offset solve uses
+  Eigen::Vector3d mean_rad_s = Eigen::Vector3d::Zero();   // mean of b over the windows
+  Eigen::Vector3d sigma_rad_s = Eigen::Vector3d::Zero();  // 1-sigma of that mean, per axis
+  // Per axis, what decided the mean: "rest" when the rest windows carry at least 90 % of
+  // the information about it, else "prior".
+  std::array<std::string, 3> source = {"prior", "prior", "prior"};
+  int iterations = 0;
+};
+
+BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses& classes,
+                          const CalibrationOptions& options);
+
+}  // namespace shankcal::internal
