@@ -45,11 +45,6 @@ double AbductionPattern(double p, double phi1) {
          (-std::sin(kTwoPi * (p + 0.03) - phi1) - 0.25 * std::cos(2.0 * kTwoPi * p));
 }
 
-double Edge(double t_s, double edge_s, double width_s) {
-  if (width_s <= 0.0) return t_s >= edge_s ? 1.0 : 0.0;
-  return Smootherstep((t_s - edge_s) / width_s + 0.5);
-}
-
 StrideDrawB Blend(const StrideDrawB& a, const StrideDrawB& b, double w) {
   auto mix = [w](double x, double y) { return x + (y - x) * w; };
   StrideDrawB d;
@@ -145,7 +140,7 @@ Eigen::Matrix3d GaitModelB::Advance(double t_s) {
   const std::size_t first = bout_ > 0 ? bout_ - 1 : 0;
   const std::size_t last = std::min(bout_ + 1, plan_.size() - 1);
   for (std::size_t j = first; j <= last; ++j) {
-    const double w = Membership(j, t_s);
+    const double w = BoutMembership(plan_, j, t_s);
     if (w <= 0.0) continue;
     m.AddScaled(plan_[j].targets, w);
     if (plan_[j].activity != Activity::kFidget) continue;
@@ -228,13 +223,6 @@ double GaitModelB::HeelStrikeSpike(double t_s) const {
   const double tau = t_s - h.time_s;
   if (tau < 0.0 || tau > 0.3) return 0.0;
   return h.spike_m_s2 * std::exp(-tau / 0.015) * std::cos(kTwoPi * 30.0 * tau);
-}
-
-double GaitModelB::Membership(std::size_t j, double t_s) const {
-  const BoutPlan& b = plan_[j];
-  const double rise = j == 0 ? 1.0 : Edge(t_s, b.start_s, b.blend_start_s);
-  const double fall = j + 1 == plan_.size() ? 0.0 : Edge(t_s, b.end_s, b.blend_end_s);
-  return rise - fall;
 }
 
 StrideDrawB GaitModelB::DrawStride() {

@@ -125,7 +125,6 @@ class GaitModelB {
     double omega = 1.0, phase = 0.0;
   };
 
-  double Membership(std::size_t j, double t_s) const;
   StrideDrawB DrawStride();
   void StartStrike(double t_s, double gait);
   double HeadingDriftRate(double t_s) const;

@@ -240,4 +240,21 @@ std::vector<BoutPlan> BuildPlan(const GaitScenario& scenario,
   return plan;
 }
 
+namespace {
+
+// 0 before an edge at edge_s and 1 after it, easing over width_s centred on the edge.
+double Edge(double t_s, double edge_s, double width_s) {
+  if (width_s <= 0.0) return t_s >= edge_s ? 1.0 : 0.0;
+  return Smootherstep((t_s - edge_s) / width_s + 0.5);
+}
+
+}  // namespace
+
+double BoutMembership(const std::vector<BoutPlan>& plan, std::size_t j, double t_s) {
+  const BoutPlan& b = plan[j];
+  const double rise = j == 0 ? 1.0 : Edge(t_s, b.start_s, b.blend_start_s);
+  const double fall = j + 1 == plan.size() ? 0.0 : Edge(t_s, b.end_s, b.blend_end_s);
+  return rise - fall;
+}
+
 }  // namespace shankcal::sim

@@ -101,6 +101,11 @@ double HeadingWithin(const BoutPlan& bout, double tau);
 // that walking-type activity takes about 30% of the day.
 std::vector<ActivityBout> DrawDailySchedule(double hours, Random& rng);
 
+// How much bout j of `plan` is under way at t_s, in [0, 1]: its rise from the previous
+// bout and its fall into the next, each eased over that boundary's blend width, so that
+// the memberships of all bouts sum to one at every time.
+double BoutMembership(const std::vector<BoutPlan>& plan, std::size_t j, double t_s);
+
 // Turns the scenario's bouts into timed plans with motion targets and headings.
 // Draws from `rng` for turn angles, stair swing tilts, rest postures and fidgets.
 std::vector<BoutPlan> BuildPlan(const GaitScenario& scenario,

@@ -25,12 +25,6 @@ StrideDraw Blend(const StrideDraw& a, const StrideDraw& b, double weight) {
   return d;
 }
 
-// 0 before an edge at edge_s and 1 after it, easing over width_s centred on the edge.
-double Edge(double t_s, double edge_s, double width_s) {
-  if (width_s <= 0.0) return t_s >= edge_s ? 1.0 : 0.0;
-  return Smootherstep((t_s - edge_s) / width_s + 0.5);
-}
-
 // A fidget bout's rotation vector at t_s, the sum of its components.
 Eigen::Vector3d FidgetVector(const BoutPlan& b, double t_s) {
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
@@ -85,7 +79,7 @@ Eigen::Matrix3d MotionModel::Advance(double t_s) {
   const std::size_t first = bout_ > 0 ? bout_ - 1 : 0;
   const std::size_t last = std::min(bout_ + 1, plan_.size() - 1);
   for (std::size_t j = first; j <= last; ++j) {
-    const double w = Membership(j, t_s);
+    const double w = BoutMembership(plan_, j, t_s);
     if (w <= 0.0) continue;
     m.AddScaled(plan_[j].targets, w);
     if (plan_[j].activity == Activity::kFidget)
@@ -172,13 +166,6 @@ double MotionModel::HeelStrikeSpike(double t_s) const {
   const double tau = t_s - h.time_s;
   if (tau < 0.0 || tau > 0.3) return 0.0;
   return h.spike_m_s2 * std::exp(-tau / 0.02) * std::cos(kTwoPi * 25.0 * tau);
-}
-
-double MotionModel::Membership(std::size_t j, double t_s) const {
-  const BoutPlan& b = plan_[j];
-  const double rise = j == 0 ? 1.0 : Edge(t_s, b.start_s, b.blend_start_s);
-  const double fall = j + 1 == plan_.size() ? 0.0 : Edge(t_s, b.end_s, b.blend_end_s);
-  return rise - fall;
 }
 
 double MotionModel::Sway(int axis, double t_s) const {

@@ -101,9 +101,6 @@ class MotionModel {
     double omega = 1.0, phase = 0.0;
   };
 
-  // How much bout j is in force at t_s, in [0, 1]: 1 inside it, easing across its
-  // boundaries over the blend widths.
-  double Membership(std::size_t j, double t_s) const;
   // Postural sway about one axis: a sum of two slow sinusoids, in [-1, 1].
   double Sway(int axis, double t_s) const;
   StrideDraw DrawStride();
