@@ -34,8 +34,13 @@ struct OffsetSegment {
 };
 
 struct ReseatStep {
-  double t_s = 0.0;        // where the offset jumps
-  double size_deg = 0.0;   // after minus before
+  double t_s = 0.0;        // where the offset jumps: the middle of its pause, s
+  double size_deg = 0.0;   // after minus before, between the pieces' data edges next to the
+                           // pause (never extrapolated across it), deg
+  double sigma_deg = 0.0;  // its standard deviation, deg; 0 when unknown (an older file)
+  // The pause the step sits in: the end of the last informative window before it and the
+  // start of the first after it, s; both t_s when unknown (an older file).
+  double pause_begin_s = 0.0, pause_end_s = 0.0;
 };
 
 struct Calibration {

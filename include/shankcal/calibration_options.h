@@ -55,11 +55,14 @@ struct CalibrationOptions {
   double consistency_half_span_s = 10.0;
   double consistency_max_deg = 3.0;
 
-  // Re-seat step detection: the smallest step, deg (default 2.5), judged on medians of
-  // this many informative windows on each side (default 120).
+  // Re-seat step detection, in the pauses between walking bouts (gaps of 5 s or more
+  // between informative windows): the smallest step, deg (default 2.5; 1.5 found 3 false steps of
+  // 1.8-2.2 deg on 3 synthetic 2 h days), judged on the
+  // medians of up to step_window_count informative windows next to the pause on each side
+  // (at least 10; default 60) against their noise, with a BIC-like penalty.
   bool detect_steps = true;
   double min_step_deg = 2.5;
-  int step_window_count = 120;
+  int step_window_count = 60;
 
   // Fewest informative windows for the offset to count as observable. Default: 20.
   int min_informative_windows = 20;

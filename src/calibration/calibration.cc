@@ -48,7 +48,6 @@ using internal::ClassifyWindows;
 using internal::ComputeCrossCheck;
 using internal::PiecewiseSolve;
 using internal::SolveInputs;
-using internal::StepSizeRad;
 using internal::WindowClasses;
 
 // Convergence: the largest knot change in one reweighting, deg (bias: deg/s).
@@ -78,9 +77,10 @@ void CheckPriorsAreFinite(const CalibrationOptions& options) {
   }
 }
 
-// The first fit's windows, as evidence for re-seat steps.
-std::vector<double> ProposeSteps(const Segmentation& segmentation, const PiecewiseSolve& solve,
-                                 const CalibrationOptions& options) {
+// The first fit's windows, as evidence for re-seat steps in the pauses between them.
+std::vector<internal::DetectedStep> ProposeSteps(const Segmentation& segmentation,
+                                                 const PiecewiseSolve& solve,
+                                                 const CalibrationOptions& options) {
   const auto& links = solve.layout().links;
   std::vector<internal::StepEvidence> evidence(links.size());
   for (std::size_t i = 0; i < links.size(); ++i) {
@@ -88,7 +88,19 @@ std::vector<double> ProposeSteps(const Segmentation& segmentation, const Piecewi
     evidence[i] = {window.t_start_s, window.t_end_s, solve.weights().theta_star_rad[i],
                    solve.layout().ThetaAt(links[i])};
   }
-  return internal::DetectStepTimes(evidence, options.step_window_count, options.min_step_deg);
+  internal::StepDetectionOptions detection;
+  detection.side_windows = options.step_window_count;
+  detection.min_side_windows = std::min(detection.min_side_windows, options.step_window_count);
+  detection.min_step_deg = options.min_step_deg;
+  return internal::DetectSteps(evidence, detection);
+}
+
+// The refit's jump at a step, each piece evaluated at its own data edge next to the pause
+// (the end of the last window before it, the start of the first after it), so that
+// neither piece is extrapolated across the pause.
+double EdgeStepSizeRad(const internal::Piece& before, const internal::Piece& after,
+                       const internal::DetectedStep& step) {
+  return after.OffsetRadAt(step.pause_end_s) - before.OffsetRadAt(step.pause_begin_s);
 }
 
 }  // namespace
@@ -179,11 +191,14 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   auto solve = std::make_unique<PiecewiseSolve>(inputs, std::vector<double>{}, false);
   solve->Run(nullptr, kFirstFitToleranceDeg,
              std::min(options.max_reweightings, kFirstFitMaxReweightings));
-  std::vector<double> step_times;
-  if (options.detect_steps) step_times = ProposeSteps(segmentation, *solve, options);
-  // Final fit: broken at the steps, with the consistency gate. The medians only propose
-  // steps: one that the refit finds smaller than min_step_deg is taken out again.
+  std::vector<internal::DetectedStep> steps;
+  if (options.detect_steps) steps = ProposeSteps(segmentation, *solve, options);
+  // Final fit: broken at the steps (the middle of each pause), with the consistency gate.
+  // The medians only propose steps: one that the refit finds smaller than min_step_deg
+  // (between the pieces' data edges next to the pause) is taken out again.
   for (int round = 0; round < 3; ++round) {
+    std::vector<double> step_times;
+    for (const auto& step : steps) step_times.push_back(step.t_s);
     const SolverReport previous = solve->report;
     auto refit = std::make_unique<PiecewiseSolve>(inputs, step_times, true);
     refit->Run(solve.get(), kFinalToleranceDeg, options.max_reweightings);
@@ -192,15 +207,14 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
     solve->report.extrapolations += previous.extrapolations;
     solve->report.ceres_iterations += previous.ceres_iterations;
     solve->report.time_s += previous.time_s;
-    std::vector<double> kept;
+    std::vector<internal::DetectedStep> kept;
     for (std::size_t p = 1; p < solve->layout().pieces.size(); ++p) {
-      const double size_rad = StepSizeRad(solve->layout().pieces[p - 1], solve->layout().pieces[p]);
-      if (std::abs(size_rad) >= options.min_step_deg * kDegToRad) {
-        kept.push_back(step_times[p - 1]);
-      }
+      const double size_rad = EdgeStepSizeRad(solve->layout().pieces[p - 1],
+                                              solve->layout().pieces[p], steps[p - 1]);
+      if (std::abs(size_rad) >= options.min_step_deg * kDegToRad) kept.push_back(steps[p - 1]);
     }
-    if (kept.size() == step_times.size()) break;
-    step_times = kept;
+    if (kept.size() == steps.size()) break;
+    steps = kept;
   }
 
   // Results.
@@ -227,11 +241,23 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   for (OffsetSegment& segment : result.offset) {
     for (auto& knot : segment.spline_rad.mutable_knots()) knot[0] += shift_rad;
   }
+  // Each step: the refit's jump between the pieces' data edges next to the pause. Its sigma:
+  // the larger of the pieces' covariance there and the detection's (from the medians and
+  // the windows' own scatter next to the pause); the covariance alone at a short piece's
+  // end came out far too small (0.02 deg on 15-window pieces of a real recording).
   for (std::size_t p = 1; p < result.offset.size(); ++p) {
-    const double t = result.offset[p].t_begin_s;
+    const internal::DetectedStep& detected = steps[p - 1];
     ReseatStep step;
-    step.t_s = t;
-    step.size_deg = WrapHalfTurnDeg(StepSizeRad(solve->layout().pieces[p - 1], solve->layout().pieces[p]) * kRadToDeg);
+    step.t_s = result.offset[p].t_begin_s;
+    step.size_deg = WrapHalfTurnDeg(EdgeStepSizeRad(solve->layout().pieces[p - 1],
+                                                    solve->layout().pieces[p], detected) *
+                                    kRadToDeg);
+    const double sigma_before_deg = result.offset[p - 1].SigmaDeg(detected.pause_begin_s);
+    const double sigma_after_deg = result.offset[p].SigmaDeg(detected.pause_end_s);
+    step.sigma_deg = std::max(std::hypot(sigma_before_deg, sigma_after_deg),
+                              detected.sigma_rad * kRadToDeg);
+    step.pause_begin_s = detected.pause_begin_s;
+    step.pause_end_s = detected.pause_end_s;
     result.steps.push_back(step);
   }
   result.bias_constant_rad_s = solve->layout().bias.constant;

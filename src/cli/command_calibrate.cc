@@ -179,7 +179,8 @@ struct CalibrateCommand {
                 result.OffsetDeg(t_begin), result.OffsetDeg(t_end),
                 result.OffsetSigmaDeg(0.5 * (t_begin + t_end)));
     for (const ReseatStep& step : result.steps) {
-      std::printf("; re-seat step %+.2f deg at %.0f s", step.size_deg, step.t_s);
+      std::printf("; re-seat step %+.2f +- %.2f deg at %.0f s (pause %.0f-%.0f s)",
+                  step.size_deg, step.sigma_deg, step.t_s, step.pause_begin_s, step.pause_end_s);
     }
     const Eigen::Vector3d bias_deg_s = result.bias_mean_rad_s * kRadToDeg;
     const Eigen::Vector3d sigma_deg_s = result.bias_sigma_rad_s * kRadToDeg;

@@ -1,74 +1,169 @@
 // Re-seat step detection (src/estimators/step_detection.h).
+//
+// For a pause between windows j - 1 and j, with L the windows next to it before and R
+// after (up to side_windows each, within max_side_span_s, never across an accepted step):
+//
+//   size   = median(theta*_R) - median(theta*_L)
+//   s      = 1.4826 median |theta*_w - median(theta*_side(w))|      (both sides pooled)
+//   sigma^2 = pi/2 s^2 (1/n_L + 1/n_R) (1 + r) / (1 - r)
+//
+// (the variance of a median is pi/2 times the mean's; r the lag-1 correlation of the
+// deviations). The step is one more parameter, at one of C candidate pauses, so it is
+// accepted when z^2 = (size / sigma)^2 > log(n_L + n_R) + 2 log C + margin, the BIC's
+// price for it.
 #include "estimators/step_detection.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstddef>
 
 #include "core/median.h"
 #include "shankcal/angles.h"
 
 namespace shankcal::internal {
+namespace {
 
-std::vector<double> DetectStepTimes(const std::vector<StepEvidence>& windows, int side_windows,
-                                    double min_step_deg) {
-  const int n = side_windows;
-  const std::size_t count = windows.size();
-  std::vector<double> steps;
-  if (count < static_cast<std::size_t>(2 * n)) return steps;
-  std::vector<double> x(count), deviations(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    x[i] = windows[i].theta_star_rad;
-    deviations[i] = std::abs(x[i] - windows[i].theta_fit_rad);
+// Windows [begin, end) of one side, nearest the pause first in `near`, then the block
+// beyond (`far`).
+struct Side {
+  std::vector<std::size_t> near, far;
+};
+
+// Before the pause: windows first_after - 1, first_after - 2, ... down to `floor`.
+Side SideBefore(const std::vector<StepEvidence>& w, std::size_t first_after, std::size_t floor,
+                const StepDetectionOptions& options) {
+  Side side;
+  const double edge_s = w[first_after - 1].t_end_s;
+  const auto n = static_cast<std::size_t>(options.side_windows);
+  for (std::size_t i = first_after; i > floor; --i) {
+    const std::size_t k = i - 1;
+    if (side.near.size() < n) {
+      if (edge_s - w[k].t_start_s > options.max_side_span_s) break;
+      side.near.push_back(k);
+    } else if (side.far.size() < 2 * n) {
+      side.far.push_back(k);
+    } else {
+      break;
+    }
   }
-  // The jump of the medians over `side` windows on each side (fewer at the ends).
-  auto median_jump = [&](std::size_t i, std::size_t side) {
-    const std::size_t begin = i >= side ? i - side : 0;
-    const std::size_t end = std::min(count, i + side);
-    const std::vector<double> left(x.begin() + static_cast<std::ptrdiff_t>(begin),
-                                   x.begin() + static_cast<std::ptrdiff_t>(i));
-    const std::vector<double> right(x.begin() + static_cast<std::ptrdiff_t>(i),
-                                    x.begin() + static_cast<std::ptrdiff_t>(end));
-    return Median(right) - Median(left);
+  return side;
+}
+
+// After the pause: windows first_after, first_after + 1, ... up to `ceiling` (exclusive).
+Side SideAfter(const std::vector<StepEvidence>& w, std::size_t first_after, std::size_t ceiling,
+               const StepDetectionOptions& options) {
+  Side side;
+  const double edge_s = w[first_after].t_start_s;
+  const auto n = static_cast<std::size_t>(options.side_windows);
+  for (std::size_t k = first_after; k < ceiling; ++k) {
+    if (side.near.size() < n) {
+      if (w[k].t_end_s - edge_s > options.max_side_span_s) break;
+      side.near.push_back(k);
+    } else if (side.far.size() < 2 * n) {
+      side.far.push_back(k);
+    } else {
+      break;
+    }
+  }
+  return side;
+}
+
+double MedianOf(const std::vector<StepEvidence>& w, const std::vector<std::size_t>& indices) {
+  std::vector<double> x;
+  x.reserve(indices.size());
+  for (std::size_t k : indices) x.push_back(w[k].theta_star_rad);
+  return Median(std::move(x));
+}
+
+// The deviations of a side's windows from its median, in time order of `indices`.
+void AppendDeviations(const std::vector<StepEvidence>& w, const std::vector<std::size_t>& indices,
+                      double median, std::vector<double>& deviations, double& lag_sum,
+                      double& square_sum) {
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    const double d = w[indices[i]].theta_star_rad - median;
+    deviations.push_back(std::abs(d));
+    square_sum += d * d;
+    if (i > 0) lag_sum += d * (w[indices[i - 1]].theta_star_rad - median);
+  }
+}
+
+// The test of one pause, bounded by accepted steps at window indices floor and ceiling.
+// Returns false when the pause cannot be tested or the step does not persist.
+bool TestPause(const std::vector<StepEvidence>& w, std::size_t j, std::size_t floor,
+               std::size_t ceiling, double candidates, const StepDetectionOptions& options,
+               DetectedStep& step) {
+  const Side before = SideBefore(w, j, floor, options);
+  const Side after = SideAfter(w, j, ceiling, options);
+  const auto min_n = static_cast<std::size_t>(options.min_side_windows);
+  if (before.near.size() < min_n || after.near.size() < min_n) return false;
+  const double m_before = MedianOf(w, before.near);
+  const double m_after = MedianOf(w, after.near);
+  std::vector<double> deviations;
+  double lag_sum = 0.0, square_sum = 0.0;
+  AppendDeviations(w, before.near, m_before, deviations, lag_sum, square_sum);
+  AppendDeviations(w, after.near, m_after, deviations, lag_sum, square_sum);
+  const double scale = 1.4826 * Median(deviations);
+  const double r = square_sum > 0.0 ? std::clamp(lag_sum / square_sum, 0.0, 0.8) : 0.0;
+  const double n_b = static_cast<double>(before.near.size());
+  const double n_a = static_cast<double>(after.near.size());
+  step.first_after = j;
+  step.pause_begin_s = w[j - 1].t_end_s;
+  step.pause_end_s = w[j].t_start_s;
+  step.t_s = 0.5 * (step.pause_begin_s + step.pause_end_s);
+  step.size_rad = m_after - m_before;
+  step.sigma_rad = std::sqrt(0.5 * kPi * scale * scale * (1.0 / n_b + 1.0 / n_a) *
+                             (1.0 + r) / (1.0 - r));
+  step.windows_before = static_cast<int>(before.near.size());
+  step.windows_after = static_cast<int>(after.near.size());
+  step.z2 = step.sigma_rad > 0.0 ? std::pow(step.size_rad / step.sigma_rad, 2)
+                                 : (step.size_rad != 0.0 ? HUGE_VAL : 0.0);
+  step.penalty = std::log(n_b + n_a) + 2.0 * std::log(std::max(1.0, candidates)) +
+                 options.penalty_margin;
+  // Persistence: the block beyond the near windows, where there is one, must still differ
+  // from the other side by half the step, in its direction.
+  const auto persists = [&](const std::vector<std::size_t>& far, double other, double sign) {
+    if (far.size() < min_n) return true;
+    return sign * (MedianOf(w, far) - other) >= 0.5 * std::abs(step.size_rad);
   };
-  // Both scales must see different windows, so each side needs more than n windows: a
-  // short stretch at either end (a stairs bout after the last walk, say) cannot pose as
-  // a re-seat. A step closer to an end than that is left to the spline.
-  const auto side = static_cast<std::size_t>(n);
-  std::vector<double> jump(count, 0.0);
-  for (std::size_t i = side + 1; i + side < count; ++i) {
-    const double near = median_jump(i, side);
-    const double far = median_jump(i, 2 * side);
-    jump[i] = (near * far > 0.0) ? std::copysign(std::min(std::abs(near), std::abs(far)), near) : 0.0;
+  const double sign = step.size_rad >= 0.0 ? 1.0 : -1.0;
+  return persists(after.far, m_before, sign) && persists(before.far, m_after, -sign);
+}
+
+}  // namespace
+
+std::vector<DetectedStep> DetectSteps(const std::vector<StepEvidence>& windows,
+                                      const StepDetectionOptions& options) {
+  std::vector<std::size_t> pauses;  // index of the first window after each pause
+  for (std::size_t j = 1; j < windows.size(); ++j) {
+    if (windows[j].t_start_s - windows[j - 1].t_end_s >= options.min_pause_s) pauses.push_back(j);
   }
-  // The noise of a difference of two medians of n windows (a median's variance is pi/2
-  // times the mean's).
-  const double sigma = 1.4826 * Median(deviations);
-  const double threshold = std::max(min_step_deg * kDegToRad,
-                                    5.0 * 1.2533 * sigma * std::sqrt(2.0 / n));
-  for (std::size_t i = side + 1; i + side < count; ++i) {
-    if (std::abs(jump[i]) < threshold) continue;
-    bool is_peak = true;
-    for (std::size_t j = i >= static_cast<std::size_t>(n) ? i - n : 0; j < i + n && j < count; ++j) {
-      if (std::abs(jump[j]) > std::abs(jump[i]) || (std::abs(jump[j]) == std::abs(jump[i]) && j < i)) {
-        is_peak = false;
-        break;
+  const auto candidates = static_cast<double>(pauses.size());
+  std::vector<DetectedStep> accepted;
+  std::vector<std::size_t> bounds;  // first_after of the accepted steps, sorted
+  while (true) {
+    DetectedStep best;
+    bool found = false;
+    for (std::size_t j : pauses) {
+      if (std::binary_search(bounds.begin(), bounds.end(), j)) continue;
+      const auto above = std::upper_bound(bounds.begin(), bounds.end(), j);
+      const std::size_t floor = above == bounds.begin() ? 0 : *(above - 1);
+      const std::size_t ceiling = above == bounds.end() ? windows.size() : *above;
+      DetectedStep step;
+      if (!TestPause(windows, j, floor, ceiling, candidates, options, step)) continue;
+      if (step.z2 <= step.penalty) continue;
+      if (std::abs(step.size_rad) < options.min_step_deg * kDegToRad) continue;
+      if (!found || step.z2 > best.z2) {
+        best = step;
+        found = true;
       }
     }
-    if (!is_peak) continue;
-    std::size_t best = i;
-    double longest_pause_s = -1.0;
-    for (std::size_t j = std::max<std::size_t>(1, i - std::min<std::size_t>(i, 5));
-         j <= std::min(count - 1, i + 5); ++j) {
-      const double pause_s = windows[j].t_start_s - windows[j - 1].t_end_s;
-      if (pause_s > longest_pause_s) {
-        longest_pause_s = pause_s;
-        best = j;
-      }
-    }
-    steps.push_back(0.5 * (windows[best - 1].t_end_s + windows[best].t_start_s));
+    if (!found) break;
+    accepted.push_back(best);
+    bounds.insert(std::upper_bound(bounds.begin(), bounds.end(), best.first_after),
+                  best.first_after);
   }
-  return steps;
+  std::sort(accepted.begin(), accepted.end(),
+            [](const DetectedStep& a, const DetectedStep& b) { return a.t_s < b.t_s; });
+  return accepted;
 }
 
 }  // namespace shankcal::internal

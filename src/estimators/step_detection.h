@@ -1,6 +1,8 @@
-// Re-seat step detection (internal): where the windows' own optima jump and stay jumped.
+// Re-seat step detection (internal): in which pause between walking bouts the windows' own
+// optima jump, and by how much.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 namespace shankcal::internal {
@@ -13,15 +15,49 @@ struct StepEvidence {
   double theta_fit_rad = 0.0;
 };
 
-// Step times, s: where the median of the windows' own optima changes by more than
-// min_step_deg (and by more than five times the noise of a difference of two medians)
-// between the `side_windows` windows before and after, and also between the 2 x
-// side_windows windows before and after, which an excursion such as a stairs bout
-// between two stretches of walking does not. A median of 120 windows stays put under a
-// stairs bout of up to 40 windows. Each step goes into the longest pause between
-// informative windows within 5 windows of the jump, since a band is re-seated when the
-// leg is not swinging. Fewer than 2 x side_windows windows: no steps.
-std::vector<double> DetectStepTimes(const std::vector<StepEvidence>& windows, int side_windows,
-                                    double min_step_deg);
+struct StepDetectionOptions {
+  // A candidate: a gap between consecutive informative windows of at least this, s
+  // (standing, sitting, rest, a dropout). A band is re-seated when the leg is not swinging.
+  double min_pause_s = 5.0;
+  // Each side's location is the median of up to this many windows next to the pause ...
+  int side_windows = 60;
+  // ... and at least this many; fewer on either side: the pause is not tested.
+  int min_side_windows = 10;
+  // ... of those that start (or end) within this of the pause, s: a drift of 1 deg/h moves
+  // a side's median by at most 0.17 deg.
+  double max_side_span_s = 600.0;
+  // A step is accepted when z^2 = (size / sigma)^2 exceeds
+  // log(n) + 2 log(candidates) + penalty_margin (n the windows of both sides: a BIC for one
+  // more parameter, chosen among the candidates) and |size| >= min_step_deg.
+  double penalty_margin = 4.0;
+  double min_step_deg = 2.5;
+};
+
+// A step in a pause: the pieces meet at t_s, the middle of the pause.
+struct DetectedStep {
+  double t_s = 0.0;
+  double pause_begin_s = 0.0, pause_end_s = 0.0;  // end of the last window before, start of
+                                                  // the first after
+  std::size_t first_after = 0;  // index of the first window after the pause
+  double size_rad = 0.0;        // after minus before, from the windows next to the pause
+  double sigma_rad = 0.0;
+  double z2 = 0.0;              // (size / sigma)^2
+  double penalty = 0.0;         // what z2 had to exceed
+  int windows_before = 0, windows_after = 0;
+};
+
+// The steps, in time order. Each side's location is the median of theta*_w over the
+// windows next to the pause (never across another accepted step); sigma^2 = pi/2 s^2
+// (1/n_before + 1/n_after) / c, s = 1.4826 MAD of the windows' deviations from their side's
+// median (both sides pooled) and c = (1 - r) / (1 + r) for r the lag-1 correlation of those
+// deviations (clamped to [0, 0.8]): consecutive windows of real gait are not independent.
+// A pause is accepted only when the step persists: where a side has a further block of
+// windows beyond its near ones (up to 2 x side_windows more, at least min_side_windows),
+// that block's median must differ from the other side's near median in the same direction
+// by at least half the step, which a stairs bout next to the pause does not. Steps are
+// accepted greedily, the largest z2 first, and the others re-tested with blocks that stop
+// at the accepted ones.
+std::vector<DetectedStep> DetectSteps(const std::vector<StepEvidence>& windows,
+                                      const StepDetectionOptions& options);
 
 }  // namespace shankcal::internal

@@ -2,6 +2,8 @@
 // (src/estimators/step_detection.h).
 #include "estimators/step_detection.h"
 
+#include <cmath>
+#include <functional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -12,57 +14,180 @@
 namespace shankcal::internal {
 namespace {
 
-// `count` walking windows of 1 s back to back, each window's own optimum scattering by
-// `scatter_deg` about the offset `offset_deg(i)`; a pause of `pause_s` before window
-// `pause_before`.
-template <typename Offset>
-std::vector<StepEvidence> MakeEvidence(std::size_t count, Offset offset_deg, double scatter_deg,
-                                       std::size_t pause_before, double pause_s,
-                                       std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+// A bout of `windows` walking windows of 1 s back to back, then a pause of `pause_s`.
+struct Bout {
+  int windows = 0;
+  double pause_s = 0.0;
+};
+
+// What a single spline fitted through a step makes of it: the offset averaged over +-120 s.
+double FirstFitDeg(const std::function<double(double)>& offset_deg, double t) {
+  double sum = 0.0;
+  for (int k = -120; k <= 120; ++k) sum += offset_deg(t + k);
+  return sum / 241.0;
+}
+
+// The bouts' windows, each window's own optimum scattering by `scatter_deg` about the
+// offset `offset_deg(t)` (t the window's centre, s), the fit smoothing it over +-120 s.
+std::vector<StepEvidence> MakeEvidence(const std::vector<Bout>& bouts,
+                                       const std::function<double(double)>& offset_deg,
+                                       double scatter_deg, std::mt19937_64& rng) {
   std::normal_distribution<double> noise(0.0, scatter_deg * kDegToRad);
-  std::vector<StepEvidence> evidence(count);
+  std::vector<StepEvidence> evidence;
   double t = 0.0;
-  for (std::size_t i = 0; i < count; ++i) {
-    if (i == pause_before) t += pause_s;
-    evidence[i].t_start_s = t;
-    evidence[i].t_end_s = t + 1.0;
-    evidence[i].theta_fit_rad = offset_deg(i) * kDegToRad;
-    evidence[i].theta_star_rad = evidence[i].theta_fit_rad + noise(rng);
-    t += 1.0;
+  for (const Bout& bout : bouts) {
+    for (int i = 0; i < bout.windows; ++i) {
+      StepEvidence e;
+      e.t_start_s = t;
+      e.t_end_s = t + 1.0;
+      e.theta_fit_rad = FirstFitDeg(offset_deg, t + 0.5) * kDegToRad;
+      e.theta_star_rad = offset_deg(t + 0.5) * kDegToRad + noise(rng);
+      evidence.push_back(e);
+      t += 1.0;
+    }
+    t += bout.pause_s;
   }
   return evidence;
 }
 
-TEST(DetectStepTimes, FindsAFiveDegreeStepInsideThePauseWhereItHappened) {
-  const auto evidence = MakeEvidence(
-      800, [](std::size_t i) { return i < 400 ? 10.0 : 15.0; }, 2.0, 400, 12.0,
-      testing::SeedFromTestName());
-  const std::vector<double> steps = DetectStepTimes(evidence, 120, 2.5);
+// The size tests: a smallest step well below 3 degrees, so that it does not cut the
+// distribution of the sizes they measure.
+StepDetectionOptions SizeOptions() {
+  StepDetectionOptions options;
+  options.min_step_deg = 1.5;
+  return options;
+}
+
+// 30 windows, a 12 s pause starting at 30 s, 30 windows: the pause is (30, 42) s.
+const std::vector<Bout> kOnePause = {{30, 12.0}, {30, 0.0}};
+constexpr double kStepDeg = 3.0;
+double StepAfterThePause(double t) { return t > 36.0 ? 10.0 + kStepDeg : 10.0; }
+
+// A step-free day's bouts: 600 windows in bouts of 20-120, pauses of 5-60 s.
+std::vector<Bout> RandomBouts(std::mt19937_64& rng) {
+  std::uniform_int_distribution<int> length(20, 120);
+  std::uniform_real_distribution<double> pause(5.0, 60.0);
+  std::vector<Bout> bouts;
+  for (int total = 0; total < 600;) {
+    bouts.push_back({length(rng), pause(rng)});
+    total += bouts.back().windows;
+  }
+  return bouts;
+}
+
+TEST(DetectSteps, FindsAThreeDegreeStepInsideItsPause) {
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  const auto evidence = MakeEvidence(kOnePause, StepAfterThePause, 2.0, rng);
+  const auto steps = DetectSteps(evidence, StepDetectionOptions{});
   ASSERT_EQ(steps.size(), 1u);
-  EXPECT_GT(steps[0], evidence[399].t_end_s);
-  EXPECT_LT(steps[0], evidence[400].t_start_s);
+  EXPECT_DOUBLE_EQ(steps[0].pause_begin_s, 30.0);
+  EXPECT_DOUBLE_EQ(steps[0].pause_end_s, 42.0);
+  EXPECT_DOUBLE_EQ(steps[0].t_s, 36.0);
 }
 
-TEST(DetectStepTimes, FindsNoStepInAStepFreeRecording) {
-  const auto evidence = MakeEvidence(
-      1000, [](std::size_t) { return -20.0; }, 2.0, 500, 30.0, testing::SeedFromTestName());
-  EXPECT_TRUE(DetectStepTimes(evidence, 120, 2.5).empty());
+TEST(DetectSteps, EstimatesTheStepSizeWithinThreeQuartersOfADegreeInMostRecords) {
+  // The difference of two medians of 30 windows of 2 degrees scatter has a sigma of 0.65
+  // degrees: 75 % of records within 0.75 degrees. (The calibration's refit of the pieces
+  // then uses every window of each piece.)
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  int within = 0, found = 0;
+  for (int record = 0; record < 200; ++record) {
+    const auto evidence = MakeEvidence(kOnePause, StepAfterThePause, 2.0, rng);
+    const auto steps = DetectSteps(evidence, SizeOptions());
+    if (steps.size() != 1) continue;
+    ++found;
+    if (std::abs(steps[0].size_rad * kRadToDeg - kStepDeg) <= 0.75) ++within;
+  }
+  EXPECT_GE(within, 140) << within << " of " << found << " found";
 }
 
-TEST(DetectStepTimes, IgnoresAStairsBoutBetweenTwoStretchesOfLevelWalking) {
-  // 40 windows at +7 degrees, then level again: an excursion, not a re-seat.
-  const auto evidence = MakeEvidence(
-      800, [](std::size_t i) { return i >= 380 && i < 420 ? 7.0 : 0.0; }, 2.0, 0, 0.0,
-      testing::SeedFromTestName());
-  EXPECT_TRUE(DetectStepTimes(evidence, 120, 2.5).empty());
+TEST(DetectSteps, SigmaCoversTheSizeError) {
+  // Over 200 seeded records: RMS(error / sigma) near 1, and no error beyond 4 sigma.
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  double sum_z2 = 0.0;
+  int found = 0;
+  for (int record = 0; record < 200; ++record) {
+    const auto evidence = MakeEvidence(kOnePause, StepAfterThePause, 2.0, rng);
+    const auto steps = DetectSteps(evidence, SizeOptions());
+    if (steps.size() != 1) continue;
+    ++found;
+    const double z = (steps[0].size_rad * kRadToDeg - kStepDeg) / (steps[0].sigma_rad * kRadToDeg);
+    EXPECT_LT(std::abs(z), 4.0) << "record " << record;
+    sum_z2 += z * z;
+  }
+  ASSERT_GT(found, 180);
+  const double rms_z = std::sqrt(sum_z2 / found);
+  EXPECT_GT(rms_z, 0.6);
+  EXPECT_LT(rms_z, 1.3);
 }
 
-TEST(DetectStepTimes, NeedsMoreThanTheSideWindowsOnEachSide) {
+TEST(DetectSteps, FindsAStepInFewerThanTwoPercentOfStepFreeRecords) {
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  int with_steps = 0;
+  for (int record = 0; record < 200; ++record) {
+    const auto evidence = MakeEvidence(RandomBouts(rng), [](double) { return -20.0; }, 2.0, rng);
+    if (!DetectSteps(evidence, StepDetectionOptions{}).empty()) ++with_steps;
+  }
+  EXPECT_LT(with_steps, 4) << with_steps << " of 200 step-free records";
+}
+
+TEST(DetectSteps, FindsNoStepAtAStairsBoutBetweenTwoPauses) {
+  // Level walking, a pause, 40 stairs windows 7 degrees off, a pause, level walking: an
+  // excursion next to both pauses, not a re-seat.
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  const std::vector<Bout> bouts = {{300, 12.0}, {40, 12.0}, {300, 0.0}};
+  const auto evidence =
+      MakeEvidence(bouts, [](double t) { return t > 312.0 && t < 352.0 ? 7.0 : 0.0; }, 2.0, rng);
+  EXPECT_TRUE(DetectSteps(evidence, StepDetectionOptions{}).empty());
+}
+
+TEST(DetectSteps, FindsNoStepInATwoDegreePerHourRamp) {
+  // Two hours of 30-window bouts every 4 minutes while the offset drifts by 4 degrees.
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  const std::vector<Bout> bouts(30, Bout{30, 210.0});
+  for (int record = 0; record < 20; ++record) {
+    const auto evidence = MakeEvidence(bouts, [](double t) { return 2.0 * t / 3600.0; }, 2.0, rng);
+    EXPECT_TRUE(DetectSteps(evidence, StepDetectionOptions{}).empty()) << "record " << record;
+  }
+}
+
+TEST(DetectSteps, TakesTheSizeFromTheWindowsNextToALongGap) {
+  // Walking drifts at 20 deg/h before and after a 2 h gap; the band was re-seated by 3
+  // degrees in it. Extrapolating either side's trend to the middle of the gap would add 20
+  // degrees; the windows next to the gap differ by the step (and 20 s of drift).
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  const std::vector<Bout> bouts = {{60, 7200.0}, {60, 0.0}};
   const auto evidence = MakeEvidence(
-      200, [](std::size_t i) { return i < 100 ? 0.0 : 10.0; }, 1.0, 100, 12.0,
-      testing::SeedFromTestName());
-  EXPECT_TRUE(DetectStepTimes(evidence, 120, 2.5).empty());
+      bouts, [](double t) { return 20.0 * (t < 60.0 ? t : t - 7200.0) / 3600.0 + (t > 60.0 ? kStepDeg : 0.0); },
+      1.0, rng);
+  const auto steps = DetectSteps(evidence, StepDetectionOptions{});
+  ASSERT_EQ(steps.size(), 1u);
+  EXPECT_NEAR(steps[0].size_rad * kRadToDeg, kStepDeg, 0.75);
+  EXPECT_DOUBLE_EQ(steps[0].pause_begin_s, 60.0);
+  EXPECT_DOUBLE_EQ(steps[0].pause_end_s, 7260.0);
+}
+
+TEST(DetectSteps, NeedsTenWindowsOnEachSide) {
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  const auto evidence = MakeEvidence({{9, 12.0}, {200, 0.0}},
+                                     [](double t) { return t < 15.0 ? 0.0 : 10.0; }, 1.0, rng);
+  EXPECT_TRUE(DetectSteps(evidence, StepDetectionOptions{}).empty());
+}
+
+TEST(DetectSteps, FindsTwoStepsInTwoPauses) {
+  // Five minutes apart: each far block (up to 120 windows beyond the near 60) sees the
+  // same level as its near one. (Two steps back and forth within a few minutes look like
+  // an excursion, and are not found.)
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  const std::vector<Bout> bouts = {{300, 20.0}, {300, 20.0}, {300, 0.0}};
+  const auto evidence = MakeEvidence(
+      bouts, [](double t) { return t < 310.0 ? 0.0 : (t < 630.0 ? 4.0 : 1.0); }, 2.0, rng);
+  const auto steps = DetectSteps(evidence, StepDetectionOptions{});
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_DOUBLE_EQ(steps[0].t_s, 310.0);
+  EXPECT_DOUBLE_EQ(steps[1].t_s, 630.0);
+  EXPECT_NEAR(steps[0].size_rad * kRadToDeg, 4.0, 0.75);
+  EXPECT_NEAR(steps[1].size_rad * kRadToDeg, -3.0, 0.75);
 }
 
 }  // namespace

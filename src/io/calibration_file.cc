@@ -150,6 +150,19 @@ void ReadSteps(const CalibrationReader& reader, const Json& root, CalibrationFil
     ReseatStep step;
     step.t_s = reader.Number(reader.Member((*it)[i], where, "t_s"), where + ".t_s");
     step.size_deg = reader.Number(reader.Member((*it)[i], where, "size_deg"), where + ".size_deg");
+    // Optional (files from before they were written): sigma 0, the pause at t_s.
+    const Json& value = (*it)[i];
+    const auto optional = [&](const char* key, double fallback) {
+      const auto found = value.find(key);
+      return found == value.end() ? fallback : reader.Number(*found, where + "." + key);
+    };
+    step.sigma_deg = optional("sigma_deg", 0.0);
+    if (step.sigma_deg < 0.0) reader.Fail(where + ".sigma_deg", "must not be negative");
+    step.pause_begin_s = optional("pause_begin_s", step.t_s);
+    step.pause_end_s = optional("pause_end_s", step.t_s);
+    if (step.pause_end_s < step.pause_begin_s) {
+      reader.Fail(where + ".pause_end_s", "is before pause_begin_s");
+    }
     file.steps.push_back(step);
   }
 }

@@ -133,7 +133,11 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
                    {"segments", segments}};
   json steps = json::array();
   for (const ReseatStep& step : result.steps) {
-    steps.push_back({{"t_s", step.t_s}, {"size_deg", step.size_deg}});
+    steps.push_back({{"t_s", step.t_s},
+                     {"size_deg", step.size_deg},
+                     {"sigma_deg", step.sigma_deg},
+                     {"pause_begin_s", step.pause_begin_s},
+                     {"pause_end_s", step.pause_end_s}});
   }
   out["steps"] = steps;
   json spans = json::array();
