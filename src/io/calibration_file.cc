@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "io/json_fields.h"
 #include "shankcal/angles.h"
 #include "shankcal/errors.h"
 
@@ -17,55 +18,10 @@ namespace {
 
 using Json = nlohmann::json;
 
-
-class CalibrationReader {
+// The calibration file's fields, and the check that its knot times agree.
+class CalibrationReader : public JsonFieldReader {
  public:
-  explicit CalibrationReader(std::string name) : name_(std::move(name)) {}
-
-  [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
-    throw InputError(name_, 0, field, what);
-  }
-
-  const Json& Member(const Json& object, const std::string& parent, const char* key) const {
-    const std::string field = Join(parent, key);
-    if (!object.is_object()) Fail(parent, "must be an object, not " + TypeName(object));
-    const auto it = object.find(key);
-    if (it == object.end()) Fail(field, "is required");
-    return *it;
-  }
-
-  double Number(const Json& value, const std::string& field) const {
-    if (!value.is_number()) Fail(field, "must be a number, not " + TypeName(value));
-    const double x = value.get<double>();
-    if (!std::isfinite(x)) Fail(field, "must be finite");
-    return x;
-  }
-
-  double PositiveNumber(const Json& value, const std::string& field) const {
-    const double x = Number(value, field);
-    if (!(x > 0.0)) Fail(field, "must be positive");
-    return x;
-  }
-
-  std::vector<double> Numbers(const Json& value, const std::string& field) const {
-    if (!value.is_array()) Fail(field, "must be an array of numbers, not " + TypeName(value));
-    std::vector<double> numbers;
-    for (std::size_t i = 0; i < value.size(); ++i) {
-      numbers.push_back(Number(value[i], field + "[" + std::to_string(i) + "]"));
-    }
-    return numbers;
-  }
-
-  Eigen::Vector3d Vector3(const Json& value, const std::string& field) const {
-    const std::vector<double> numbers = Numbers(value, field);
-    if (numbers.size() != 3) Fail(field, "must hold 3 numbers (x, y, z)");
-    return {numbers[0], numbers[1], numbers[2]};
-  }
-
-  std::string String(const Json& value, const std::string& field) const {
-    if (!value.is_string()) Fail(field, "must be a string, not " + TypeName(value));
-    return value.get<std::string>();
-  }
+  using JsonFieldReader::JsonFieldReader;
 
   // knot_times_s is redundant with start and spacing; when present it must agree, which
   // catches a hand-edited file whose knots no longer mean what their times say.
@@ -88,14 +44,6 @@ class CalibrationReader {
       }
     }
   }
-
-  static std::string Join(const std::string& parent, const std::string& key) {
-    return parent.empty() ? key : parent + "." + key;
-  }
-
- private:
-  static std::string TypeName(const Json& value) { return value.type_name(); }
-  std::string name_;
 };
 
 OffsetSegment ReadSegment(const CalibrationReader& reader, const Json& value,

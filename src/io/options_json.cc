@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/json_fields.h"
 #include "shankcal/axis_mapping.h"
 #include "shankcal/csv_reader.h"
 #include "shankcal/errors.h"
@@ -22,45 +23,7 @@ namespace {
 
 using Json = nlohmann::json;
 
-class OptionsReader {
- public:
-  explicit OptionsReader(std::string name) : name_(std::move(name)) {}
-
-  [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
-    throw InputError(name_, 0, field, what);
-  }
-
-  double Number(const Json& value, const std::string& field) const {
-    if (!value.is_number()) Fail(field, "must be a number, not " + std::string(value.type_name()));
-    const double x = value.get<double>();
-    if (!std::isfinite(x)) Fail(field, "must be finite");
-    return x;
-  }
-
-  int Integer(const Json& value, const std::string& field) const {
-    if (!value.is_number_integer()) {
-      Fail(field, "must be an integer, got " + value.dump());
-    }
-    const auto x = value.get<long long>();
-    if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
-      Fail(field, "is out of range");
-    }
-    return static_cast<int>(x);
-  }
-
-  bool Bool(const Json& value, const std::string& field) const {
-    if (!value.is_boolean()) Fail(field, "must be true or false");
-    return value.get<bool>();
-  }
-
-  std::string String(const Json& value, const std::string& field) const {
-    if (!value.is_string()) Fail(field, "must be a string, not " + std::string(value.type_name()));
-    return value.get<std::string>();
-  }
-
- private:
-  std::string name_;
-};
+using OptionsReader = JsonFieldReader;
 
 // One recorded option: its key under `options`, the name CalibrationOptions::Validate
 // gives it in messages (its flag, else its field), and how it is read.

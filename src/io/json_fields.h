@@ -1,0 +1,92 @@
+// Reading fields of a JSON file with messages that name the file and the field's path
+// ("offset.segments[1].start_s"), shared by the calibration and options readers
+// (internal): every value is checked for its type and finiteness before it is used.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "shankcal/errors.h"
+
+namespace shankcal {
+
+class JsonFieldReader {
+ public:
+  using Json = nlohmann::json;
+
+  explicit JsonFieldReader(std::string name) : name_(std::move(name)) {}
+
+  [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
+    throw InputError(name_, 0, field, what);
+  }
+
+  const Json& Member(const Json& object, const std::string& parent, const char* key) const {
+    const std::string field = Join(parent, key);
+    if (!object.is_object()) Fail(parent, "must be an object, not " + TypeName(object));
+    const auto it = object.find(key);
+    if (it == object.end()) Fail(field, "is required");
+    return *it;
+  }
+
+  double Number(const Json& value, const std::string& field) const {
+    if (!value.is_number()) Fail(field, "must be a number, not " + TypeName(value));
+    const double x = value.get<double>();
+    if (!std::isfinite(x)) Fail(field, "must be finite");
+    return x;
+  }
+
+  double PositiveNumber(const Json& value, const std::string& field) const {
+    const double x = Number(value, field);
+    if (!(x > 0.0)) Fail(field, "must be positive");
+    return x;
+  }
+
+  std::vector<double> Numbers(const Json& value, const std::string& field) const {
+    if (!value.is_array()) Fail(field, "must be an array of numbers, not " + TypeName(value));
+    std::vector<double> numbers;
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      numbers.push_back(Number(value[i], field + "[" + std::to_string(i) + "]"));
+    }
+    return numbers;
+  }
+
+  Eigen::Vector3d Vector3(const Json& value, const std::string& field) const {
+    const std::vector<double> numbers = Numbers(value, field);
+    if (numbers.size() != 3) Fail(field, "must hold 3 numbers (x, y, z)");
+    return {numbers[0], numbers[1], numbers[2]};
+  }
+
+  int Integer(const Json& value, const std::string& field) const {
+    if (!value.is_number_integer()) Fail(field, "must be an integer, got " + value.dump());
+    const auto x = value.get<long long>();
+    if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
+      Fail(field, "is out of range");
+    }
+    return static_cast<int>(x);
+  }
+
+  bool Bool(const Json& value, const std::string& field) const {
+    if (!value.is_boolean()) Fail(field, "must be true or false");
+    return value.get<bool>();
+  }
+
+  std::string String(const Json& value, const std::string& field) const {
+    if (!value.is_string()) Fail(field, "must be a string, not " + TypeName(value));
+    return value.get<std::string>();
+  }
+
+  static std::string Join(const std::string& parent, const std::string& key) {
+    return parent.empty() ? key : parent + "." + key;
+  }
+
+ private:
+  static std::string TypeName(const Json& value) { return value.type_name(); }
+  std::string name_;
+};
+
+}  // namespace shankcal
