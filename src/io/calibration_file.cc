@@ -183,11 +183,7 @@ CalibrationFile ParseCalibrationJson(std::string_view text, const std::string& n
 }
 
 CalibrationFile LoadCalibrationJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open calibration file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseCalibrationJson(text.str(), path);
+  return ParseCalibrationJson(ReadJsonFileText(path, "calibration file"), path);
 }
 
 }  // namespace shankcal

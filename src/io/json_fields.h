@@ -4,7 +4,9 @@
 #pragma once
 
 #include <cmath>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,15 @@
 #include "shankcal/errors.h"
 
 namespace shankcal {
+
+// The whole text of a JSON file; an InputError "cannot open <what>" when it cannot be read.
+inline std::string ReadJsonFileText(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open " + what);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 class JsonFieldReader {
  public:

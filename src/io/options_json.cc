@@ -177,11 +177,7 @@ RecordedRun ParseRecordedRunJson(std::string_view text, const std::string& name)
 }
 
 RecordedRun ReadRecordedRunJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open options file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseRecordedRunJson(text.str(), path);
+  return ParseRecordedRunJson(ReadJsonFileText(path, "options file"), path);
 }
 
 }  // namespace shankcal
