@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config libceres-dev libeigen3-dev libsuitesparse-dev
           libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev python3
-          clang libclang-rt-dev)  # clang and its libFuzzer runtime: scripts/fuzz.sh
+          clang libclang-rt-dev   # clang and its libFuzzer runtime: scripts/fuzz.sh
+          snakemake)              # the cohort workflow, workflow/Snakefile
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

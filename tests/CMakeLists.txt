@@ -42,3 +42,9 @@ endforeach()
 add_test(NAME Architecture.LayersPointDown
   COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
     --source ${PROJECT_SOURCE_DIR} --map "${SHANKCAL_LAYER_MAP}" ${layer_libraries})
+
+# The cohort workflow (workflow/Snakefile) on five small recordings, through snakemake on
+# this machine; skipped (exit 77) where snakemake is not installed.
+add_test(NAME Workflow.Local
+  COMMAND bash ${PROJECT_SOURCE_DIR}/workflow/tests/test_local.sh $<TARGET_FILE:shankcal_cli>)
+set_tests_properties(Workflow.Local PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

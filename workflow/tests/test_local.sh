@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# The workflow on one machine (CTest: Workflow.Local): three short walks, a corrupt file and
+# one with no walking. Checks the statuses and the table (check_cohort.py), that a second
+# run has nothing to do, that a changed option re-runs every recording, and that a real
+# failure (an option shankcal does not know) fails the run. Exit 77 (skipped) without
+# snakemake.
+# Usage: test_local.sh SHANKCAL
+set -euo pipefail
+shankcal=$(realpath "$1")
+here=$(cd "$(dirname "$0")" && pwd)
+if ! command -v snakemake >/dev/null; then
+  echo "test_local: snakemake is not installed (scripts/setup.sh installs it); skipped"
+  exit 77
+fi
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+"$here/make_recordings.sh" "$shankcal" rec --bad
+config=(recordings=rec results=out shankcal="$shankcal")
+run() { snakemake --snakefile "$here/../Snakefile" --cores 2 "$@"; }
+
+run --config "${config[@]}" > first.log 2>&1 || { cat first.log; echo "test_local: the first run failed"; exit 1; }
+python3 "$here/check_cohort.py" out rec walk_a=ok walk_b=ok walk_c=ok corrupt=bad_input \
+  sitting=unobservable
+
+run -n --config "${config[@]}" > again.log 2>&1
+grep -q "Nothing to be done" again.log || {
+  cat again.log; echo "test_local: a second run has something to do"; exit 1; }
+
+run -n --config "${config[@]}" knot_spacing=60 > changed.log 2>&1
+grep -Eq "^calibrate +5 " changed.log || {
+  cat changed.log; echo "test_local: a changed option does not re-run all 5 recordings"; exit 1; }
+
+mkdir one && cp rec/walk_a.csv one/
+if run --config recordings=one results=out_bad shankcal="$shankcal" no_such_option=1 \
+     > bad.log 2>&1; then
+  cat bad.log; echo "test_local: a usage error (exit 1) did not fail the run"; exit 1
+fi
+grep -q "no-such-option" out_bad/walk_a/calibrate.log || {
+  cat bad.log; echo "test_local: the failed job's log does not name the option"; exit 1; }
+echo "test_local: ok"
