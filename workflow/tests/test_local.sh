@@ -2,7 +2,8 @@
 # The workflow on one machine (CTest: Workflow.Local): three short walks, a corrupt file and
 # one with no walking. Checks the statuses and the table (check_cohort.py), that a second
 # run has nothing to do, that a changed option re-runs every recording, and that a real
-# failure (an option shankcal does not know) fails the run. Exit 77 (skipped) without
+# failure (an option shankcal does not know) fails the run; the Slurm profile's dry run
+# plans every recording. Exit 77 (skipped) without
 # snakemake.
 # Usage: test_local.sh SHANKCAL
 set -euo pipefail
@@ -30,6 +31,12 @@ grep -q "Nothing to be done" again.log || {
 run -n --config "${config[@]}" knot_spacing=60 > changed.log 2>&1
 grep -Eq "^calibrate +5 " changed.log || {
   cat changed.log; echo "test_local: a changed option does not re-run all 5 recordings"; exit 1; }
+
+# The Slurm profile parses and plans the same jobs (the run through Slurm: test_slurm.sh).
+run -n --profile "$here/../profiles/slurm" --config recordings=rec results=out_plan \
+  shankcal="$shankcal" > plan.log 2>&1 || { cat plan.log; echo "test_local: the Slurm profile's dry run failed"; exit 1; }
+grep -Eq "^calibrate +5 " plan.log || {
+  cat plan.log; echo "test_local: the Slurm profile's dry run does not plan 5 recordings"; exit 1; }
 
 mkdir one && cp rec/walk_a.csv one/
 if run --config recordings=one results=out_bad shankcal="$shankcal" no_such_option=1 \
