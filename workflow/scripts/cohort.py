@@ -109,20 +109,25 @@ def cohort_html(rows, results_dir, html_path):
     base = os.path.dirname(os.path.abspath(html_path))
     lines = ["<!DOCTYPE html>", '<html><head><meta charset="utf-8"><title>shankcal cohort'
              "</title>", "<style>body{font-family:sans-serif}table{border-collapse:collapse}"
-             "td,th{border:1px solid #ccc;padding:2px 6px;font-size:12px}"
+             "td,th{border:1px solid #ccc;padding:2px 6px;font-size:12px;max-width:40em}"
              ".ok{background:#efe}.unobservable{background:#ffe}.bad_input,.failed"
              "{background:#fee}</style></head><body>",
              f"<h1>shankcal cohort: {len(rows)} recordings</h1>",
              f"<p>{html.escape(summary or 'no recordings')}</p>",
              "<h2>Offset over the day</h2>", offset_svg(rows), "<h2>Recordings</h2>",
-             "<table><tr><th>report</th>" + "".join(f"<th>{c}</th>" for c in COLUMNS)
-             + "</tr>"]
+             "<p>Each recording's name links to its report.</p>",
+             "<table><tr>" + "".join(f"<th>{c}</th>" for c in COLUMNS) + "</tr>"]
     for row in rows:
         report = os.path.join(results_dir, row["recording"], "report.html")
         link = html.escape(os.path.relpath(os.path.abspath(report), base))
-        lines.append(f'<tr class="{html.escape(row["status"])}"><td><a href="{link}">'
-                     "report</a></td>" + "".join(f"<td>{cell(row.get(c, ''))}</td>"
-                                                for c in COLUMNS) + "</tr>")
+        cells = [f'<td><a href="{link}">{cell(row["recording"])}</a></td>']
+        for column in COLUMNS[1:]:
+            value = row.get(column, "")
+            if column == "sha256":  # the whole hash is in cohort.csv and the tooltip
+                cells.append(f'<td title="{cell(value)}">{cell(value[:12])}</td>')
+            else:
+                cells.append(f"<td>{cell(value)}</td>")
+        lines.append(f'<tr class="{html.escape(row["status"])}">{"".join(cells)}</tr>')
     lines += ["</table>", "</body></html>", ""]
     return "\n".join(lines)
 
