@@ -18,14 +18,14 @@ OWNED_OPTIONS = {"out", "offset_csv", "report", "quiet", "verbose"}
 
 def find_shankcal(configured, workflow_dir):
     """The shankcal tool: config key `shankcal`, else this checkout's build/, else PATH."""
-    candidates = [configured] if configured else [
-        os.path.join(workflow_dir, "..", "build", "shankcal"), shutil.which("shankcal")]
+    candidates = [str(configured)] if configured else [
+        os.path.normpath(os.path.join(workflow_dir, "..", "build", "shankcal")),
+        shutil.which("shankcal") or "shankcal on PATH"]
     for path in candidates:
-        if path and os.path.isfile(path) and os.access(path, os.X_OK):
+        if os.path.isfile(path) and os.access(path, os.X_OK):
             return os.path.abspath(path)
-    raise ValueError(
-        f"shankcal not found (tried {', '.join(str(c) for c in candidates)}): build it "
-        "(scripts/setup.sh) or give --config shankcal=PATH")
+    raise ValueError(f"shankcal not found (tried {', '.join(candidates)}): build it "
+                     "(scripts/setup.sh) or give --config shankcal=PATH")
 
 
 def shankcal_version(shankcal):
@@ -38,7 +38,8 @@ def shankcal_version(shankcal):
 def calibrate_options(config):
     """The config's calibrate options as arguments, sorted by key so that the same options
     give the same params: {'knot_spacing': 60, 'no_steps': True} -> ['--knot-spacing=60',
-    '--no-steps']. `--key=value` keeps a value that starts with '-' (axes=-z,y,x) a value."""
+    '--no-steps'] (a bool comes from a YAML configfile; --config no_steps=true is the
+    string 'true', passed as --no-steps=true). `--key=value` keeps a value that starts with '-' (axes=-z,y,x) a value."""
     args = []
     for key in sorted(k for k in config if k not in WORKFLOW_KEYS):
         value = config[key]
