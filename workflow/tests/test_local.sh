@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The workflow on one machine (CTest: Workflow.Local): three short walks, a corrupt file and
 # one with no walking. Checks the statuses and the table (check_cohort.py), that a second
-# run has nothing to do, that a changed option re-runs every recording, and that a real
+# run has nothing to do, that a changed option re-runs every recording, that a solver
+# failure (exit 4) is the status `failed` and does not stop the others, and that a real
 # failure (an option shankcal does not know) fails the run; the Slurm profile's dry run
 # plans every recording. Exit 77 (skipped) without
 # snakemake.
@@ -37,6 +38,22 @@ run -n --profile "$here/../profiles/slurm" --config recordings=rec results=out_p
   shankcal="$shankcal" > plan.log 2>&1 || { cat plan.log; echo "test_local: the Slurm profile's dry run failed"; exit 1; }
 grep -Eq "^calibrate +5 " plan.log || {
   cat plan.log; echo "test_local: the Slurm profile's dry run does not plan 5 recordings"; exit 1; }
+
+# Exit 4 (the solver found no usable solution) is the recording's status `failed`, and the
+# others go on. No real recording is known to make the solver fail, so a wrapper makes
+# shankcal exit 4 on one file, as the tool does: a message and nothing written.
+mkdir fails && cp rec/walk_a.csv rec/walk_b.csv fails/
+cat > fake_shankcal.sh <<EOF
+#!/usr/bin/env bash
+if [ "\$1" = calibrate ] && [ "\$(basename "\$2")" = walk_b.csv ]; then
+  echo "shankcal: solver failure: (from test_local.sh)" >&2; exit 4
+fi
+exec "$shankcal" "\$@"
+EOF
+chmod +x fake_shankcal.sh
+run --config recordings=fails results=out_fails shankcal="$PWD/fake_shankcal.sh" \
+  > fails.log 2>&1 || { cat fails.log; echo "test_local: exit 4 failed the run"; exit 1; }
+python3 "$here/check_cohort.py" out_fails fails walk_a=ok walk_b=failed
 
 mkdir one && cp rec/walk_a.csv one/
 if run --config recordings=one results=out_bad shankcal="$shankcal" no_such_option=1 \
