@@ -5,6 +5,8 @@
 # --cpus-per-task, its mem_mb as --mem and its runtime (minutes) as -t; cohort.csv and
 # cohort.html are made on the submitting node. Give the account and partition where the
 # cluster needs them: --default-resources slurm_account=ACC slurm_partition=PART.
+# snakemake's Slurm executor reads $USER (KeyError: 'USER' where a shell leaves it unset),
+# and asks sacct for each job's state, falling back to scontrol without accounting.
 slurm: true
 # Slurm jobs queued or running at once.
 jobs: 100
