@@ -26,16 +26,15 @@ fi
 dir=$(mktemp -d /tmp/shankcal-slurm.XXXXXX)
 chmod 755 "$dir"  # munged wants its socket's directory searchable by all
 stop() {
-  # The daemons this script started, by their pid files; then their directory.
+  # The daemons this script started, by their pid files (read once: a daemon removes its
+  # own as it exits); then their directory.
+  local pids=()
   for pid_file in "$dir/slurmd.pid" "$dir/slurmctld.pid" "$dir/sock/munged.pid"; do
-    [ -f "$pid_file" ] && kill "$(cat "$pid_file")" 2>/dev/null || true
+    [ -f "$pid_file" ] && pids+=("$(cat "$pid_file")")
   done
+  [ ${#pids[@]} -gt 0 ] && kill "${pids[@]}" 2>/dev/null || true
   for _ in $(seq 50); do
-    alive=0
-    for pid_file in "$dir/slurmd.pid" "$dir/slurmctld.pid" "$dir/sock/munged.pid"; do
-      [ -f "$pid_file" ] && kill -0 "$(cat "$pid_file")" 2>/dev/null && alive=1
-    done
-    [ $alive -eq 0 ] && break
+    kill -0 "${pids[@]}" 2>/dev/null || break
     sleep 0.1
   done
   rm -rf "$dir"
