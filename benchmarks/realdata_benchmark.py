@@ -584,6 +584,8 @@ def main(argv):
     p.add_argument("--realdata", default=os.path.join(repo, "..", "shared", "realdata"),
                    help="folder of the shared recordings (default: %(default)s)")
     p.add_argument("--out", help="also write the Markdown tables here")
+    p.add_argument("--keep", metavar="DIR",
+                   help="keep each recording's inputs and outputs in DIR/<name>/")
     p.add_argument("--only", nargs="+", metavar="NAME",
                    help="only the recordings whose file name contains one of these")
     args = p.parse_args(argv)
@@ -615,10 +617,16 @@ def main(argv):
             continue
         print(f"[{time.monotonic() - start:6.1f} s] {rec.name} (--axes={axes})",
               file=sys.stderr, flush=True)
-        with tempfile.TemporaryDirectory(prefix="shankcal-realdata-") as d:
+        if args.keep:  # the spliced inputs and every output, to look into a row
+            d = os.path.join(args.keep, rec.name)
+            os.makedirs(d, exist_ok=True)
             sc = Shankcal(exe, d)
             rows.append(measure(sc, rec))
-            runs, run_s = runs + sc.runs, run_s + sc.seconds
+        else:
+            with tempfile.TemporaryDirectory(prefix="shankcal-realdata-") as d:
+                sc = Shankcal(exe, d)
+                rows.append(measure(sc, rec))
+        runs, run_s = runs + sc.runs, run_s + sc.seconds
 
     out = [f"shankcal: `{exe}` ({version}); recordings: `{os.path.abspath(args.realdata)}`", "",
            table(rows), "", summary(rows)]

@@ -34,6 +34,7 @@
 #include "calibration/offset_objective.h"
 #include "calibration/piecewise_solve.h"
 #include "calibration/problems/window_moments.h"
+#include "core/parallel_for.h"
 #include "estimators/cross_check.h"
 #include "estimators/step_detection.h"
 #include "estimators/window_classification.h"
@@ -77,22 +78,59 @@ void CheckPriorsAreFinite(const CalibrationOptions& options) {
   }
 }
 
-// The first fit's windows, as evidence for re-seat steps in the pauses between them.
-std::vector<internal::DetectedStep> ProposeSteps(const Segmentation& segmentation,
+// The informative windows' own optima, as evidence for re-seat steps in the pauses
+// between them (on the half-turn branch next to the first fit). The first fit's theta* is
+// the bound's optimum at that fit, which is off where the fit is: a fit pulled 25 degrees
+// by fidget windows once turned a 1-degree change into a 3.6-degree step.
+std::vector<internal::DetectedStep> ProposeSteps(const Recording& recording,
+                                                 const Segmentation& segmentation,
+                                                 const std::vector<GridWindowResult>& grid,
                                                  const PiecewiseSolve& solve,
                                                  const CalibrationOptions& options) {
   const auto& links = solve.layout().links;
+  const double epsilon_rad_s = options.smoothing_deg_s * kDegToRad;
   std::vector<internal::StepEvidence> evidence(links.size());
-  for (std::size_t i = 0; i < links.size(); ++i) {
-    const Window& window = segmentation.windows[links[i].window];
-    evidence[i] = {window.t_start_s, window.t_end_s, solve.weights().theta_star_rad[i],
-                   solve.layout().ThetaAt(links[i])};
-  }
+  internal::ParallelForBlocks(links.size(), options.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Window& window = segmentation.windows[links[i].window];
+      const double fit_rad = solve.layout().ThetaAt(links[i]);
+      const double own_rad = problems::OwnOptimumRad(
+          recording, window, grid[links[i].window].grid_deg * kDegToRad,
+          solve.layout().BiasAt(links[i]), epsilon_rad_s);
+      evidence[i] = {window.t_start_s, window.t_end_s,
+                     fit_rad + WrapHalfTurnRad(own_rad - fit_rad), fit_rad};
+    }
+  });
   internal::StepDetectionOptions detection;
   detection.side_windows = options.step_window_count;
   detection.min_side_windows = std::min(detection.min_side_windows, options.step_window_count);
   detection.min_step_deg = options.min_step_deg;
   return internal::DetectSteps(evidence, detection);
+}
+
+// Which windows may start the pieces next to new steps: those the previous solve kept
+// (robust weight at least 1/2; clipped swings 60 degrees off kept 0.02), and those next to
+// a step (which a fit without it may have rejected) whose grid
+// minimiser is within consistency_max_deg of their side's level.
+std::vector<char> TrustedWindows(const Segmentation& segmentation,
+                                 const std::vector<GridWindowResult>& grid,
+                                 const PiecewiseSolve& previous,
+                                 const std::vector<internal::DetectedStep>& steps,
+                                 const CalibrationOptions& options) {
+  const auto& links = previous.layout().links;
+  std::vector<char> trusted(links.size(), 0);
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const double t = segmentation.windows[links[i].window].t_center_s();
+    bool near_step = false;
+    for (const auto& step : steps) {
+      if (t < step.near_begin_s || t > step.near_end_s) continue;
+      const double level_rad = t < step.t_s ? step.level_before_rad : step.level_after_rad;
+      near_step |= std::abs(WrapHalfTurnRad(grid[links[i].window].grid_deg * kDegToRad -
+                                            level_rad)) <= options.consistency_max_deg * kDegToRad;
+    }
+    trusted[i] = previous.weights().robust_weight[i] >= 0.5 || near_step ? 1 : 0;
+  }
+  return trusted;
 }
 
 // The refit's jump at a step, each piece evaluated at its own data edge next to the pause
@@ -192,7 +230,7 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   solve->Run(nullptr, kFirstFitToleranceDeg,
              std::min(options.max_reweightings, kFirstFitMaxReweightings));
   std::vector<internal::DetectedStep> steps;
-  if (options.detect_steps) steps = ProposeSteps(segmentation, *solve, options);
+  if (options.detect_steps) steps = ProposeSteps(recording, segmentation, grid, *solve, options);
   // Final fit: broken at the steps (the middle of each pause), with the consistency gate.
   // The medians only propose steps: one that the refit finds smaller than min_step_deg
   // (between the pieces' data edges next to the pause) is taken out again.
@@ -201,7 +239,8 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
     for (const auto& step : steps) step_times.push_back(step.t_s);
     const SolverReport previous = solve->report;
     auto refit = std::make_unique<PiecewiseSolve>(inputs, step_times, true);
-    refit->Run(solve.get(), kFinalToleranceDeg, options.max_reweightings);
+    refit->Run(solve.get(), kFinalToleranceDeg, options.max_reweightings,
+               TrustedWindows(segmentation, grid, *solve, steps, options));
     solve = std::move(refit);
     solve->report.reweightings += previous.reweightings;
     solve->report.extrapolations += previous.extrapolations;

@@ -106,17 +106,18 @@ ParameterLayout::ParameterLayout(const Segmentation& segmentation,
   }
 }
 
-void ParameterLayout::InitialiseFromGrid(const Segmentation& segmentation,
-                                         const std::vector<GridWindowResult>& grid,
-                                         const WindowClasses& classes) {
+void ParameterLayout::InitialisePieceFromGrid(std::size_t p, const Segmentation& segmentation,
+                                              const std::vector<GridWindowResult>& grid,
+                                              const std::vector<char>& trusted) {
   const auto& windows = segmentation.windows;
-  for (std::size_t p = 0; p < pieces.size(); ++p) {
+  {
     auto& spline = pieces[p].spline;
     const double half_span_s = 1.5 * NsToSeconds(spline.spacing_ns());
     // The piece's windows, in time order (links are), with their grid angles.
     std::vector<double> t_s, angles_rad;
-    for (const WindowLink& link : links) {
-      if (link.piece != static_cast<int>(p)) continue;
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      const WindowLink& link = links[i];
+      if (link.piece != static_cast<int>(p) || (!trusted.empty() && trusted[i] == 0)) continue;
       t_s.push_back(windows[link.window].t_center_s());
       angles_rad.push_back(grid[link.window].grid_deg * kDegToRad);
     }
@@ -137,6 +138,12 @@ void ParameterLayout::InitialiseFromGrid(const Segmentation& segmentation,
       spline.mutable_knots()[j][0] = previous;
     }
   }
+}
+
+void ParameterLayout::InitialiseFromGrid(const Segmentation& segmentation,
+                                         const std::vector<GridWindowResult>& grid,
+                                         const WindowClasses& classes) {
+  for (std::size_t p = 0; p < pieces.size(); ++p) InitialisePieceFromGrid(p, segmentation, grid, {});
   Eigen::Vector3d rest_mean = Eigen::Vector3d::Zero();
   if (!classes.rest.empty()) {
     std::vector<double> x, y, z;
@@ -151,8 +158,21 @@ void ParameterLayout::InitialiseFromGrid(const Segmentation& segmentation,
   for (auto& knot : bias.spline.mutable_knots()) knot = rest_mean;
 }
 
-void ParameterLayout::InitialiseFrom(const ParameterLayout& other) {
-  for (Piece& piece : pieces) {
+void ParameterLayout::InitialiseFrom(const ParameterLayout& other, const Segmentation& segmentation,
+                                     const std::vector<GridWindowResult>& grid,
+                                     const std::vector<char>& trusted) {
+  const auto has_bound = [&other](double t_s) {
+    for (const Piece& piece : other.pieces) {
+      if (piece.t_begin_s == t_s || piece.t_end_s == t_s) return true;
+    }
+    return false;
+  };
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    Piece& piece = pieces[p];
+    if (!has_bound(piece.t_begin_s) || !has_bound(piece.t_end_s)) {
+      InitialisePieceFromGrid(p, segmentation, grid, trusted);
+      continue;
+    }
     auto& spline = piece.spline;
     for (int j = 0; j < spline.knot_count(); ++j) {
       const double knot_t = std::clamp(NsToSeconds(spline.knot_time_ns(j)), piece.t_begin_s,

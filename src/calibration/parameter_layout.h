@@ -69,11 +69,22 @@ class ParameterLayout {
   // mean rate, or zero.
   void InitialiseFromGrid(const Segmentation& segmentation,
                           const std::vector<GridWindowResult>& grid, const WindowClasses& classes);
+  // The grid start of piece p alone, from its own windows (so never across a step) that
+  // are `trusted` (one flag per link; empty: all).
+  void InitialisePieceFromGrid(std::size_t p, const Segmentation& segmentation,
+                               const std::vector<GridWindowResult>& grid,
+                               const std::vector<char>& trusted);
   // From a solve with other pieces (the first fit, for the final one): each knot takes
-  // that solve's offset at its time. Near a new step the first fit is smeared over a few
-  // knots, which a few reweightings mend; elsewhere it is a far better start than the
-  // grid's medians (measured on 2 days: 17 final reweightings from the grid, fewer so).
-  void InitialiseFrom(const ParameterLayout& other);
+  // that solve's offset at its time, a far better start than the grid's medians (measured
+  // on 2 days: 17 final reweightings from the grid, fewer so). A piece that begins or ends
+  // at a step the other solve does not have starts from its trusted windows' grid minimisers
+  // instead: the other solve is smeared across the step or ignores the windows beyond it,
+  // and a piece started there finds its windows 4-5 degrees off, where the robust weights
+  // and the consistency gate hold them out for good (a 4.2-degree re-seat on a gait B day
+  // was lost so). The caller trusts the windows the other solve kept and those next to the
+  // new steps; not the ones it rejected elsewhere (clipped swings 60 degrees off).
+  void InitialiseFrom(const ParameterLayout& other, const Segmentation& segmentation,
+                      const std::vector<GridWindowResult>& grid, const std::vector<char>& trusted);
   // The same pieces: take the knots as they are.
   void CopyFrom(const ParameterLayout& other);
 

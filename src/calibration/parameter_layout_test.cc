@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shankcal/angles.h"
+
 namespace shankcal::internal {
 namespace {
 
@@ -67,10 +69,36 @@ TEST(ParameterLayout, AStepIsTheJumpBetweenThePiecesAtItsTime) {
   EXPECT_NEAR(StepSizeRad(layout.pieces[0], layout.pieces[1]), 0.05, 1e-15);
   // A later layout without the step starts from it: the offset at each knot's time.
   ParameterLayout merged(f.segmentation, f.informative, {}, options);
-  merged.InitialiseFrom(layout);
+  merged.InitialiseFrom(layout, f.segmentation, {}, {});
   EXPECT_NEAR(merged.pieces[0].OffsetRadAt(100.0), 0.10, 1e-12);
   EXPECT_NEAR(merged.pieces[0].OffsetRadAt(1100.0), 0.15, 1e-12);
   EXPECT_EQ(merged.bias.BlockCount(), 1);
+}
+
+TEST(ParameterLayout, PiecesAtANewStepStartFromTheirTrustedGridWindowsNotTheSmearedFit) {
+  const Fixture f(1200.0);
+  CalibrationOptions options;
+  options.bias_model = BiasModel::kConstant;
+  // The grid sees 10 degrees before t = 600 and 15 after, except for windows 700-720, 70
+  // degrees off, which the first fit rejected; that fit, with no step, smeared the rest
+  // into 12.5 everywhere.
+  std::vector<GridWindowResult> grid(f.segmentation.windows.size());
+  std::vector<char> trusted(f.informative.size(), 1);
+  for (std::size_t w = 0; w < grid.size(); ++w) {
+    const double t = f.segmentation.windows[w].t_center_s();
+    grid[w].grid_deg = t < 600.0 ? 10.0 : 15.0;
+    if (t > 700.0 && t < 720.0) {
+      grid[w].grid_deg = 85.0;
+      trusted[w] = 0;
+    }
+  }
+  ParameterLayout first_fit(f.segmentation, f.informative, {}, options);
+  for (auto& knot : first_fit.pieces[0].spline.mutable_knots()) knot[0] = 12.5 * kDegToRad;
+  ParameterLayout refit(f.segmentation, f.informative, {600.0}, options);
+  refit.InitialiseFrom(first_fit, f.segmentation, grid, trusted);
+  EXPECT_NEAR(refit.pieces[0].OffsetRadAt(590.0), 10.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(refit.pieces[1].OffsetRadAt(610.0), 15.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(refit.pieces[1].OffsetRadAt(710.0), 15.0 * kDegToRad, 1e-12);
 }
 
 }  // namespace

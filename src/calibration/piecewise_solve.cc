@@ -16,6 +16,11 @@
 #include "shankcal/errors.h"
 
 namespace shankcal::internal {
+namespace {
+
+constexpr int kNewStepGateDelayReweightings = 2;
+
+}  // namespace
 
 PiecewiseSolve::PiecewiseSolve(const SolveInputs& inputs, std::vector<double> step_times_s,
                                bool consistency_gate)
@@ -42,7 +47,7 @@ double PiecewiseSolve::Objective() {
 }
 
 void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg,
-                         int max_reweightings) {
+                         int max_reweightings, const std::vector<char>& trusted) {
   const auto start = std::chrono::steady_clock::now();
   const CalibrationOptions& options = inputs_.options;
   layout_ = std::make_unique<ParameterLayout>(inputs_.segmentation, inputs_.classes.informative,
@@ -50,7 +55,9 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg,
   if (warm_start != nullptr && warm_start->step_times_s_ == step_times_s_) {
     layout_->CopyFrom(*warm_start->layout_);
   } else if (warm_start != nullptr) {
-    layout_->InitialiseFrom(*warm_start->layout_);
+    // New steps: let the pieces next to them reach their windows before the gate judges.
+    reweighter_.StartGateAfter(kNewStepGateDelayReweightings);
+    layout_->InitialiseFrom(*warm_start->layout_, inputs_.segmentation, inputs_.grid, trusted);
   } else {
     layout_->InitialiseFromGrid(inputs_.segmentation, inputs_.grid, inputs_.classes);
   }

@@ -39,7 +39,10 @@ class PiecewiseSolve {
   // same pieces, else its offset at each knot's time). Stops when no knot moves by more
   // than tolerance_deg (bias: deg/s) in a reweighting, after at most max_reweightings.
   // Throws SolverError when a Ceres solve fails or the solution is not finite.
-  void Run(const PiecewiseSolve* warm_start, double tolerance_deg, int max_reweightings);
+  // `trusted`: one flag per informative window, which windows may start a piece that
+  // warm_start does not have (ParameterLayout::InitialiseFrom); empty: all.
+  void Run(const PiecewiseSolve* warm_start, double tolerance_deg, int max_reweightings,
+           const std::vector<char>& trusted = {});
 
   const ParameterLayout& layout() const { return *layout_; }
   const std::vector<double>& step_times_s() const { return step_times_s_; }

@@ -12,7 +12,7 @@
 namespace shankcal::internal {
 namespace {
 
-// Reweightings after which the consistency gate's rejections stick.
+// Reweightings of the gate after which its rejections stick.
 constexpr int kGateSettlingReweightings = 4;
 
 }  // namespace
@@ -69,11 +69,11 @@ void Reweighter::Reweight(const ParameterLayout& layout, CalibrationProblem& pro
   // reweighting and hold the knots near it in a 2-cycle (seen on 24 h days: one window of
   // 1672, a knot moving 0.011 degrees back and forth for good). Once the first
   // reweightings have settled the gate, a window it rejects stays rejected.
-  if (consistency_gate_) {
+  if (consistency_gate_ && reweightings_done_ >= gate_start_) {
     const std::vector<double> local = RollingMedian(deviation, window_t,
                                                     options_.consistency_half_span_s);
     const double limit_rad = options_.consistency_max_deg * kDegToRad;
-    const bool sticky = reweightings_done_ >= kGateSettlingReweightings;
+    const bool sticky = reweightings_done_ >= gate_start_ + kGateSettlingReweightings;
     gated_.resize(count, 0);
     for (std::size_t i = 0; i < count; ++i) {
       const bool gate = std::abs(local[i]) > limit_rad || (sticky && gated_[i] != 0);

@@ -32,6 +32,10 @@ class Reweighter {
              const CalibrationOptions& options, bool consistency_gate);
 
   void Reweight(const ParameterLayout& layout, CalibrationProblem& problem);
+  // The gate starts after this many reweightings (default 0). A solve warm-started from a
+  // fit without a newly found step has the piece after it off by up to the step (4-5
+  // degrees on a gait B day), beyond the gate, which would hold its windows out for good.
+  void StartGateAfter(int reweightings) { gate_start_ = reweightings; }
   const WindowWeights& weights() const { return weights_; }
 
  private:
@@ -44,6 +48,7 @@ class Reweighter {
   // The consistency gate's decisions, and the reweightings so far.
   std::vector<char> gated_;
   int reweightings_done_ = 0;
+  int gate_start_ = 0;
 };
 
 }  // namespace shankcal::internal

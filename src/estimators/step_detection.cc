@@ -23,7 +23,11 @@ namespace shankcal::internal {
 namespace {
 
 // Windows [begin, end) of one side, nearest the pause first in `near`, then the block
-// beyond (`far`).
+// beyond (`far`). The near block ends at side_windows or at max_side_span_s from the pause,
+// whichever comes first; the far block follows it either way, so that a short bout
+// isolated between long pauses (a stairs flight and a curve, 40 windows, between two
+// rests of 6 and 3 minutes) is checked against the walking beyond it, not taken for a
+// level of its own (it once made a +14.6 and a -11.6 degree false step).
 struct Side {
   std::vector<std::size_t> near, far;
 };
@@ -32,12 +36,17 @@ struct Side {
 Side SideBefore(const std::vector<StepEvidence>& w, std::size_t first_after, std::size_t floor,
                 const StepDetectionOptions& options) {
   Side side;
+  bool near_closed = false;  // by the span: what lies beyond is the far block
   const double edge_s = w[first_after - 1].t_end_s;
   const auto n = static_cast<std::size_t>(options.side_windows);
   for (std::size_t i = first_after; i > floor; --i) {
     const std::size_t k = i - 1;
-    if (side.near.size() < n) {
-      if (edge_s - w[k].t_start_s > options.max_side_span_s) break;
+    if (side.near.size() < n && !near_closed) {
+      if (edge_s - w[k].t_start_s > options.max_side_span_s) {
+        near_closed = true;
+        side.far.push_back(k);
+        continue;
+      }
       side.near.push_back(k);
     } else if (side.far.size() < 2 * n) {
       side.far.push_back(k);
@@ -52,11 +61,16 @@ Side SideBefore(const std::vector<StepEvidence>& w, std::size_t first_after, std
 Side SideAfter(const std::vector<StepEvidence>& w, std::size_t first_after, std::size_t ceiling,
                const StepDetectionOptions& options) {
   Side side;
+  bool near_closed = false;
   const double edge_s = w[first_after].t_start_s;
   const auto n = static_cast<std::size_t>(options.side_windows);
   for (std::size_t k = first_after; k < ceiling; ++k) {
-    if (side.near.size() < n) {
-      if (w[k].t_end_s - edge_s > options.max_side_span_s) break;
+    if (side.near.size() < n && !near_closed) {
+      if (w[k].t_end_s - edge_s > options.max_side_span_s) {
+        near_closed = true;
+        side.far.push_back(k);
+        continue;
+      }
       side.near.push_back(k);
     } else if (side.far.size() < 2 * n) {
       side.far.push_back(k);
@@ -109,9 +123,13 @@ bool TestPause(const std::vector<StepEvidence>& w, std::size_t j, std::size_t fl
   step.pause_begin_s = w[j - 1].t_end_s;
   step.pause_end_s = w[j].t_start_s;
   step.t_s = 0.5 * (step.pause_begin_s + step.pause_end_s);
+  step.level_before_rad = m_before;
+  step.level_after_rad = m_after;
   step.size_rad = m_after - m_before;
   step.sigma_rad = std::sqrt(0.5 * kPi * scale * scale * (1.0 / n_b + 1.0 / n_a) *
                              (1.0 + r) / (1.0 - r));
+  step.near_begin_s = w[before.near.back()].t_start_s;
+  step.near_end_s = w[after.near.back()].t_end_s;
   step.windows_before = static_cast<int>(before.near.size());
   step.windows_after = static_cast<int>(after.near.size());
   step.z2 = step.sigma_rad > 0.0 ? std::pow(step.size_rad / step.sigma_rad, 2)
@@ -128,21 +146,64 @@ bool TestPause(const std::vector<StepEvidence>& w, std::size_t j, std::size_t fl
   return persists(after.far, m_before, sign) && persists(before.far, m_after, -sign);
 }
 
+// The windows in runs of at least min_run_windows, and each one's index in `all`.
+std::vector<StepEvidence> SustainedWindows(const std::vector<StepEvidence>& all,
+                                           const StepDetectionOptions& options,
+                                           std::vector<std::size_t>& index_in_all) {
+  std::vector<StepEvidence> kept;
+  index_in_all.clear();
+  std::size_t run_begin = 0;
+  for (std::size_t k = 1; k <= all.size(); ++k) {
+    const bool run_ends =
+        k == all.size() || all[k].t_start_s - all[k - 1].t_end_s > options.max_run_gap_s;
+    if (!run_ends) continue;
+    if (k - run_begin >= static_cast<std::size_t>(options.min_run_windows)) {
+      for (std::size_t i = run_begin; i < k; ++i) {
+        kept.push_back(all[i]);
+        index_in_all.push_back(i);
+      }
+    }
+    run_begin = k;
+  }
+  return kept;
+}
+
 }  // namespace
 
-std::vector<DetectedStep> DetectSteps(const std::vector<StepEvidence>& windows,
+std::vector<DetectedStep> DetectSteps(const std::vector<StepEvidence>& all_windows,
                                       const StepDetectionOptions& options) {
-  std::vector<std::size_t> pauses;  // index of the first window after each pause
-  for (std::size_t j = 1; j < windows.size(); ++j) {
-    if (windows[j].t_start_s - windows[j - 1].t_end_s >= options.min_pause_s) pauses.push_back(j);
+  std::vector<std::size_t> index_in_all;
+  const std::vector<StepEvidence> windows = SustainedWindows(all_windows, options, index_in_all);
+  // The candidates are the pauses between any informative windows (a fidget window is not
+  // evidence, but it does show the leg was not still); each is tested between the sustained
+  // windows around it. Pauses with no sustained window between them are one candidate, in
+  // the longest of them.
+  struct Candidate {
+    std::size_t position = 0;  // first sustained window after it
+    std::size_t first_after_all = 0;
+    double begin_s = 0.0, end_s = 0.0;
+  };
+  std::vector<Candidate> pauses;
+  for (std::size_t j = 1; j < all_windows.size(); ++j) {
+    const double begin_s = all_windows[j - 1].t_end_s, end_s = all_windows[j].t_start_s;
+    if (end_s - begin_s < options.min_pause_s) continue;
+    const auto position = static_cast<std::size_t>(
+        std::lower_bound(index_in_all.begin(), index_in_all.end(), j) - index_in_all.begin());
+    if (position == 0 || position == windows.size()) continue;
+    if (!pauses.empty() && pauses.back().position == position) {
+      if (end_s - begin_s <= pauses.back().end_s - pauses.back().begin_s) continue;
+      pauses.pop_back();
+    }
+    pauses.push_back({position, j, begin_s, end_s});
   }
   const auto candidates = static_cast<double>(pauses.size());
   std::vector<DetectedStep> accepted;
-  std::vector<std::size_t> bounds;  // first_after of the accepted steps, sorted
+  std::vector<std::size_t> bounds;  // positions of the accepted steps, sorted
   while (true) {
     DetectedStep best;
     bool found = false;
-    for (std::size_t j : pauses) {
+    for (const Candidate& pause : pauses) {
+      const std::size_t j = pause.position;
       if (std::binary_search(bounds.begin(), bounds.end(), j)) continue;
       const auto above = std::upper_bound(bounds.begin(), bounds.end(), j);
       const std::size_t floor = above == bounds.begin() ? 0 : *(above - 1);
@@ -152,14 +213,20 @@ std::vector<DetectedStep> DetectSteps(const std::vector<StepEvidence>& windows,
       if (step.z2 <= step.penalty) continue;
       if (std::abs(step.size_rad) < options.min_step_deg * kDegToRad) continue;
       if (!found || step.z2 > best.z2) {
+        step.first_after = pause.first_after_all;
+        step.pause_begin_s = pause.begin_s;
+        step.pause_end_s = pause.end_s;
+        step.t_s = 0.5 * (pause.begin_s + pause.end_s);
         best = step;
         found = true;
       }
     }
     if (!found) break;
     accepted.push_back(best);
-    bounds.insert(std::upper_bound(bounds.begin(), bounds.end(), best.first_after),
-                  best.first_after);
+    const std::size_t position = static_cast<std::size_t>(
+        std::lower_bound(index_in_all.begin(), index_in_all.end(), best.first_after) -
+        index_in_all.begin());
+    bounds.insert(std::upper_bound(bounds.begin(), bounds.end(), position), position);
   }
   std::sort(accepted.begin(), accepted.end(),
             [](const DetectedStep& a, const DetectedStep& b) { return a.t_s < b.t_s; });

@@ -19,6 +19,14 @@ struct StepDetectionOptions {
   // A candidate: a gap between consecutive informative windows of at least this, s
   // (standing, sitting, rest, a dropout). A band is re-seated when the leg is not swinging.
   double min_pause_s = 5.0;
+  // Evidence comes from sustained swinging only: runs of at least this many informative
+  // windows, each starting within max_run_gap_s of the last one's end. Fidgeting while
+  // seated gives scattered informative windows (runs of 1-3 on gait model B) whose optima
+  // sit off the flexion axis yet agree with each other; a block of 23 of them once made a
+  // false 23-degree step. The pauses are still those between any informative windows:
+  // clipped walking, with every other window saturated, is no pause.
+  int min_run_windows = 5;
+  double max_run_gap_s = 1.0;
   // Each side's location is the median of up to this many windows next to the pause ...
   int side_windows = 60;
   // ... and at least this many; fewer on either side: the pause is not tested.
@@ -44,12 +52,16 @@ struct DetectedStep {
   double z2 = 0.0;              // (size / sigma)^2
   double penalty = 0.0;         // what z2 had to exceed
   int windows_before = 0, windows_after = 0;
+  // The span of the near windows on both sides: from the start of the earliest before the
+  // pause to the end of the latest after it, s.
+  double near_begin_s = 0.0, near_end_s = 0.0;
+  double level_before_rad = 0.0, level_after_rad = 0.0;  // the two sides' medians
 };
 
-// The steps, in time order. Each side's location is the median of theta*_w over the
-// windows next to the pause (never across another accepted step); sigma^2 = pi/2 s^2
-// (1/n_before + 1/n_after) / c, s = 1.4826 MAD of the windows' deviations from their side's
-// median (both sides pooled) and c = (1 - r) / (1 + r) for r the lag-1 correlation of those
+// The steps, in time order (first_after indexes `windows`). Each side's location is the
+// median of theta*_w over the sustained windows next to the pause (never across another
+// accepted step); sigma^2 = pi/2 s^2 (1/n_before + 1/n_after) / c, s = 1.4826 MAD of the
+// windows' deviations from their side's median (both sides pooled) and c = (1 - r) / (1 + r) for r the lag-1 correlation of those
 // deviations (clamped to [0, 0.8]): consecutive windows of real gait are not independent.
 // A pause is accepted only when the step persists: where a side has a further block of
 // windows beyond its near ones (up to 2 x side_windows more, at least min_side_windows),

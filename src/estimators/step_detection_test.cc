@@ -167,6 +167,43 @@ TEST(DetectSteps, TakesTheSizeFromTheWindowsNextToALongGap) {
   EXPECT_DOUBLE_EQ(steps[0].pause_end_s, 7260.0);
 }
 
+TEST(DetectSteps, TakesNoEvidenceFromScatteredFidgetWindows) {
+  // Walking, then seated to the end of the recording with 40 fidget windows in runs of
+  // two, 3 s apart, whose optima agree with each other 20 degrees off the axis: no step.
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  std::vector<Bout> bouts = {{300, 600.0}};
+  for (int i = 0; i < 20; ++i) bouts.push_back({2, 3.0});
+  const auto fidget = [](double t) { return t > 300.0 ? -20.0 : 0.0; };
+  const auto evidence = MakeEvidence(bouts, fidget, 1.0, rng);
+  EXPECT_TRUE(DetectSteps(evidence, StepDetectionOptions{}).empty());
+  // Were the fidget windows evidence, there would be one.
+  StepDetectionOptions short_runs;
+  short_runs.min_run_windows = 1;
+  short_runs.max_run_gap_s = 5.0;
+  EXPECT_EQ(DetectSteps(evidence, short_runs).size(), 1u);
+}
+
+TEST(DetectSteps, ChecksAShortIsolatedBoutAgainstTheWalkingBeyondIt) {
+  // A 40-window bout 12 degrees off (a stairs flight), 10 minutes of rest on either side
+  // of it, level walking beyond: the near windows of the pauses reach no further than the
+  // bout (max_side_span_s), but the walking beyond shows that the level did not change.
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  const std::vector<Bout> bouts = {{300, 600.0}, {40, 600.0}, {300, 0.0}};
+  const auto evidence = MakeEvidence(
+      bouts, [](double t) { return t > 900.0 && t < 940.0 ? 12.0 : 0.0; }, 2.0, rng);
+  EXPECT_TRUE(DetectSteps(evidence, StepDetectionOptions{}).empty());
+}
+
+TEST(DetectSteps, IndexesTheFirstWindowAfterAStepInTheWholeEvidence) {
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  // Two scattered windows before the walking: not evidence, but still counted in the index.
+  const auto evidence = MakeEvidence({{1, 3.0}, {1, 3.0}, {100, 20.0}, {100, 0.0}},
+                                     [](double t) { return t < 120.0 ? 0.0 : 5.0; }, 1.0, rng);
+  const auto steps = DetectSteps(evidence, StepDetectionOptions{});
+  ASSERT_EQ(steps.size(), 1u);
+  EXPECT_EQ(steps[0].first_after, 102u);
+}
+
 TEST(DetectSteps, NeedsTenWindowsOnEachSide) {
   std::mt19937_64 rng(testing::SeedFromTestName());
   const auto evidence = MakeEvidence({{9, 12.0}, {200, 0.0}},

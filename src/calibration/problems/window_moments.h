@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
+#include "shankcal/angles.h"
 #include "shankcal/recording.h"
 #include "shankcal/stl.h"
 #include "shankcal/windows.h"
@@ -96,6 +97,26 @@ inline WindowAxisFit FitWindowAxis(const WindowMoments& moments, const Eigen::Ve
   fit.theta_rad = 0.5 * std::atan2(cross, half_difference);
   fit.curvature = 4.0 * std::hypot(half_difference, cross);
   return fit;
+}
+
+// The window's own optimum of the smoothed STL, by majorize-minimize on that window alone
+// from theta_start_rad (its grid minimiser: within half a degree, where a few iterations
+// settle it). Unlike the reweighting's theta*, which is the bound's optimum at the spline,
+// it does not depend on the spline: a window 5 degrees from a fit that missed a step is
+// found where it is.
+inline double OwnOptimumRad(const Recording& recording, const Window& window,
+                            double theta_start_rad, const Eigen::Vector3d& bias_rad_s,
+                            double epsilon_rad_s, int iterations = 4) {
+  double theta_rad = theta_start_rad;
+  for (int k = 0; k < iterations; ++k) {
+    const double fit_rad =
+        FitWindowAxis(ReweightedMoments(recording, window, theta_rad, bias_rad_s, epsilon_rad_s),
+                      bias_rad_s)
+            .theta_rad;
+    // The axis is a half-turn quantity: stay on the branch next to the start.
+    theta_rad += WrapHalfTurnRad(fit_rad - theta_rad);
+  }
+  return theta_rad;
 }
 
 }  // namespace shankcal::problems
