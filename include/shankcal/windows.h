@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace shankcal {
@@ -41,5 +42,11 @@ struct Segmentation {
 // file (or a file and its rotated copy) see the same windows; a grid cell that a gap splits
 // gives up to two windows. Throws UsageError for invalid options.
 Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOptions& options);
+
+// Throws InputError naming `source` (a file, or the Python call) when the samples `t_s`
+// span less than one window of `window_s`, or `segmentation` of them has no window at all:
+// they hold no data to estimate anything from.
+void RequireAtLeastOneWindow(const std::string& source, const std::vector<double>& t_s,
+                             const Segmentation& segmentation, double window_s);
 
 }  // namespace shankcal

@@ -26,20 +26,6 @@ CsvReadOptions InputOptions::ReadOptions(int threads) const {
   return options;
 }
 
-void RequireAtLeastOneWindow(const std::string& path, const Recording& recording,
-                             const Segmentation& segmentation, double window_s) {
-  const double span_s =
-      recording.size() < 2 ? 0.0 : recording.t_s.back() - recording.t_s.front();
-  if (span_s < window_s || segmentation.windows.empty()) {
-    char what[160];
-    std::snprintf(what, sizeof what,
-                  "too short: %zu samples over %.3g s, %s one window of %.3g s", recording.size(),
-                  span_s, segmentation.windows.empty() ? "not enough for" : "less than",
-                  window_s);
-    throw InputError(path, 0, "", what);
-  }
-}
-
 CLI::Validator FiniteWithin(double min, double max) {
   char range[64];
   std::snprintf(range, sizeof range, "[%g, %g]", min, max);

@@ -36,11 +36,6 @@ struct InputOptions {
 // naming the option, not undefined behaviour later.
 CLI::Validator FiniteWithin(double min, double max);
 
-// Throws InputError naming `path` when the recording spans less than one window, or
-// gives no window at all: such a file holds no data to estimate anything from.
-void RequireAtLeastOneWindow(const std::string& path, const Recording& recording,
-                             const Segmentation& segmentation, double window_s);
-
 // A registered subcommand: its CLI11 app, and what runs it once parsed. `command_line`
 // is the whole invocation, for reproducibility records.
 struct Subcommand {

@@ -131,7 +131,7 @@ struct CalibrateCommand {
     progress.Step(0, 4, "reading " + input.path);
     const Recording recording = ReadRecordingCsv(input.path, read_options);
     const Segmentation segmentation = SegmentIntoWindows(recording.t_s, options.windows);
-    RequireAtLeastOneWindow(input.path, recording, segmentation, options.windows.length_s);
+    RequireAtLeastOneWindow(input.path, recording.t_s, segmentation, options.windows.length_s);
     GridOptions grid_options;
     grid_options.threads = options.threads;
     progress.Step(1, 4, "grid search over " + std::to_string(segmentation.windows.size()) + " windows");

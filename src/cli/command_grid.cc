@@ -58,7 +58,7 @@ struct GridCommand {
     read_options.keep_accel = false;  // the grid reads the gyro only
     const Recording recording = ReadRecordingCsv(input.path, read_options);
     const Segmentation segmentation = SegmentIntoWindows(recording.t_s, window_options);
-    RequireAtLeastOneWindow(input.path, recording, segmentation, window_s);
+    RequireAtLeastOneWindow(input.path, recording.t_s, segmentation, window_s);
     progress.Step(1, 3, "grid search over " + std::to_string(segmentation.windows.size()) + " windows");
     const std::vector<GridWindowResult> grid = RunGridSearch(recording, segmentation, grid_options);
     progress.Step(2, 3, "writing outputs");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "shankcal/errors.h"
@@ -91,6 +92,19 @@ Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOpti
   }
   close();
   return result;
+}
+
+void RequireAtLeastOneWindow(const std::string& source, const std::vector<double>& t_s,
+                             const Segmentation& segmentation, double window_s) {
+  const double span_s = t_s.size() < 2 ? 0.0 : t_s.back() - t_s.front();
+  if (span_s < window_s || segmentation.windows.empty()) {
+    char what[160];
+    std::snprintf(what, sizeof what,
+                  "too short: %zu samples over %.3g s, %s one window of %.3g s", t_s.size(),
+                  span_s, segmentation.windows.empty() ? "not enough for" : "less than",
+                  window_s);
+    throw InputError(source, 0, "", what);
+  }
 }
 
 }  // namespace shankcal
