@@ -2,6 +2,7 @@
 // paper's experiments (datasets/*.json).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -117,6 +118,22 @@ Simulation SimulateGait(const GaitScenario& scenario, std::uint64_t seed);
 // Reads a scenario JSON file (datasets/*.json). Throws InputError naming the file and
 // the field on bad content.
 GaitScenario LoadScenario(const std::string& path);
+
+// What `shankcal simulate` and the Python module's simulate() are given beyond the seed:
+// a scenario file and overrides of it, each unset by default.
+struct ScenarioRequest {
+  std::string scenario_path;            // empty: the default scenario
+  double hours = -1.0;                  // a daily-life schedule of this many hours; < 0: unset
+  double offset_initial_deg = NAN;      // NaN: the scenario's
+  double offset_drift_deg_per_h = NAN;  // NaN: the scenario's
+  int reseat_steps = -1;                // < 0: the scenario's
+  std::string gait_model;               // "a" or "b"; empty: the scenario's
+};
+
+// The scenario file (or the default) with the request's overrides. Throws InputError for a
+// bad scenario file and UsageError naming the option (--hours) for hours = 0, or when there
+// is nothing to simulate (no file, no hours).
+GaitScenario ResolveScenario(const ScenarioRequest& request);
 
 // TRUTH.csv: t,offset_deg,bx,by,bz,activity, atomically (output_files.h).
 void WriteTruthCsv(const std::string& path, const SimulationTruth& truth);

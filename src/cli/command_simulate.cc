@@ -16,27 +16,22 @@ namespace shankcal::cli {
 namespace {
 
 struct SimulateCommand {
-  std::string scenario_path;
-  double hours = -1.0;
+  ScenarioRequest request;
   std::uint64_t seed = 1;
-  double offset_deg = NAN;
-  double drift_deg_per_h = NAN;
-  int reseat_steps = -1;
-  std::string gait_model;
   std::string out_path, truth_path;
 
   void AddTo(CLI::App& app) {
-    app.add_option("--scenario", scenario_path, "Scenario JSON (datasets/*.json)");
-    app.add_option("--hours", hours, "Daily-life recording of this many hours (overrides the "
-                                     "scenario's schedule)");
+    app.add_option("--scenario", request.scenario_path, "Scenario JSON (datasets/*.json)");
+    app.add_option("--hours", request.hours,
+                   "Daily-life recording of this many hours (overrides the scenario's schedule)");
     app.add_option("--seed", seed, "Random seed")->capture_default_str();
-    app.add_option("--offset-deg", offset_deg, "Initial mounting offset, deg")
+    app.add_option("--offset-deg", request.offset_initial_deg, "Initial mounting offset, deg")
         ->check(FiniteWithin(-360.0, 360.0));
-    app.add_option("--drift-deg-per-h", drift_deg_per_h, "Offset drift, deg/h")
+    app.add_option("--drift-deg-per-h", request.offset_drift_deg_per_h, "Offset drift, deg/h")
         ->check(FiniteWithin(-360.0, 360.0));
-    app.add_option("--reseat-steps", reseat_steps, "Number of sudden re-seat steps")
+    app.add_option("--reseat-steps", request.reseat_steps, "Number of sudden re-seat steps")
         ->check(FiniteWithin(0.0, 1000.0));
-    app.add_option("--gait-model", gait_model,
+    app.add_option("--gait-model", request.gait_model,
                    "Gait model: a (symmetric, the default) or b (phase-locked coning, "
                    "for testing; overrides the scenario's)")
         ->check(CLI::IsMember({"a", "b"}));
@@ -47,19 +42,7 @@ struct SimulateCommand {
   int Run() const {
     CheckOutputPath(out_path, "--out", {});
     if (!truth_path.empty()) CheckOutputPath(truth_path, "--truth", {});
-    GaitScenario scenario;
-    if (!scenario_path.empty()) scenario = LoadScenario(scenario_path);
-    if (hours >= 0.0) {
-      if (!(hours > 0.0)) throw UsageError("--hours must be positive");
-      scenario.hours = hours;
-    }
-    if (scenario.hours <= 0.0 && scenario.bouts.empty()) {
-      throw UsageError("nothing to simulate: give --scenario FILE or --hours H");
-    }
-    if (!std::isnan(offset_deg)) scenario.offset_initial_deg = offset_deg;
-    if (!std::isnan(drift_deg_per_h)) scenario.offset_drift_deg_per_h = drift_deg_per_h;
-    if (reseat_steps >= 0) scenario.reseat_steps = reseat_steps;
-    if (!gait_model.empty()) scenario.gait_model = gait_model;
+    const GaitScenario scenario = ResolveScenario(request);
     const Simulation simulation = SimulateGait(scenario, seed);
     WriteRecordingCsv(out_path, simulation.recording);
     if (!truth_path.empty()) WriteTruthCsv(truth_path, simulation.truth);

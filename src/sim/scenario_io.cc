@@ -216,4 +216,25 @@ GaitScenario LoadScenario(const std::string& path) {
   return scenario;
 }
 
+GaitScenario ResolveScenario(const ScenarioRequest& request) {
+  GaitScenario scenario;
+  if (!request.scenario_path.empty()) scenario = LoadScenario(request.scenario_path);
+  if (request.hours >= 0.0) {
+    if (!(request.hours > 0.0)) throw UsageError("--hours must be positive");
+    scenario.hours = request.hours;
+  }
+  if (scenario.hours <= 0.0 && scenario.bouts.empty()) {
+    throw UsageError("nothing to simulate: give --scenario FILE or --hours H");
+  }
+  if (!std::isnan(request.offset_initial_deg)) {
+    scenario.offset_initial_deg = request.offset_initial_deg;
+  }
+  if (!std::isnan(request.offset_drift_deg_per_h)) {
+    scenario.offset_drift_deg_per_h = request.offset_drift_deg_per_h;
+  }
+  if (request.reseat_steps >= 0) scenario.reseat_steps = request.reseat_steps;
+  if (!request.gait_model.empty()) scenario.gait_model = request.gait_model;
+  return scenario;
+}
+
 }  // namespace shankcal
