@@ -30,9 +30,15 @@ class JsonFieldReader {
  public:
   using Json = nlohmann::json;
 
-  explicit JsonFieldReader(std::string name) : name_(std::move(name)) {}
+  // kInput: a file's field, an InputError naming the file and the field. kUsage: a value
+  // a caller gave by name (the Python module's keywords), a UsageError "FIELD what".
+  enum class Errors { kInput, kUsage };
+
+  explicit JsonFieldReader(std::string name, Errors errors = Errors::kInput)
+      : name_(std::move(name)), errors_(errors) {}
 
   [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
+    if (errors_ == Errors::kUsage) throw UsageError(field.empty() ? what : field + " " + what);
     throw InputError(name_, 0, field, what);
   }
 
@@ -98,6 +104,7 @@ class JsonFieldReader {
  private:
   static std::string TypeName(const Json& value) { return value.type_name(); }
   std::string name_;
+  Errors errors_;
 };
 
 }  // namespace shankcal

@@ -112,17 +112,68 @@ const std::vector<RecordedOption>& RecordedOptions() {
 
 // Validate's message names the option first ("--knot-spacing must be ..."): report it
 // against that option's JSON field, without the flag the file does not use.
-[[noreturn]] void FailValidation(const OptionsReader& reader, const std::string& message) {
+// `parent` is the fields' parent ("options" in a file, "" for keywords).
+[[noreturn]] void FailValidation(const OptionsReader& reader, const std::string& parent,
+                                 const std::string& message) {
   for (const RecordedOption& option : RecordedOptions()) {
     const std::string prefix = std::string(option.validate_name) + " ";
     if (message.rfind(prefix, 0) == 0) {
-      reader.Fail(std::string("options.") + option.key, message.substr(prefix.size()));
+      reader.Fail(OptionsReader::Join(parent, option.key), message.substr(prefix.size()));
     }
   }
-  reader.Fail("options", message);
+  reader.Fail(parent, message);
+}
+
+// `read` with every key of the object `options` applied, then validated; the fields are
+// named under `parent`.
+CalibrationOptions ReadOptionsObject(const OptionsReader& reader, const Json& options,
+                                     const std::string& parent, CalibrationOptions read = {}) {
+  for (const auto& [key, value] : options.items()) {
+    const std::string field = OptionsReader::Join(parent, key);
+    const RecordedOption* known = nullptr;
+    for (const RecordedOption& option : RecordedOptions()) {
+      if (key == option.key) known = &option;
+    }
+    if (known == nullptr) reader.Fail(field, "is not an option of this shankcal");
+    known->read(reader, value, field, read);
+  }
+  try {
+    read.Validate();
+  } catch (const UsageError& e) {
+    FailValidation(reader, parent, e.what());
+  }
+  return read;
 }
 
 }  // namespace
+
+// Not recorded, since they cannot change a result, but given by name all the same.
+constexpr const char* kThreads = "threads";
+constexpr const char* kVerbose = "verbose";
+
+std::vector<std::string> OptionKeywords() {
+  std::vector<std::string> keys;
+  for (const RecordedOption& option : RecordedOptions()) keys.push_back(option.key);
+  keys.insert(keys.end(), {kThreads, kVerbose});
+  return keys;
+}
+
+CalibrationOptions OptionsFromKeywords(const Json& keywords) {
+  const OptionsReader reader("keywords", OptionsReader::Errors::kUsage);
+  if (!keywords.is_object()) reader.Fail("options", "must be given by name");
+  CalibrationOptions options;
+  Json recorded = keywords;
+  if (const auto threads = recorded.find(kThreads); threads != recorded.end()) {
+    options.threads = reader.Integer(*threads, kThreads);
+    if (options.threads < 1) reader.Fail(kThreads, "must be at least 1, got " + threads->dump());
+    recorded.erase(threads);
+  }
+  if (const auto verbose = recorded.find(kVerbose); verbose != recorded.end()) {
+    options.verbose = reader.Bool(*verbose, kVerbose);
+    recorded.erase(verbose);
+  }
+  return ReadOptionsObject(reader, recorded, "", options);
+}
 
 RecordedRun ParseRecordedRunJson(std::string_view text, const std::string& name) {
   const OptionsReader reader(name);
@@ -138,20 +189,7 @@ RecordedRun ParseRecordedRunJson(std::string_view text, const std::string& name)
   if (!options->is_object()) reader.Fail("options", "must be an object");
 
   RecordedRun run;
-  for (const auto& [key, value] : options->items()) {
-    const std::string field = "options." + key;
-    const RecordedOption* known = nullptr;
-    for (const RecordedOption& option : RecordedOptions()) {
-      if (key == option.key) known = &option;
-    }
-    if (known == nullptr) reader.Fail(field, "is not an option of this shankcal");
-    known->read(reader, value, field, run.options);
-  }
-  try {
-    run.options.Validate();
-  } catch (const UsageError& e) {
-    FailValidation(reader, e.what());
-  }
+  run.options = ReadOptionsObject(reader, *options, "options");
 
   const auto input = root.find("input");
   if (input != root.end()) {

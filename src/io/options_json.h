@@ -6,6 +6,9 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "shankcal/calibration_options.h"
 
@@ -25,5 +28,15 @@ struct RecordedRun {
 // Validate's rules), and an unknown key under `options`.
 RecordedRun ParseRecordedRunJson(std::string_view text, const std::string& name);
 RecordedRun ReadRecordedRunJson(const std::string& path);
+
+// The names OptionsFromKeywords takes: the keys of a calibration JSON's `options` (every
+// option that can change a result), in the order it writes them, then threads and verbose.
+std::vector<std::string> OptionKeywords();
+
+// The default options with each name of the JSON object `keywords` applied, checked as a
+// file's options are. Throws UsageError naming the name ("knot_spacing_s must be a positive
+// number, got -5.000000") for an unknown name, a value of the wrong type or out of range.
+// The Python module's calibrate() keywords come this way.
+CalibrationOptions OptionsFromKeywords(const nlohmann::json& keywords);
 
 }  // namespace shankcal

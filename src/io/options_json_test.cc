@@ -3,7 +3,9 @@
 // writer forgot to record would come back as its default and fail here.
 #include "io/options_json.h"
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -122,6 +124,55 @@ TEST(RecordedRunJson, ErrorsNameTheFileAndTheField) {
       ADD_FAILURE() << "accepted";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  }
+}
+
+// ---- options by name (the Python module's keywords) -------------------------------
+
+TEST(OptionsFromKeywords, EveryRecordedKeyIsAKeywordAndReadsAsAFileWould) {
+  const auto recorded = nlohmann::json::parse(JsonOf(EveryOptionOffItsDefault()))["options"];
+  std::vector<std::string> keys;
+  for (const auto& item : recorded.items()) keys.push_back(item.key());
+  std::vector<std::string> keywords = OptionKeywords();
+  ASSERT_EQ(keywords.size(), keys.size() + 2);
+  EXPECT_EQ(keywords[keys.size()], "threads");
+  EXPECT_EQ(keywords[keys.size() + 1], "verbose");
+  keywords.resize(keys.size());
+  std::sort(keys.begin(), keys.end());
+  std::sort(keywords.begin(), keywords.end());
+  EXPECT_EQ(keywords, keys);
+  // The same values, by name, as the file's options give.
+  const CalibrationOptions from_file =
+      ParseRecordedRunJson(JsonOf(EveryOptionOffItsDefault()), "cal.json").options;
+  EXPECT_EQ(JsonOf(OptionsFromKeywords(recorded)), JsonOf(from_file));
+}
+
+TEST(OptionsFromKeywords, ThreadsAndVerboseAreTakenThoughNotRecorded) {
+  const CalibrationOptions options =
+      OptionsFromKeywords({{"threads", 3}, {"verbose", true}, {"knot_spacing_s", 60}});
+  EXPECT_EQ(options.threads, 3);
+  EXPECT_TRUE(options.verbose);
+  EXPECT_EQ(options.knot_spacing_s, 60.0);
+}
+
+TEST(OptionsFromKeywords, ErrorsAreUsageErrorsNamingTheKeyword) {
+  const std::pair<nlohmann::json, const char*> cases[] = {
+      {{{"knot_spacing_s", -5.0}}, "knot_spacing_s must be a positive number, got -5"},
+      {{{"knot_spacing_s", "60"}}, "knot_spacing_s must be a number, not string"},
+      {{{"window_s", 0.001}}, "window_s must be a number of seconds in [0.01, 86400]"},
+      {{{"step_window_count", 60.5}}, "step_window_count must be an integer"},
+      {{{"threads", 0}}, "threads must be at least 1, got 0"},
+      {{{"verbose", 1}}, "verbose must be true or false"},
+      {{{"knot_spacing", 60}}, "knot_spacing is not an option of this shankcal"},
+  };
+  for (const auto& [keywords, message] : cases) {
+    SCOPED_TRACE(keywords.dump());
+    try {
+      OptionsFromKeywords(keywords);
+      ADD_FAILURE() << "accepted";
+    } catch (const UsageError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(message, 0), 0u) << e.what();
     }
   }
 }
