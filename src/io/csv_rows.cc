@@ -15,9 +15,6 @@
 namespace shankcal::internal::csv {
 namespace {
 
-// No body-worn gyro measures more than this (about 2900 deg/s); a larger value almost
-// always means the file is in deg/s and was read as rad/s.
-constexpr double kMaxPlausibleGyroRadS = 50.0;
 constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 
 // Parses one number that starts at `field`; returns the position just past it and its

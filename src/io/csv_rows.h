@@ -80,6 +80,11 @@ class RowParser {
   const Eigen::Matrix3d gyro_rad_s_from_file_;
 };
 
+// No body-worn gyro measures more than this (about 2900 deg/s); a larger value almost
+// always means the file is in deg/s and was read as rad/s. Arrays are held to it too
+// (recording_arrays.cc).
+inline constexpr double kMaxPlausibleGyroRadS = 50.0;
+
 // Throws the InputError for t = `t_s` on file line `line` not above the previous row's
 // `previous_t_s`: within a chunk, or across the seam between two.
 [[noreturn]] void FailTimeNotIncreasing(const std::string& name, std::size_t line, double t_s,
