@@ -11,12 +11,28 @@ endif()
 option(SHANKCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SHANKCAL_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" OFF)
 option(SHANKCAL_NATIVE "Compile with -march=native (not portable)" OFF)
+option(SHANKCAL_BUILD_PYTHON "Build the shankcal Python module (pybind11; README, \"Python\")"
+  ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+if(SHANKCAL_BUILD_PYTHON)
+  # Debian's python3, whose numpy, pandas and pytest come from apt: not whichever python3
+  # is first on PATH (a pyenv one has neither, nor Debian's pybind11).
+  if(EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c
+      "import sysconfig; print(sysconfig.get_path('platlib'))"
+    OUTPUT_VARIABLE python_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(SHANKCAL_PYTHON_INSTALL_DIR "${python_platlib}" CACHE PATH
+    "Where 'cmake --install --component python' puts the shankcal package")
+endif()
 
 function(shankcal_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -79,6 +95,11 @@ target_include_directories(shankcal_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(shankcal_cli PRIVATE shankcal CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(shankcal_cli PRIVATE SHANKCAL_VERSION="${PROJECT_VERSION}")
 shankcal_warnings(shankcal_cli)
+
+# ---- Python module ---------------------------------------------------------
+if(SHANKCAL_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # ---- install / export ------------------------------------------------------
 include(GNUInstallDirs)

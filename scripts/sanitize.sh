@@ -13,11 +13,13 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-fr
 # Keep both sides on glibc's aligned malloc, as in the normal build.
 flags="$flags -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 jobs=$(nproc 2>/dev/null || echo 2)
-# -O1 keeps the instrumented suite fast enough while leaving stacks readable.
+# -O1 keeps the instrumented suite fast enough while leaving stacks readable. No Python
+# module: an instrumented extension does not load into Debian's uninstrumented python3.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
   -DCMAKE_CXX_FLAGS="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="$flags" "$@" >/dev/null
+  -DCMAKE_EXE_LINKER_FLAGS="$flags" \
+  -DSHANKCAL_BUILD_PYTHON=OFF "$@" >/dev/null
 cmake --build build-asan -j"$jobs"
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1

@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
-# Installs what is missing (Debian 12 packages, as root) and builds shankcal in ./build.
+# Installs what is missing (Debian 12 packages, as root), builds shankcal in ./build and,
+# as root, installs its Python package into Debian's python3, so that
+# `python3 -c "import shankcal"` works from any folder.
 # Usage: scripts/setup.sh [extra CMake arguments]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config libceres-dev libeigen3-dev libsuitesparse-dev
           libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev python3
-          clang libclang-rt-dev)  # clang and its libFuzzer runtime: scripts/fuzz.sh
+          clang libclang-rt-dev  # clang and its libFuzzer runtime: scripts/fuzz.sh
+          python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pandas
+          python3-pytest)  # the Python module and its tests (README, "Python")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -23,5 +27,10 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSHANKCAL_BUILD_PYTHON=ON "$@" >/dev/null
 cmake --build build -j"$jobs"
+if [ "$(id -u)" -eq 0 ]; then
+  cmake --install build --component python >/dev/null
+else
+  echo "setup: not root, so the Python package is not installed; use PYTHONPATH=$PWD/build/python"
+fi

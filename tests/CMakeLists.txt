@@ -42,3 +42,14 @@ endforeach()
 add_test(NAME Architecture.LayersPointDown
   COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
     --source ${PROJECT_SOURCE_DIR} --map "${SHANKCAL_LAYER_MAP}" ${layer_libraries})
+
+# The Python package (python/), through Debian's python3 and pytest, on the package just
+# built (PYTHONPATH), against the CLI just built.
+if(SHANKCAL_BUILD_PYTHON)
+  add_test(NAME Python.pytest
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+      ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(Python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SHANKCAL_CLI=$<TARGET_FILE:shankcal_cli>;SHANKCAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    TIMEOUT 300)
+endif()
