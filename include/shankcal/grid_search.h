@@ -2,6 +2,7 @@
 // and take the STL minimiser. No smoothing: that belongs to the calibration.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -30,6 +31,20 @@ std::vector<int> SweepAnglesDeg(int step_deg);
 std::vector<GridWindowResult> RunGridSearch(const Recording& recording,
                                             const Segmentation& segmentation,
                                             const GridOptions& options = {});
+
+// A recording's windows and the grid over them, as `shankcal grid`, `shankcal calibrate`
+// and the Python module compute them.
+struct RecordingGrid {
+  Segmentation segmentation;
+  std::vector<GridWindowResult> grid;  // one per window of segmentation, in order
+};
+
+// Cuts `recording` into windows and runs the grid over them. Throws UsageError for invalid
+// options and InputError naming `source` (a file, or the Python call) when the recording
+// holds not one window (RequireAtLeastOneWindow).
+RecordingGrid GridRecording(const std::string& source, const Recording& recording,
+                            const WindowOptions& window_options,
+                            const GridOptions& grid_options = {});
 
 // STL of one window at every sweep angle (for Fig. 2 style curves).
 std::vector<double> WindowStlCurveRad(const Recording& recording, const Window& window,

@@ -130,12 +130,13 @@ struct CalibrateCommand {
     Progress progress(quiet || options.verbose);
     progress.Step(0, 4, "reading " + input.path);
     const Recording recording = ReadRecordingCsv(input.path, read_options);
-    const Segmentation segmentation = SegmentIntoWindows(recording.t_s, options.windows);
-    RequireAtLeastOneWindow(input.path, recording.t_s, segmentation, options.windows.length_s);
     GridOptions grid_options;
     grid_options.threads = options.threads;
-    progress.Step(1, 4, "grid search over " + std::to_string(segmentation.windows.size()) + " windows");
-    const auto grid = RunGridSearch(recording, segmentation, grid_options);
+    progress.Step(1, 4, "grid search");
+    const RecordingGrid gridded =
+        GridRecording(input.path, recording, options.windows, grid_options);
+    const Segmentation& segmentation = gridded.segmentation;
+    const std::vector<GridWindowResult>& grid = gridded.grid;
     progress.Step(2, 4, "solving");
     const CalibrationResult result = Calibrate(recording, segmentation, grid, options);
 

@@ -57,10 +57,11 @@ struct GridCommand {
     CsvReadOptions read_options = input.ReadOptions(threads);
     read_options.keep_accel = false;  // the grid reads the gyro only
     const Recording recording = ReadRecordingCsv(input.path, read_options);
-    const Segmentation segmentation = SegmentIntoWindows(recording.t_s, window_options);
-    RequireAtLeastOneWindow(input.path, recording.t_s, segmentation, window_s);
-    progress.Step(1, 3, "grid search over " + std::to_string(segmentation.windows.size()) + " windows");
-    const std::vector<GridWindowResult> grid = RunGridSearch(recording, segmentation, grid_options);
+    progress.Step(1, 3, "grid search");
+    const RecordingGrid gridded =
+        GridRecording(input.path, recording, window_options, grid_options);
+    const Segmentation& segmentation = gridded.segmentation;
+    const std::vector<GridWindowResult>& grid = gridded.grid;
     progress.Step(2, 3, "writing outputs");
     WriteGridCsv(out_path, grid);
     if (!sweep_csv_path.empty()) WriteSweep(recording, segmentation, grid_options);

@@ -136,4 +136,15 @@ std::vector<GridWindowResult> RunGridSearch(const Recording& recording,
   return results;
 }
 
+RecordingGrid GridRecording(const std::string& source, const Recording& recording,
+                            const WindowOptions& window_options,
+                            const GridOptions& grid_options) {
+  grid_options.Validate();  // before the windows are cut: a bad --step costs no work
+  RecordingGrid out;
+  out.segmentation = SegmentIntoWindows(recording.t_s, window_options);
+  RequireAtLeastOneWindow(source, recording.t_s, out.segmentation, window_options.length_s);
+  out.grid = RunGridSearch(recording, out.segmentation, grid_options);
+  return out;
+}
+
 }  // namespace shankcal

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -155,6 +156,40 @@ TEST(GridSearch, ResultDoesNotDependOnTheThreadCount) {
     EXPECT_EQ(a[w].stl_min_rad, b[w].stl_min_rad);
     EXPECT_EQ(a[w].stl_mean_rad, b[w].stl_mean_rad);
   }
+}
+
+TEST(GridRecording, IsTheGridOverTheRecordingsWindows) {
+  testing::SwingOptions options;
+  options.duration_s = 20.0;
+  const Recording recording = testing::MakeSwingRecording(options, 10);
+  WindowOptions windows;
+  windows.length_s = 2.0;
+  GridOptions grid;
+  grid.step_deg = 2;
+  const RecordingGrid gridded = GridRecording("rec.csv", recording, windows, grid);
+  const Segmentation segmentation = SegmentIntoWindows(recording.t_s, windows);
+  ASSERT_EQ(gridded.segmentation.windows.size(), segmentation.windows.size());
+  const auto expected = RunGridSearch(recording, segmentation, grid);
+  ASSERT_EQ(gridded.grid.size(), expected.size());
+  for (std::size_t w = 0; w < expected.size(); ++w) {
+    EXPECT_EQ(gridded.grid[w].grid_deg, expected[w].grid_deg);
+    EXPECT_EQ(gridded.grid[w].stl_min_rad, expected[w].stl_min_rad);
+  }
+}
+
+TEST(GridRecording, ARecordingShorterThanAWindowIsBadInputNamingItsSource) {
+  testing::SwingOptions options;
+  options.duration_s = 0.5;
+  const Recording recording = testing::MakeSwingRecording(options, 11);
+  try {
+    GridRecording("rec.csv", recording, {});
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("rec.csv: too short: ", 0), 0u) << e.what();
+  }
+  GridOptions bad;
+  bad.step_deg = 7;  // does not divide 180
+  EXPECT_THROW(GridRecording("rec.csv", recording, {}, bad), UsageError);
 }
 
 TEST(WindowStlCurve, HasItsMinimumAtTheGridAngle) {
