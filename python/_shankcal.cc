@@ -14,6 +14,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <initializer_list>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -61,13 +63,29 @@ py::array Hand(std::vector<T>&& values, std::vector<py::ssize_t> shape) {
   if (shape.size() == 2) strides[0] = static_cast<py::ssize_t>(3 * sizeof(double));
   return py::array_t<double>(shape, strides, data, free_when_done);
 }
-py::array HandTimes(std::vector<double>&& t_s) {
+py::array HandColumn(std::vector<double>&& t_s) {
   const auto n = static_cast<py::ssize_t>(t_s.size());
   return Hand(std::move(t_s), {n});
 }
 py::array HandVectors(std::vector<Eigen::Vector3d>&& v) {
   const auto n = static_cast<py::ssize_t>(v.size());
   return Hand(std::move(v), {n, 3});
+}
+
+// One float64 column per (name, field) over `rows`, as a dict of arrays (a DataFrame's
+// columns in __init__.py).
+template <typename Row>
+py::dict Columns(const std::vector<Row>& rows,
+                 std::initializer_list<std::pair<const char*, std::function<double(const Row&)>>>
+                     fields) {
+  py::dict columns;
+  for (const auto& [name, field] : fields) {
+    std::vector<double> column;
+    column.reserve(rows.size());
+    for (const Row& row : rows) column.push_back(field(row));
+    columns[name] = HandColumn(std::move(column));
+  }
+  return columns;
 }
 
 // t_s (n,), gyro (n, 3) and accel (n, 3) or None, with their shapes checked (InputError
@@ -122,7 +140,7 @@ Recording RecordingFrom(const std::string& name, const DoubleArray& t_s, const D
 py::tuple RecordingTuple(Recording&& recording) {
   py::object accel = py::none();
   if (recording.has_accel()) accel = HandVectors(std::move(recording.accel_m_s2));
-  return py::make_tuple(HandTimes(std::move(recording.t_s)),
+  return py::make_tuple(HandColumn(std::move(recording.t_s)),
                         HandVectors(std::move(recording.gyro_rad_s)), accel, recording.source);
 }
 
@@ -138,50 +156,26 @@ py::tuple ReadCsv(const std::string& path, const std::string& gyro_unit, const s
   return RecordingTuple(std::move(recording));
 }
 
-// The windows and the grid over them, as `shankcal grid` and `calibrate` compute them.
-struct Gridded {
-  Segmentation segmentation;
-  std::vector<GridWindowResult> grid;
-};
-Gridded RunGrid(const std::string& name, const Recording& recording,
-                const WindowOptions& window_options, const GridOptions& grid_options) {
-  Gridded out;
-  out.segmentation = SegmentIntoWindows(recording.t_s, window_options);
-  RequireAtLeastOneWindow(name, recording.t_s, out.segmentation, window_options.length_s);
-  out.grid = RunGridSearch(recording, out.segmentation, grid_options);
-  return out;
-}
-
 py::dict Grid(const std::string& name, const DoubleArray& t_s, const DoubleArray& gyro,
               const std::string& gyro_unit, const std::string& axes, double window_s,
               int step_deg, int threads) {
   WindowOptions window_options;
   window_options.length_s = window_s;
-  window_options.Validate();
-  GridOptions grid_options;
+  GridOptions grid_options;  // checked by GridRecording, before any work
   grid_options.step_deg = step_deg;
   grid_options.threads = threads;
-  grid_options.Validate();
-  CsvReadOptions read = ReadOptions(gyro_unit, axes, threads);
+  const CsvReadOptions read = ReadOptions(gyro_unit, axes, threads);
   std::vector<GridWindowResult> grid;
   {
     py::gil_scoped_release release;
     const Recording recording = RecordingFrom(name, t_s, gyro, std::nullopt, read);
-    grid = RunGrid(name, recording, window_options, grid_options).grid;
+    grid = GridRecording(name, recording, window_options, grid_options).grid;
   }
-  std::vector<double> t, grid_deg, stl_min_rad, stl_mean_rad;
-  for (const GridWindowResult& window : grid) {
-    t.push_back(window.t_center_s);
-    grid_deg.push_back(window.grid_deg);
-    stl_min_rad.push_back(window.stl_min_rad);
-    stl_mean_rad.push_back(window.stl_mean_rad);
-  }
-  py::dict columns;
-  columns["t"] = HandTimes(std::move(t));
-  columns["grid_deg"] = HandTimes(std::move(grid_deg));
-  columns["stl_min_rad"] = HandTimes(std::move(stl_min_rad));
-  columns["stl_mean_rad"] = HandTimes(std::move(stl_mean_rad));
-  return columns;
+  using W = GridWindowResult;
+  return Columns<W>(grid, {{"t", [](const W& w) { return w.t_center_s; }},
+                           {"grid_deg", [](const W& w) { return w.grid_deg; }},
+                           {"stl_min_rad", [](const W& w) { return w.stl_min_rad; }},
+                           {"stl_mean_rad", [](const W& w) { return w.stl_mean_rad; }}});
 }
 
 // A keyword's value as the JSON value the options reader checks (a number for a float
@@ -245,7 +239,7 @@ class PyCalibration {
     std::vector<double> out(static_cast<std::size_t>(t_s.size()));
     const double* t = t_s.data();
     for (std::size_t k = 0; k < out.size(); ++k) out[k] = evaluate(t[k]);
-    py::array array = HandTimes(std::move(out));
+    py::array array = HandColumn(std::move(out));
     return array.reshape(std::vector<py::ssize_t>(t_s.shape(), t_s.shape() + t_s.ndim()));
   }
   py::array OffsetDeg(const DoubleArray& t_s) const {
@@ -264,47 +258,35 @@ class PyCalibration {
   }
 
   py::dict Steps() const {
-    std::vector<double> t, size, sigma, begin, end;
-    for (const ReseatStep& step : model_.steps) {
-      t.push_back(step.t_s);
-      size.push_back(step.size_deg);
-      sigma.push_back(step.sigma_deg);
-      begin.push_back(step.pause_begin_s);
-      end.push_back(step.pause_end_s);
-    }
-    py::dict columns;
-    columns["t_s"] = HandTimes(std::move(t));
-    columns["size_deg"] = HandTimes(std::move(size));
-    columns["sigma_deg"] = HandTimes(std::move(sigma));
-    columns["pause_begin_s"] = HandTimes(std::move(begin));
-    columns["pause_end_s"] = HandTimes(std::move(end));
-    return columns;
+    using S = ReseatStep;
+    return Columns<S>(model_.steps, {{"t_s", [](const S& s) { return s.t_s; }},
+                                     {"size_deg", [](const S& s) { return s.size_deg; }},
+                                     {"sigma_deg", [](const S& s) { return s.sigma_deg; }},
+                                     {"pause_begin_s", [](const S& s) { return s.pause_begin_s; }},
+                                     {"pause_end_s", [](const S& s) { return s.pause_end_s; }}});
   }
 
   // OFF.csv's columns (WriteOffsetCsv), at full precision; grid_deg NaN where a window has
   // no grid minimiser. None for a calibration read from its file, which holds no windows.
   py::object Windows() const {
     if (from_file()) return py::none();
-    std::vector<double> t, offset, sigma, grid, weight;
+    using W = WindowEstimate;
+    const std::vector<W>& windows = result_->windows;
+    py::dict columns = Columns<W>(
+        windows, {{"t", [](const W& w) { return w.t_center_s; }},
+                  {"offset_deg", [](const W& w) { return w.offset_deg; }},
+                  {"sigma_deg", [](const W& w) { return w.sigma_deg; }},
+                  {"grid_deg",
+                   [](const W& w) { return w.grid_deg ? static_cast<double>(*w.grid_deg) : kNaN; }},
+                  {"weight", [](const W& w) { return w.weight; }}});
     std::vector<bool> used;
     std::vector<std::string> role;
     std::vector<Eigen::Vector3d> bias;
-    for (const WindowEstimate& window : result_->windows) {
-      t.push_back(window.t_center_s);
-      offset.push_back(window.offset_deg);
-      sigma.push_back(window.sigma_deg);
-      grid.push_back(window.grid_deg ? static_cast<double>(*window.grid_deg) : kNaN);
-      weight.push_back(window.weight);
+    for (const W& window : windows) {
       used.push_back(window.used());
       role.push_back(WindowRoleLabel(window.role));
       bias.push_back(window.bias_rad_s);
     }
-    py::dict columns;
-    columns["t"] = HandTimes(std::move(t));
-    columns["offset_deg"] = HandTimes(std::move(offset));
-    columns["sigma_deg"] = HandTimes(std::move(sigma));
-    columns["grid_deg"] = HandTimes(std::move(grid));
-    columns["weight"] = HandTimes(std::move(weight));
     columns["used"] = py::cast(used);
     columns["role"] = py::cast(role);
     columns["bias_rad_s"] = HandVectors(std::move(bias));
@@ -375,7 +357,7 @@ PyCalibration CalibrateArrays(const std::string& name, const DoubleArray& t_s, c
     const Recording recording = RecordingFrom(name, t_s, gyro, accel, read);
     GridOptions grid_options;
     grid_options.threads = options.threads;
-    const Gridded gridded = RunGrid(name, recording, options.windows, grid_options);
+    const RecordingGrid gridded = GridRecording(name, recording, options.windows, grid_options);
     result = shankcal::Calibrate(recording, gridded.segmentation, gridded.grid, options);
   }
   if (!result->offset_observable) {
@@ -396,8 +378,8 @@ py::tuple Simulate(const ScenarioRequest& request, std::uint64_t seed) {
   py::dict truth_columns;
   std::vector<std::string> activity;
   for (const Activity a : truth.activity) activity.push_back(ActivityLabel(a));
-  truth_columns["t"] = HandTimes(std::move(truth.t_s));
-  truth_columns["offset_deg"] = HandTimes(std::move(truth.offset_deg));
+  truth_columns["t"] = HandColumn(std::move(truth.t_s));
+  truth_columns["offset_deg"] = HandColumn(std::move(truth.offset_deg));
   truth_columns["bias_rad_s"] = HandVectors(std::move(truth.bias_rad_s));
   truth_columns["activity"] = py::cast(activity);
   return py::make_tuple(RecordingTuple(std::move(simulation.recording)), truth_columns);
