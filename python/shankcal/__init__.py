@@ -134,7 +134,7 @@ def grid(t_s, gyro_rad_s=None, window_s: float = 1.0, *, step_deg: int = 1, thre
 
     t_s: times, s, (n,); gyro_rad_s: rate, rad/s, (n, 3), sensor frame. Or a Recording, or
         a gaitmap-style DataFrame (gyr_x.. in gyro_unit, default deg/s) with
-        sampling_rate_hz (Hz).
+        sampling_rate_hz (Hz): row k is at t = k / sampling_rate_hz, s.
     window_s: window length, s (default 1, the paper's); step_deg: sweep step, deg
         (divides 180); threads: worker threads (the result is the same for any count).
     axes: the arrays' axes onto the sensor's, as read_csv's.
@@ -157,7 +157,8 @@ def calibrate(t_s, gyro_rad_s=None, accel_m_s2=None, *, sampling_rate_hz=None, g
         frame; accel_m_s2: m/s^2, (n, 3), or None (checked, not used: the calibration
         reads the gyro only). Or a Recording from read_csv (its file and how it was read
         are then recorded in the JSON), or a gaitmap-style DataFrame (gyr_x, gyr_y, gyr_z
-        in gyro_unit, default "deg/s"; acc_x.. in m/s^2) with sampling_rate_hz (Hz).
+        in gyro_unit, default "deg/s"; acc_x.. in m/s^2) with sampling_rate_hz (Hz):
+        row k is at t = k / sampling_rate_hz, s, whatever the index.
     axes: the arrays' axes onto the sensor's, as read_csv's.
     options: keywords named like the C++ CalibrationOptions fields, as the calibration
         JSON's ``options`` records them (OPTION_KEYWORDS), each in the unit its name says:
