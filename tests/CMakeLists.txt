@@ -48,3 +48,14 @@ add_test(NAME Architecture.LayersPointDown
 add_test(NAME Workflow.Local
   COMMAND bash ${PROJECT_SOURCE_DIR}/workflow/tests/test_local.sh $<TARGET_FILE:shankcal_cli>)
 set_tests_properties(Workflow.Local PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The Python package (python/), through Debian's python3 and pytest, on the package just
+# built (PYTHONPATH), against the CLI just built.
+if(SHANKCAL_BUILD_PYTHON)
+  add_test(NAME Python.pytest
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+      ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(Python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SHANKCAL_CLI=$<TARGET_FILE:shankcal_cli>;SHANKCAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    TIMEOUT 300)
+endif()
