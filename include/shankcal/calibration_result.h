@@ -50,7 +50,8 @@ struct SolverReport {
   bool converged = false;
   double time_s = 0.0;
   double variance_factor = 0.0;       // a-posteriori, of the data term
-  double covariance_inflation = 1.0;  // for serially correlated window errors
+  double covariance_inflation = 1.0;  // for serially correlated window errors in a bout
+  double bout_sigma_deg = 0.0;        // a walking bout's own offset about theta(t), 1-sigma
 };
 
 // A calibration with what the fit saw on the way: per-window estimates, counts, the

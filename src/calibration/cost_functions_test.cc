@@ -251,5 +251,28 @@ TEST(WindowAxisObservationJacobian, PassesTheGradientChecker) {
   EXPECT_NEAR(residual, 0.0, 1e-12);
 }
 
+TEST(WindowAxisObservationInBoutJacobian, PassesTheGradientChecker) {
+  constexpr std::uint64_t kSeed = 0xb0a7;
+  const Eigen::Vector4d weights = UniformCubicBSpline<1>::BlendingWeights(0.61);
+  const problems::WindowAxisObservationInBout observation(0.21, 450.0, weights);
+  ExpectJacobiansMatch(observation, kSeed, 1.0);
+  // The knots 0.03 below theta_window, the bout's own offset making up the rest: zero.
+  const double knot = 0.18, beta = 0.03;
+  const double* parameters[5] = {&knot, &knot, &knot, &knot, &beta};
+  double residual = 1.0;
+  ASSERT_TRUE(observation.Evaluate(parameters, &residual, nullptr));
+  EXPECT_NEAR(residual, 0.0, 1e-12);
+}
+
+TEST(ZeroMeanPriorJacobian, PassesTheGradientChecker) {
+  const problems::ZeroMeanPrior prior(0.004);
+  ExpectJacobiansMatch(prior, 0x5e70, 0.01);
+  const double x = 0.002;
+  const double* parameters[1] = {&x};
+  double residual = 0.0;
+  ASSERT_TRUE(prior.Evaluate(parameters, &residual, nullptr));
+  EXPECT_DOUBLE_EQ(residual, 0.5);
+}
+
 }  // namespace
 }  // namespace shankcal

@@ -8,25 +8,205 @@
 #include <ceres/covariance.h>
 
 #include "calibration/problems/priors.h"
+#include "core/median.h"
 #include "shankcal/angles.h"
 
 namespace shankcal::internal {
 
-KnotCovariance ComputeKnotCovariance(ParameterLayout& layout, const WindowWeights& weights,
-                                     const CalibrationOptions& options) {
-  KnotCovariance result;
+namespace {
+
+// Windows of one walking bout: consecutive used windows of one piece less than this apart
+// (the shortest pause a step is looked for in: a turn's few uninformative windows do not
+// end a bout).
+constexpr double kBoutGapS = 5.0;
+// Neighbouring bouts this close show how bouts differ, the offset's creep between them
+// being straight.
+constexpr double kNeighbourBoutsS = 600.0;
+// The initial positive sequence of the autocorrelation stops here.
+constexpr std::size_t kMaxLag = 300;
+
+// The used windows (information > 0), their residuals and their bouts.
+struct UsedWindows {
+  std::vector<std::size_t> link;       // index into layout.links
+  std::vector<double> residual_rad;    // theta*_w - theta(t_w)
+  std::vector<double> information;     // 1 / rad^2
+  std::vector<std::size_t> bout;       // bout index, in time order
+  std::size_t bout_count = 0;
+};
+
+UsedWindows CollectUsedWindows(const ParameterLayout& layout, const Segmentation& segmentation,
+                               const WindowWeights& weights) {
+  UsedWindows used;
   const auto& links = layout.links;
-  ceres::Problem::Options problem_options;
-  ceres::Problem problem(problem_options);
   for (std::size_t i = 0; i < links.size(); ++i) {
     if (weights.information[i] <= 0.0) continue;
-    const WindowLink& link = links[i];
+    const Window& window = segmentation.windows[links[i].window];
+    if (!used.link.empty()) {
+      const WindowLink& last = links[used.link.back()];
+      const bool same_bout =
+          last.piece == links[i].piece &&
+          window.t_start_s - segmentation.windows[last.window].t_end_s < kBoutGapS;
+      if (!same_bout) ++used.bout_count;
+    }
+    used.link.push_back(i);
+    used.residual_rad.push_back(weights.theta_star_rad[i] - layout.ThetaAt(links[i]));
+    used.information.push_back(weights.information[i]);
+    used.bout.push_back(used.bout_count);
+  }
+  if (!used.link.empty()) ++used.bout_count;
+  return used;
+}
+
+// The information-weighted mean residual of each bout and its summed information.
+void BoutMeans(const UsedWindows& used, std::vector<double>& mean_rad,
+               std::vector<double>& information) {
+  mean_rad.assign(used.bout_count, 0.0);
+  information.assign(used.bout_count, 0.0);
+  for (std::size_t k = 0; k < used.link.size(); ++k) {
+    mean_rad[used.bout[k]] += used.information[k] * used.residual_rad[k];
+    information[used.bout[k]] += used.information[k];
+  }
+  for (std::size_t b = 0; b < used.bout_count; ++b) mean_rad[b] /= information[b];
+}
+
+// 1 + 2 sum rho_lag of the standardised residuals about their bout's mean, over pairs in
+// one bout (the initial positive sequence): a stride pattern lasts beyond one window.
+double WithinBoutInflation(const UsedWindows& used, const std::vector<double>& bout_mean_rad) {
+  std::vector<double> z(used.link.size());
+  double zero_lag = 0.0;
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    z[k] = std::sqrt(used.information[k]) * (used.residual_rad[k] - bout_mean_rad[used.bout[k]]);
+    zero_lag += z[k] * z[k];
+  }
+  double inflation = 1.0;
+  for (std::size_t lag = 1; lag <= kMaxLag && lag < z.size() && zero_lag > 0.0; ++lag) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k + lag < z.size(); ++k) {
+      if (used.bout[k] == used.bout[k + lag]) sum += z[k] * z[k + lag];
+    }
+    const double rho = sum / zero_lag;
+    if (rho <= 0.0) break;
+    inflation += 2.0 * rho;
+  }
+  return inflation;
+}
+
+// The variance of a bout's own offset, rad^2. The spline follows each bout (its knots are
+// 2 minutes apart, bouts minutes apart), so the residuals do not show it: their bout means
+// are near zero (0.005 degrees on gait model B, whose spline errs by 0.065). The bouts'
+// own optima do: each bout's mean theta* against the straight line between its two
+// neighbours' (within 10 minutes each side, where the band's creep is straight),
+//   delta_k = m_k - (lambda m_k-1 + (1 - lambda) m_k+1),
+//   var(delta_k) = tau^2 (1 + lambda^2 + (1 - lambda)^2) + v_k + lambda^2 v_k-1 + ...,
+// v the bouts' within variances. Zero with fewer than 5 triples.
+double BetweenBoutVarianceRad2(const UsedWindows& used, const ParameterLayout& layout,
+                               const Segmentation& segmentation, const WindowWeights& weights,
+                               const std::vector<double>& bout_information, double inflation) {
+  const std::size_t n = used.bout_count;
+  std::vector<double> mean_rad(n, 0.0), mean_t_s(n, 0.0), first_start_s(n, 0.0),
+      last_end_s(n, 0.0);
+  std::vector<int> piece(n, 0);
+  for (std::size_t k = 0; k < used.link.size(); ++k) {
+    const WindowLink& link = layout.links[used.link[k]];
+    const Window& window = segmentation.windows[link.window];
+    const std::size_t b = used.bout[k];
+    if (k == 0 || used.bout[k - 1] != b) first_start_s[b] = window.t_start_s;
+    last_end_s[b] = window.t_end_s;
+    piece[b] = link.piece;
+    mean_rad[b] += used.information[k] * weights.theta_star_rad[used.link[k]];
+    mean_t_s[b] += used.information[k] * window.t_center_s();
+  }
+  for (std::size_t b = 0; b < n; ++b) {
+    mean_rad[b] /= bout_information[b];
+    mean_t_s[b] /= bout_information[b];
+  }
+  const auto neighbours = [&](std::size_t a, std::size_t b) {
+    return piece[a] == piece[b] && first_start_s[b] - last_end_s[a] <= kNeighbourBoutsS;
+  };
+  std::vector<double> scaled;  // delta_k / sqrt(1 + lambda^2 + (1 - lambda)^2)
+  std::vector<double> own;     // the within part of var(delta_k), scaled alike
+  for (std::size_t b = 1; b + 1 < n; ++b) {
+    if (!neighbours(b - 1, b) || !neighbours(b, b + 1)) continue;
+    const double lambda = (mean_t_s[b + 1] - mean_t_s[b]) / (mean_t_s[b + 1] - mean_t_s[b - 1]);
+    const double delta = mean_rad[b] - (lambda * mean_rad[b - 1] + (1.0 - lambda) * mean_rad[b + 1]);
+    const double gain = 1.0 + lambda * lambda + (1.0 - lambda) * (1.0 - lambda);
+    scaled.push_back(delta / std::sqrt(gain));
+    own.push_back(inflation *
+                  (1.0 / bout_information[b] + lambda * lambda / bout_information[b - 1] +
+                   (1.0 - lambda) * (1.0 - lambda) / bout_information[b + 1]) /
+                  gain);
+  }
+  if (scaled.size() < 5) return 0.0;
+  // Paule-Mandel: the tau^2 at which the triples' standardised squares average what a
+  // chi-square with one degree of freedom does, each capped at 9 (3 sigma: a step among
+  // them counts as no more than that; E min(chi2_1, 9) = 0.995). Bouts differ in their
+  // information by 30 times (a curve of 15 windows, a walk of 200), so a plain spread
+  // would be the poor bouts' own.
+  const auto mean_capped = [&](double tau2) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < scaled.size(); ++k) {
+      sum += std::min(scaled[k] * scaled[k] / (tau2 + own[k]), 9.0);
+    }
+    return sum / static_cast<double>(scaled.size());
+  };
+  constexpr double kTarget = 0.995;
+  if (mean_capped(0.0) <= kTarget) return 0.0;
+  double low = 0.0, high = 1e-6;
+  while (mean_capped(high) > kTarget && high < 1.0) high *= 4.0;
+  for (int iteration = 0; iteration < 60; ++iteration) {
+    const double middle = 0.5 * (low + high);
+    (mean_capped(middle) > kTarget ? low : high) = middle;
+  }
+  return 0.5 * (low + high);
+}
+
+}  // namespace
+
+KnotCovariance ComputeKnotCovariance(ParameterLayout& layout, const Segmentation& segmentation,
+                                     const WindowWeights& weights, const CalibrationOptions& options) {
+  KnotCovariance result;
+  const auto& links = layout.links;
+  const UsedWindows used = CollectUsedWindows(layout, segmentation, weights);
+  std::vector<double> bout_mean_rad, bout_information;
+  BoutMeans(used, bout_mean_rad, bout_information);
+  // Window errors are correlated twice over: from window to window within a bout (a stride
+  // pattern), counted by shrinking each window's information by the integrated
+  // autocorrelation; and as a whole bout (its pace, turning, terrain), counted by giving
+  // each bout an offset of its own with variance tau^2, which the knots' covariance then
+  // includes. Once, a single inflation for both gave RMS(error / sigma) of 1.5-2.1 on
+  // gait model B (benchmarks/README.md).
+  const double inflation = WithinBoutInflation(used, bout_mean_rad);
+  const double tau2 = BetweenBoutVarianceRad2(used, layout, segmentation, weights,
+                                              bout_information, inflation);
+  result.autocorrelation_inflation = inflation;
+  result.bout_sigma_rad = std::sqrt(tau2);
+
+  ceres::Problem::Options problem_options;
+  ceres::Problem problem(problem_options);
+  std::vector<double> bout_offsets(used.bout_count, 0.0);
+  for (std::size_t k = 0; k < used.link.size(); ++k) {
+    const WindowLink& link = links[used.link[k]];
     auto& knots = layout.pieces[link.piece].spline.mutable_knots();
-    problem.AddResidualBlock(
-        new problems::WindowAxisObservation(weights.theta_star_rad[i], weights.information[i],
-                                            link.theta.weights),
-        nullptr, knots[link.theta.first_knot].data(), knots[link.theta.first_knot + 1].data(),
-        knots[link.theta.first_knot + 2].data(), knots[link.theta.first_knot + 3].data());
+    const double theta_star = weights.theta_star_rad[used.link[k]];
+    const double information = used.information[k] / inflation;
+    double* k0 = knots[link.theta.first_knot].data();
+    double* k1 = knots[link.theta.first_knot + 1].data();
+    double* k2 = knots[link.theta.first_knot + 2].data();
+    double* k3 = knots[link.theta.first_knot + 3].data();
+    if (tau2 > 0.0) {
+      problem.AddResidualBlock(
+          new problems::WindowAxisObservationInBout(theta_star, information, link.theta.weights),
+          nullptr, k0, k1, k2, k3, &bout_offsets[used.bout[k]]);
+    } else {
+      problem.AddResidualBlock(
+          new problems::WindowAxisObservation(theta_star, information, link.theta.weights),
+          nullptr, k0, k1, k2, k3);
+    }
+  }
+  if (tau2 > 0.0) {
+    for (double& offset : bout_offsets) {
+      problem.AddResidualBlock(new problems::ZeroMeanPrior(std::sqrt(tau2)), nullptr, &offset);
+    }
   }
   const double spacing_h = options.knot_spacing_s / 3600.0;
   const double sigma_step_rad =
@@ -50,29 +230,6 @@ KnotCovariance ComputeKnotCovariance(ParameterLayout& layout, const WindowWeight
       }
     }
   }
-  // The windows' errors are serially correlated (a stride pattern or a bout's character
-  // lasts beyond one window), so the independent-window covariance is inflated by the
-  // integrated autocorrelation of the standardised residuals (the initial positive
-  // sequence, at most 300 lags).
-  std::vector<double> standardised;
-  for (std::size_t i = 0; i < links.size(); ++i) {
-    if (weights.information[i] <= 0.0) continue;
-    standardised.push_back(std::sqrt(weights.information[i]) *
-                           (weights.theta_star_rad[i] - layout.ThetaAt(links[i])));
-  }
-  double zero_lag = 0.0;
-  for (double e : standardised) zero_lag += e * e;
-  double inflation = 1.0;
-  for (std::size_t lag = 1; lag <= 300 && lag < standardised.size() && zero_lag > 0.0; ++lag) {
-    double sum = 0.0;
-    for (std::size_t i = 0; i + lag < standardised.size(); ++i) {
-      sum += standardised[i] * standardised[i + lag];
-    }
-    const double rho = sum / zero_lag;
-    if (rho <= 0.0) break;
-    inflation += 2.0 * rho;
-  }
-  result.autocorrelation_inflation = inflation;
 
   ceres::Covariance::Options covariance_options;
   covariance_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
@@ -86,7 +243,6 @@ KnotCovariance ComputeKnotCovariance(ParameterLayout& layout, const WindowWeight
     for (std::size_t j = 0; j < knots.size(); ++j) {
       for (std::size_t d = 0; d < 4 && j + d < knots.size(); ++d) {
         covariance.GetCovarianceBlock(knots[j].data(), knots[j + d].data(), &band[j][d]);
-        band[j][d] *= inflation;
       }
     }
     result.band_rad2.push_back(std::move(band));

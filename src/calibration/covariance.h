@@ -9,17 +9,19 @@
 #include "calibration/parameter_layout.h"
 #include "calibration/reweighting.h"
 #include "shankcal/calibration_options.h"
+#include "shankcal/windows.h"
 
 namespace shankcal::internal {
 
 struct KnotCovariance {
   // Per piece, per knot j: cov(knot j, knot j + d), d = 0..3, rad^2. Empty on failure.
   std::vector<std::vector<std::array<double, 4>>> band_rad2;
-  double autocorrelation_inflation = 1.0;
+  double autocorrelation_inflation = 1.0;  // within a bout
+  double bout_sigma_rad = 0.0;             // a bout's own offset, 1-sigma
 };
 
 // `layout` is only read: its knots serve as the covariance problem's parameter blocks.
-KnotCovariance ComputeKnotCovariance(ParameterLayout& layout, const WindowWeights& weights,
-                                     const CalibrationOptions& options);
+KnotCovariance ComputeKnotCovariance(ParameterLayout& layout, const Segmentation& segmentation,
+                                     const WindowWeights& weights, const CalibrationOptions& options);
 
 }  // namespace shankcal::internal

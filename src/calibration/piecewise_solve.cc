@@ -147,8 +147,9 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg,
   report.initial_cost = Objective();
   layout_->Assign(final_parameters);
   report.variance_factor = reweighter_.weights().variance_factor;
-  if (options.compute_covariance) covariance_ = ComputeKnotCovariance(*layout_, reweighter_.weights(), options);
+  if (options.compute_covariance) covariance_ = ComputeKnotCovariance(*layout_, inputs_.segmentation, reweighter_.weights(), options);
   report.covariance_inflation = covariance_.autocorrelation_inflation;
+  report.bout_sigma_deg = covariance_.bout_sigma_rad * kRadToDeg;
   report.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

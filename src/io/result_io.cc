@@ -161,6 +161,7 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
                    {"converged", solver.converged},
                    {"variance_factor", solver.variance_factor},
                    {"covariance_inflation", solver.covariance_inflation},
+                   {"bout_sigma_deg", solver.bout_sigma_deg},
                    {"time_s", solver.time_s}};
   return out.dump(2) + "\n";
 }

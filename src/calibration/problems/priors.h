@@ -72,4 +72,53 @@ class WindowAxisObservation : public ceres::SizedCostFunction<1, 1, 1, 1, 1> {
   Eigen::Vector4d knot_weights_;
 };
 
+// The same observation, with its walking bout's own offset beta (a random effect):
+//
+//   residual = sqrt(information) (sum_i alpha_i theta_i + beta - theta_window).
+//
+// A bout's pace, turning and terrain move all its windows' optima together, so windows of
+// one bout do not average out as independent ones do.
+// Parameters: the four knots, then beta (one double each).
+class WindowAxisObservationInBout : public ceres::SizedCostFunction<1, 1, 1, 1, 1, 1> {
+ public:
+  WindowAxisObservationInBout(double theta_window_rad, double information,
+                              const Eigen::Vector4d& knot_weights)
+      : theta_window_rad_(theta_window_rad), root_information_(std::sqrt(information)),
+        knot_weights_(knot_weights) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    double theta = parameters[4][0];
+    for (int i = 0; i < 4; ++i) theta += knot_weights_[i] * parameters[i][0];
+    residuals[0] = root_information_ * (theta - theta_window_rad_);
+    if (jacobians == nullptr) return true;
+    for (int i = 0; i < 4; ++i) {
+      if (jacobians[i] != nullptr) jacobians[i][0] = root_information_ * knot_weights_[i];
+    }
+    if (jacobians[4] != nullptr) jacobians[4][0] = root_information_;
+    return true;
+  }
+
+ private:
+  double theta_window_rad_;
+  double root_information_;
+  Eigen::Vector4d knot_weights_;
+};
+
+// A zero-mean prior on one scalar: residual = x / sigma.
+class ZeroMeanPrior : public ceres::SizedCostFunction<1, 1> {
+ public:
+  explicit ZeroMeanPrior(double sigma) : inverse_sigma_(1.0 / sigma) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    residuals[0] = inverse_sigma_ * parameters[0][0];
+    if (jacobians != nullptr && jacobians[0] != nullptr) jacobians[0][0] = inverse_sigma_;
+    return true;
+  }
+
+ private:
+  double inverse_sigma_;
+};
+
 }  // namespace shankcal::problems

@@ -1,0 +1,90 @@
+// The offset's uncertainty on synthetic window optima with known bout effects
+// (src/calibration/covariance.h).
+#include "calibration/covariance.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "shankcal/angles.h"
+#include "testing/test_seed.h"
+
+namespace shankcal::internal {
+namespace {
+
+// Two hours: bouts of 90 one-second windows every 4 minutes, all informative. Each window's
+// optimum is the true offset (zero) plus its bout's own offset (sigma bout_sigma_deg) plus
+// its own noise (sigma 2 degrees, information 1 / (2 deg)^2); the fit sits at zero.
+struct BoutDay {
+  BoutDay(double bout_sigma_deg, std::mt19937_64& rng) {
+    std::normal_distribution<double> bout_noise(0.0, bout_sigma_deg * kDegToRad);
+    std::normal_distribution<double> window_noise(0.0, kWindowSigmaDeg * kDegToRad);
+    for (double bout_start = 0.0; bout_start + 90.0 < 7200.0; bout_start += 240.0) {
+      const double bout_offset = bout_noise(rng);
+      for (int i = 0; i < 90; ++i) {
+        Window w;
+        w.t_start_s = bout_start + i;
+        w.t_end_s = w.t_start_s + 1.0;
+        segmentation.windows.push_back(w);
+        informative.push_back(informative.size());
+        weights.theta_star_rad.push_back(bout_offset + window_noise(rng));
+        weights.information.push_back(1.0 / std::pow(kWindowSigmaDeg * kDegToRad, 2));
+      }
+    }
+    weights.curvature.assign(informative.size(), 1.0);
+    weights.robust_weight.assign(informative.size(), 1.0);
+  }
+  static constexpr double kWindowSigmaDeg = 2.0;
+  Segmentation segmentation;
+  std::vector<std::size_t> informative;
+  WindowWeights weights;
+};
+
+double MeanKnotSigmaDeg(const KnotCovariance& covariance) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (const auto& band : covariance.band_rad2) {
+    for (const auto& row : band) {
+      sum += std::sqrt(row[0]) * kRadToDeg;
+      ++count;
+    }
+  }
+  return sum / static_cast<double>(count);
+}
+
+TEST(ComputeKnotCovariance, FindsTheBoutsOwnOffsetsFromTheBoutsThemselves) {
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  CalibrationOptions options;
+  options.bias_model = BiasModel::kConstant;
+  // 30 bouts of 90 windows: a bout's mean of its own noise has sigma 0.21 degrees.
+  BoutDay day(0.6, rng);
+  ParameterLayout layout(day.segmentation, day.informative, {}, options);
+  const KnotCovariance covariance =
+      ComputeKnotCovariance(layout, day.segmentation, day.weights, options);
+  EXPECT_NEAR(covariance.bout_sigma_rad * kRadToDeg, 0.6, 0.25);
+  EXPECT_NEAR(covariance.autocorrelation_inflation, 1.0, 0.2);
+}
+
+TEST(ComputeKnotCovariance, WidensTheOffsetsSigmaByTheBoutsOwnOffsets) {
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  CalibrationOptions options;
+  options.bias_model = BiasModel::kConstant;
+  BoutDay without(0.0, rng), with(0.6, rng);
+  ParameterLayout layout_without(without.segmentation, without.informative, {}, options);
+  ParameterLayout layout_with(with.segmentation, with.informative, {}, options);
+  const KnotCovariance a =
+      ComputeKnotCovariance(layout_without, without.segmentation, without.weights, options);
+  const KnotCovariance b = ComputeKnotCovariance(layout_with, with.segmentation, with.weights, options);
+  ASSERT_FALSE(a.band_rad2.empty());
+  ASSERT_FALSE(b.band_rad2.empty());
+  // Without bout offsets none is found (at most a trace), and the sigma is the windows'.
+  EXPECT_LT(a.bout_sigma_rad * kRadToDeg, 0.15);
+  // With them, each bout's mean is off by 0.64 degrees (0.6 and 0.21 together), and a
+  // spline with knots 2 minutes apart follows the bouts: its sigma must widen (0.25 to
+  // 0.43 degrees here; with one inflation for all, it did not).
+  EXPECT_GT(MeanKnotSigmaDeg(b), 1.5 * MeanKnotSigmaDeg(a));
+}
+
+}  // namespace
+}  // namespace shankcal::internal
