@@ -33,7 +33,8 @@ add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 set(CORE_SOURCES ${SHANKCAL_ROOT}/src/io/csv_reader.cc ${SHANKCAL_ROOT}/src/io/csv_file.cc
   ${SHANKCAL_ROOT}/src/io/csv_encoding.cc ${SHANKCAL_ROOT}/src/io/csv_columns.cc
   ${SHANKCAL_ROOT}/src/io/csv_rows.cc ${SHANKCAL_ROOT}/src/io/csv_chunks.cc
-  ${SHANKCAL_ROOT}/src/io/csv_text.cc ${SHANKCAL_ROOT}/src/io/axis_mapping.cc
+  ${SHANKCAL_ROOT}/src/io/csv_text.cc ${SHANKCAL_ROOT}/src/io/csv_time.cc
+  ${SHANKCAL_ROOT}/src/io/axis_mapping.cc
   ${SHANKCAL_ROOT}/src/core/windows.cc ${SHANKCAL_ROOT}/src/estimators/grid_search.cc)
 add_library(fuzz_core STATIC ${CORE_SOURCES})
 target_include_directories(fuzz_core PUBLIC ${SHANKCAL_ROOT}/include ${SHANKCAL_ROOT}/src)

@@ -1,6 +1,7 @@
 // libFuzzer target: shankcal::ParseRecordingCsv on arbitrary bytes.
 //
-// The first byte picks the read options (gyro unit, axis mapping); the rest is the file.
+// The first byte picks the read options (bit 0 the gyro unit, bits 1-3 the axis mapping,
+// bits 4-5 the time unit, bit 6 --rate 100 instead of a t column); the rest is the file.
 // Beyond "no crash, no leak, no UB", every outcome is checked against the reader's
 // contract: either an InputError whose line lies inside the file, or a recording whose
 // times are strictly increasing and finite, whose rates are finite and plausible, and
@@ -32,6 +33,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.gyro_unit = (data[0] & 1) != 0 ? shankcal::GyroUnit::kDegPerSecond
                                          : shankcal::GyroUnit::kRadPerSecond;
   options.axes = shankcal::AxisMapping::Parse(kMappings[(data[0] >> 1) & 7]);
+  constexpr shankcal::TimeUnit kTimeUnits[] = {
+      shankcal::TimeUnit::kSeconds, shankcal::TimeUnit::kMilliseconds,
+      shankcal::TimeUnit::kMicroseconds, shankcal::TimeUnit::kNanoseconds};
+  options.time_unit = kTimeUnits[(data[0] >> 4) & 3];
+  if ((data[0] & 0x40) != 0) options.rate_hz = 100.0;
   const std::string_view text(reinterpret_cast<const char*>(data + 1), size - 1);
 
   std::size_t lines = 1;

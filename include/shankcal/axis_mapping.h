@@ -1,6 +1,7 @@
 // The user's mapping of a file's axes onto the sensor frame (DESIGN.md, "File contract").
 #pragma once
 
+#include <string>
 #include <string_view>
 
 #include <Eigen/Core>
@@ -16,6 +17,10 @@ class AxisMapping {
 
   // Throws UsageError naming --axes for a malformed, repeated or mirrored mapping.
   static AxisMapping Parse(std::string_view spec);
+
+  // The mapping in --axes' own form, lower case with signs only where negative
+  // ("-z,y,x"): what OUT.json records, and Parse reads back to the same mapping.
+  std::string ToString() const;
 
   const Eigen::Matrix3d& sensor_from_file() const { return sensor_from_file_; }
   Eigen::Vector3d Apply(const Eigen::Vector3d& file_vector) const {

@@ -6,6 +6,8 @@
 #include <string_view>
 
 #include "shankcal/calibration_model.h"
+#include "shankcal/csv_reader.h"
+#include "shankcal/recording.h"
 
 namespace shankcal {
 
@@ -14,9 +16,10 @@ namespace shankcal {
 // segments: the file holds no knot covariance.
 struct CalibrationFile : Calibration {
   std::string path;  // for messages
-  // "input" in the JSON; empty when the file does not say.
-  std::string gyro_unit;
-  std::string axes;
+  // "input" in the JSON: how its recording was read (the defaults where the file does
+  // not say), and which recording it was (sha256 empty when not recorded).
+  CsvReadOptions read;
+  RecordingIdentity recording;
 };
 
 // Reads OUT.json. Throws InputError naming the file and the field (for example

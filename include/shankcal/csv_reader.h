@@ -1,6 +1,7 @@
 // Reading recordings from CSV files (DESIGN.md, "File contract").
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -15,12 +16,33 @@ enum class GyroUnit { kRadPerSecond, kDegPerSecond };
 
 // Parses "rad/s" or "deg/s"; throws UsageError naming --gyro-unit otherwise.
 GyroUnit ParseGyroUnit(std::string_view text);
+const char* GyroUnitName(GyroUnit unit);  // "rad/s" or "deg/s"
 
+// The unit the t column counts in.
+enum class TimeUnit { kSeconds, kMilliseconds, kMicroseconds, kNanoseconds };
+
+// Parses "s", "ms", "us" or "ns"; throws UsageError naming --time-unit otherwise.
+TimeUnit ParseTimeUnit(std::string_view text);
+const char* TimeUnitName(TimeUnit unit);  // "s", "ms", "us" or "ns"
+
+// How to read a device's file: everything that decides which numbers a recording holds.
+// OUT.json records these fields under "input" (time_unit, rate_hz, ...), so that a later
+// run (`calibrate --options-from`, `apply`) reads the file the same way; threads and
+// keep_accel cannot change a sample and are not recorded.
 struct CsvReadOptions {
-  // Unit of the gx,gy,gz columns. Default: rad/s (DESIGN.md).
+  // Unit of the gx,gy,gz columns (--gyro-unit). Default: rad/s (DESIGN.md).
   GyroUnit gyro_unit = GyroUnit::kRadPerSecond;
-  // File axes onto sensor axes. Default: identity.
+  // File axes onto sensor axes (--axes). Default: identity.
   AxisMapping axes;
+  // Unit of the t column (--time-unit). Default: s. t is read exactly, to the
+  // nanosecond, whatever its size (epoch nanoseconds included), and the recording counts
+  // from its first row: see Recording::t_origin_ns. A median sample interval outside
+  // [kMinSampleIntervalS, kMaxSampleIntervalS] is refused, naming --time-unit.
+  TimeUnit time_unit = TimeUnit::kSeconds;
+  // Sample rate for a file without a time column (--rate), Hz, in [1, 10000]: row k
+  // (counting every data line, dropped ones too) is at k / rate_hz s. Default: 0, the
+  // file has a t column.
+  double rate_hz = 0.0;
   // Threads that parse a large file in chunks of whole lines (one per thread, at least
   // 4 MB each). The recording, and the first error reported, are the same for any count.
   int threads = 1;
@@ -28,9 +50,16 @@ struct CsvReadOptions {
   // either way; `grid` and `calibrate` use the gyro only and drop them (about 120 MB of
   // memory on a 14 h day).
   bool keep_accel = true;
+
+  // Throws UsageError naming the flag (--rate) for a value the reader cannot use.
+  void Validate() const;
 };
 
-// Reads a recording. Required columns: t (s, strictly increasing), gx, gy, gz. Optional:
+// The median sample interval an IMU recording may have (10 kHz to 1 Hz).
+inline constexpr double kMinSampleIntervalS = 1e-4;
+inline constexpr double kMaxSampleIntervalS = 1.0;
+
+// Reads a recording. Required columns: t (strictly increasing), gx, gy, gz. Optional:
 // ax, ay, az (m/s^2). Other columns are ignored; columns may come in any order. A UTF-8
 // BOM, CRLF line ends and a missing final newline are accepted. Throws InputError naming
 // the file, the line and the column of the first problem.

@@ -7,6 +7,7 @@
 
 #include "shankcal/calibration_options.h"
 #include "shankcal/calibration_result.h"
+#include "shankcal/csv_reader.h"
 #include "shankcal/grid_result.h"
 #include "shankcal/recording.h"
 
@@ -19,12 +20,12 @@ void WriteRecordingCsv(const std::string& path, const Recording& recording);
 // t,grid_deg,stl_min_rad,stl_mean_rad: one row per window.
 void WriteGridCsv(const std::string& path, const std::vector<GridWindowResult>& grid);
 
-// What produced a result, for reproducing it.
+// What produced a result, for reproducing it: OUT.json's "input".
 struct RunInfo {
   std::string input_path;
-  std::string gyro_unit = "rad/s";
-  std::string axes = "x,y,z";
+  CsvReadOptions read;  // how the input was read (its recorded fields)
   std::string command_line;
+  RecordingIdentity recording;  // which recording it was
 };
 
 // The calibration JSON (README, "OUT.json"). Its text is a function of the inputs alone,

@@ -8,14 +8,36 @@
 #include "shankcal/errors.h"
 
 namespace shankcal::cli {
+namespace {
 
-void InputOptions::AddTo(CLI::App& app) {
+std::string RateText(double rate_hz) {
+  if (rate_hz == 0.0) return "(none: the t column)";
+  char text[32];
+  std::snprintf(text, sizeof text, "%g Hz", rate_hz);
+  return text;
+}
+
+}  // namespace
+
+void InputOptions::AddTo(CLI::App& app, const char* defaults_help) {
+  app_ = &app;
+  const std::string defaults = defaults_help != nullptr ? std::string(" ") + defaults_help : "";
+  const auto option = [&](CLI::Option* added) {
+    if (defaults_help == nullptr) added->capture_default_str();
+    return added;
+  };
   app.add_option("input", path, "Recording CSV (t,gx,gy,gz[,ax,ay,az])")->required();
-  app.add_option("--gyro-unit", gyro_unit, "Unit of gx,gy,gz: rad/s or deg/s")
-      ->capture_default_str();
-  app.add_option("--axes", axes,
-                 "File axes onto sensor axes with signs, e.g. -z,y,x (S.x = -file.z, ...)")
-      ->capture_default_str();
+  option(app.add_option("--gyro-unit", gyro_unit, "Unit of gx,gy,gz: rad/s or deg/s" + defaults));
+  option(app.add_option(
+      "--axes", axes,
+      "File axes onto sensor axes with signs, e.g. -z,y,x (S.x = -file.z, ...)" + defaults));
+  option(app.add_option("--time-unit", time_unit,
+                        "Unit of the t column: s, ms, us or ns (read exactly; the outputs' "
+                        "times count from the first row)" + defaults));
+  app.add_option("--rate", rate_hz,
+                 "Sample rate, Hz, for a file without a time column: row k is at k / rate s" +
+                     defaults)
+      ->check(FiniteWithin(1.0, 10000.0));
 }
 
 CsvReadOptions InputOptions::ReadOptions(int threads) const {
@@ -23,7 +45,36 @@ CsvReadOptions InputOptions::ReadOptions(int threads) const {
   options.threads = threads;
   options.gyro_unit = ParseGyroUnit(gyro_unit);
   options.axes = AxisMapping::Parse(axes);
+  options.time_unit = ParseTimeUnit(time_unit);
+  options.rate_hz = rate_hz;
+  options.Validate();
   return options;
+}
+
+CsvReadOptions InputOptions::ReadOptionsOver(const CsvReadOptions& recorded, int threads,
+                                             std::vector<Override>* overrides) const {
+  CsvReadOptions given = ReadOptions(threads);
+  CsvReadOptions merged = recorded;
+  merged.threads = threads;
+  merged.keep_accel = given.keep_accel;
+  // One flag: take the given value if the flag was given, and note a difference.
+  const auto take = [&](const char* flag, auto field, auto text) {
+    if (app_->count(flag) == 0) return;
+    if (overrides != nullptr && text(given) != text(recorded)) {
+      overrides->push_back({flag, text(recorded), text(given)});
+    }
+    field(merged) = field(given);
+  };
+  take("--gyro-unit", [](CsvReadOptions& o) -> auto& { return o.gyro_unit; },
+       [](const CsvReadOptions& o) { return std::string(GyroUnitName(o.gyro_unit)); });
+  take("--axes", [](CsvReadOptions& o) -> auto& { return o.axes; },
+       [](const CsvReadOptions& o) { return o.axes.ToString(); });
+  take("--time-unit", [](CsvReadOptions& o) -> auto& { return o.time_unit; },
+       [](const CsvReadOptions& o) { return std::string(TimeUnitName(o.time_unit)); });
+  take("--rate", [](CsvReadOptions& o) -> auto& { return o.rate_hz; },
+       [](const CsvReadOptions& o) { return RateText(o.rate_hz); });
+  merged.Validate();
+  return merged;
 }
 
 void RequireAtLeastOneWindow(const std::string& path, const Recording& recording,

@@ -21,14 +21,32 @@ constexpr const char* kExitCodesHelp =
     "4 solver failure, 5 output could not be written.";
 
 
-// The input file and how to read it, as every reading command takes them.
+// The input file and how to read it, as every reading command takes them: the flags of
+// CsvReadOptions (include/shankcal/csv_reader.h, which documents each).
 struct InputOptions {
   std::string path;
   std::string gyro_unit = "rad/s";
   std::string axes = "x,y,z";
+  std::string time_unit = "s";
+  double rate_hz = 0.0;
 
-  void AddTo(CLI::App& app);
+  // `defaults_help`: how the help describes the defaults (apply's come from the
+  // calibration).
+  void AddTo(CLI::App& app, const char* defaults_help = nullptr);
   CsvReadOptions ReadOptions(int threads) const;
+
+  // A reader flag given on the command line that differs from the recorded options.
+  struct Override {
+    std::string flag, recorded, given;
+  };
+  // The options as given, but each reader flag not given on the command line takes
+  // `recorded`'s value (OUT.json's input). `overrides`, when not null, receives every
+  // flag given with a value other than the recorded one.
+  CsvReadOptions ReadOptionsOver(const CsvReadOptions& recorded, int threads,
+                                 std::vector<Override>* overrides = nullptr) const;
+
+ private:
+  const CLI::App* app_ = nullptr;  // to ask which flags were given
 };
 
 // A CLI11 check that the option's value is a finite number in [min, max]: NaN, infinities

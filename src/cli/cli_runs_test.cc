@@ -308,11 +308,13 @@ TEST_F(CliTest, MalformedOptionsFileIsBadInputNamingTheFileAndField) {
                 {"--options-from", dir_ / "out.json"});
 }
 
-// A file of epoch milliseconds (t ~ 1.7e12 s) would overflow the splines' int64 nanosecond
-// clock: refused on its line, naming column t, before any output is written.
+// A millisecond time among seconds (t ~ 1.7e12 s) would overflow the splines' int64
+// nanosecond clock: refused on its line, naming column t and --time-unit, before any
+// output is written.
 TEST_F(CliTest, TimeBeyondTheNanosecondClockNamesLineAndColumn) {
   ExpectBadInput("epoch_ms.csv", ReplaceLine(GoodCsv(300), 57, "1.7e12,0.1,0.2,0.3"),
-                 {"epoch_ms.csv:57: column 't'", "t = 1.7e+12 s is beyond the +-4e9 s"});
+                 {"epoch_ms.csv:57: column 't'",
+                  "t = 1.7e12 s is beyond the +-292 years", "--time-unit"});
 }
 
 

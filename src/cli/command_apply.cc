@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli_common.h"
 #include "shankcal/apply.h"
@@ -14,45 +15,29 @@ namespace shankcal::cli {
 namespace {
 
 struct ApplyCommand {
-  std::string input_path, calibration_path, out_path;
-  // Empty: read the recording the way the calibrated one was read (the JSON's "input").
-  std::string gyro_unit, axes;
+  // The reader flags not given read the recording the way the calibrated one was read
+  // (the JSON's "input").
+  InputOptions input;
+  std::string calibration_path, out_path;
   bool quiet = false;
   int threads = 2;
 
   void AddTo(CLI::App& app) {
-    app.add_option("input", input_path, "Recording CSV (t,gx,gy,gz[,ax,ay,az])")->required();
+    input.AddTo(app, "(default: as the calibration recorded)");
     app.add_option("--calibration", calibration_path, "Calibration JSON from 'calibrate --out'")
         ->required();
     app.add_option("--out", out_path,
                    "Leg-frame CSV to write: t,gx,gy,gz[,ax,ay,az] in rad/s and m/s^2, x forward, "
                    "y along the shank, z the flexion axis")
         ->required();
-    app.add_option("--gyro-unit", gyro_unit,
-                   "Unit of gx,gy,gz: rad/s or deg/s (default: as the calibration recorded)");
-    app.add_option("--axes", axes,
-                   "File axes onto sensor axes with signs, e.g. -z,y,x (default: as the "
-                   "calibration recorded)");
     app.add_option("--threads", threads, "Threads that read the recording")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
     app.add_flag("--quiet", quiet, "Print nothing but errors");
   }
 
-  // The option as given, else the calibration's, else the file contract's default; a
-  // given value that differs from the calibration's is most likely a mistake, so say so.
-  static std::string Resolve(const std::string& given, const std::string& recorded,
-                             const char* fallback, const char* option) {
-    if (given.empty()) return recorded.empty() ? fallback : recorded;
-    if (!recorded.empty() && given != recorded) {
-      std::fprintf(stderr,
-                   "shankcal: warning: the calibration was made with %s %s; applying with %s\n",
-                   option, recorded.c_str(), given.c_str());
-    }
-    return given;
-  }
-
   int Run() const {
+    const std::string& input_path = input.path;
     CheckOutputPath(out_path, "--out", {input_path, calibration_path});
     const CalibrationFile calibration = LoadCalibrationJson(calibration_path);
     if (!calibration.offset_observable) {
@@ -61,11 +46,15 @@ struct ApplyCommand {
                               calibration.unobservable_reason +
                               "); a calibration without an offset cannot be applied");
     }
-    InputOptions input;
-    input.path = input_path;
-    input.gyro_unit = Resolve(gyro_unit, calibration.gyro_unit, "rad/s", "--gyro-unit");
-    input.axes = Resolve(axes, calibration.axes, "x,y,z", "--axes");
-    const Recording recording = ReadRecordingCsv(input_path, input.ReadOptions(threads));
+    // A given value that differs from the calibration's is most likely a mistake: say so.
+    std::vector<InputOptions::Override> overrides;
+    const CsvReadOptions read = input.ReadOptionsOver(calibration.read, threads, &overrides);
+    for (const InputOptions::Override& o : overrides) {
+      std::fprintf(stderr,
+                   "shankcal: warning: the calibration was made with %s %s; applying with %s\n",
+                   o.flag.c_str(), o.recorded.c_str(), o.given.c_str());
+    }
+    const Recording recording = ReadRecordingCsv(input_path, read);
     ApplyReport report;
     const Recording leg = ApplyCalibration(recording, calibration, &report);
     WriteLegRecordingCsv(out_path, leg);
@@ -78,15 +67,15 @@ struct ApplyCommand {
                    "[%.1f, %.1f] s; is this the calibrated recording?\n",
                    outside, recording.size(), calibration.t_begin_s(), calibration.t_end_s());
     }
-    if (!quiet) PrintSummary(recording, calibration, input, outside);
+    if (!quiet) PrintSummary(recording, calibration, read, outside);
     return 0;
   }
 
   void PrintSummary(const Recording& recording, const CalibrationFile& calibration,
-                    const InputOptions& input, std::size_t outside) const {
+                    const CsvReadOptions& read, std::size_t outside) const {
     std::printf("applied %s to %s (%zu samples, --gyro-unit %s, --axes %s)\n",
-                calibration_path.c_str(), input_path.c_str(), recording.size(),
-                input.gyro_unit.c_str(), input.axes.c_str());
+                calibration_path.c_str(), input.path.c_str(), recording.size(),
+                GyroUnitName(read.gyro_unit), read.axes.ToString().c_str());
     if (!recording.t_s.empty()) {
       std::printf("offset: %.2f deg at start, %.2f deg at end; %zu re-seat steps\n",
                   calibration.OffsetDeg(recording.t_s.front()),

@@ -26,6 +26,7 @@ struct CalibrateCommand {
   CalibrationOptions options;
   std::string bias_model = "spline";
   std::string options_from_path;
+  CsvReadOptions recorded_read;  // --options-from's input
   bool quiet = false;
   const CLI::App* app_ = nullptr;  // to ask which flags were given
 
@@ -66,8 +67,9 @@ struct CalibrateCommand {
     app.add_flag("--verbose", options.verbose, "Print Ceres' iterations");
     app.add_flag("--quiet", quiet, "Print nothing but errors");
     app.add_option("--options-from", options_from_path,
-                   "Calibration JSON whose recorded options (and input.gyro_unit, input.axes) "
-                   "to run with; flags given here override them");
+                   "Calibration JSON whose recorded options (and the way it read its input: "
+                   "--gyro-unit, --axes, --time-unit, ...) to run with; flags given here "
+                   "override them");
   }
 
   bool Given(const char* flag) const { return app_->count(flag) > 0; }
@@ -97,8 +99,7 @@ struct CalibrateCommand {
     merged.threads = given.threads;
     merged.verbose = given.verbose;
     options = merged;
-    if (!Given("--gyro-unit") && recorded.gyro_unit) input.gyro_unit = *recorded.gyro_unit;
-    if (!Given("--axes") && recorded.axes) input.axes = *recorded.axes;
+    recorded_read = recorded.read;
   }
 
   int Run(const std::string& command_line) {
@@ -124,7 +125,9 @@ struct CalibrateCommand {
     }
     if (!options_from_path.empty()) TakeOptionsFrom(options_from_path);
     options.Validate();
-    CsvReadOptions read_options = input.ReadOptions(options.threads);
+    CsvReadOptions read_options = options_from_path.empty()
+                                      ? input.ReadOptions(options.threads)
+                                      : input.ReadOptionsOver(recorded_read, options.threads);
     read_options.keep_accel = false;  // the calibration reads the gyro only
     // --verbose prints Ceres' log on stdout, which a progress line would garble.
     Progress progress(quiet || options.verbose);
@@ -140,7 +143,7 @@ struct CalibrateCommand {
     const CalibrationResult result = Calibrate(recording, segmentation, grid, options);
 
     progress.Step(3, 4, "writing outputs");
-    RunInfo run{input.path, input.gyro_unit, input.axes, command_line};
+    RunInfo run{input.path, read_options, command_line, RecordingIdentity::Of(recording, "")};
     WriteCalibrationJson(out_path, result, options, run);
     if (!offset_csv_path.empty()) WriteOffsetCsv(offset_csv_path, result);
     const double report_s = WriteReportIfAsked(recording, segmentation, grid, result, run);

@@ -227,13 +227,15 @@ TEST(CalibrationFileTest, ReadsBackWhatCalibrateWrote) {
     options.bias_model = model;
     const CalibrationResult result = Calibrate(simulation.recording, options);
     ASSERT_TRUE(result.offset_observable);
-    const CalibrationFile file = ParseCalibrationJson(
-        CalibrationJson(result, options, RunInfo{"rec.csv", "deg/s", "-z,y,x", "test"}),
-        "cal.json");
+    RunInfo run{"rec.csv", {}, "test", {}};
+    run.read.gyro_unit = GyroUnit::kDegPerSecond;
+    run.read.axes = AxisMapping::Parse("-z,y,x");
+    const CalibrationFile file =
+        ParseCalibrationJson(CalibrationJson(result, options, run), "cal.json");
     ASSERT_TRUE(file.offset_observable);
     EXPECT_EQ(file.bias_model, model);
-    EXPECT_EQ(file.gyro_unit, "deg/s");
-    EXPECT_EQ(file.axes, "-z,y,x");
+    EXPECT_EQ(file.read.gyro_unit, GyroUnit::kDegPerSecond);
+    EXPECT_EQ(file.read.axes.ToString(), "-z,y,x");
     ASSERT_EQ(file.offset.size(), result.offset.size());
     EXPECT_EQ(file.steps.size(), result.steps.size());
     const double t_end = simulation.recording.t_s.back();

@@ -106,4 +106,18 @@ AxisMapping AxisMapping::Parse(std::string_view spec) {
   return AxisMapping(sensor_from_file);
 }
 
+std::string AxisMapping::ToString() const {
+  std::string text;
+  for (int sensor_axis = 0; sensor_axis < 3; ++sensor_axis) {
+    if (sensor_axis > 0) text += ',';
+    for (int file_axis = 0; file_axis < 3; ++file_axis) {
+      const double entry = sensor_from_file_(sensor_axis, file_axis);
+      if (entry == 0.0) continue;
+      if (entry < 0.0) text += '-';
+      text += static_cast<char>('x' + file_axis);
+    }
+  }
+  return text;
+}
+
 }  // namespace shankcal

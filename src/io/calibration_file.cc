@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "io/input_json.h"
 #include "io/json_fields.h"
 #include "shankcal/angles.h"
 #include "shankcal/errors.h"
@@ -145,14 +146,6 @@ void ReadBias(const CalibrationReader& reader, const Json& root, CalibrationFile
                         file.bias_spline_rad_s.knot_count());
 }
 
-void ReadInput(const CalibrationReader& reader, const Json& root, CalibrationFile& file) {
-  const auto input = root.find("input");
-  if (input == root.end() || !input->is_object()) return;
-  if (input->contains("gyro_unit"))
-    file.gyro_unit = reader.String((*input)["gyro_unit"], "input.gyro_unit");
-  if (input->contains("axes")) file.axes = reader.String((*input)["axes"], "input.axes");
-}
-
 }  // namespace
 
 CalibrationFile ParseCalibrationJson(std::string_view text, const std::string& name) {
@@ -169,7 +162,9 @@ CalibrationFile ParseCalibrationJson(std::string_view text, const std::string& n
   const Json& observable = reader.Member(root, "", "offset_observable");
   if (!observable.is_boolean()) reader.Fail("offset_observable", "must be true or false");
   file.offset_observable = observable.get<bool>();
-  ReadInput(reader, root, file);
+  const RecordedInput input = ReadInputJson(reader, root);
+  file.read = input.read;
+  file.recording = input.recording;
   if (!file.offset_observable) {
     if (root.contains("unobservable_reason")) {
       file.unobservable_reason = reader.String(root["unobservable_reason"], "unobservable_reason");

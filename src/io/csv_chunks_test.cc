@@ -168,7 +168,7 @@ TEST(CsvReaderChunkTest, TimeBeyondTheClockIsFoundInAnyChunk) {
     const InputError error = ParseExpectingError(text, WithThreads(threads));
     EXPECT_EQ(error.line(), late) << threads << " threads";
     EXPECT_EQ(error.column(), "t");
-    EXPECT_TRUE(Contains(error.what(), "beyond the +-4e9 s")) << error.what();
+    EXPECT_TRUE(Contains(error.what(), "is beyond the +-292 years")) << error.what();
   }
   // The same from disk, where the rows are read with pread.
   const std::filesystem::path path =

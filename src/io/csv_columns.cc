@@ -1,6 +1,7 @@
 // Header to column layout (csv_columns.h).
 #include "io/csv_columns.h"
 
+#include <algorithm>
 #include <cstddef>
 
 #include "io/csv_text.h"
@@ -8,7 +9,7 @@
 
 namespace shankcal::internal::csv {
 
-CsvColumns ParseColumns(std::string_view header, const std::string& name) {
+CsvColumns ParseColumns(std::string_view header, const std::string& name, bool without_time) {
   const auto fail = [&name](const std::string& column, const std::string& what) {
     throw InputError(name, 1, column, what);
   };
@@ -43,8 +44,14 @@ CsvColumns ParseColumns(std::string_view header, const std::string& name) {
     }
   }
 
+  if (without_time && role_seen[kT]) {
+    fail(kRoleNames[kT], "--rate is for files without a time column, and this one has 't' (column " +
+                             std::to_string(std::find(columns.roles.begin(), columns.roles.end(), kT) -
+                                            columns.roles.begin() + 1) +
+                             "); leave out --rate to use it");
+  }
   for (const Role required : {kT, kGx, kGy, kGz}) {
-    if (role_seen[required]) continue;
+    if (role_seen[required] || (required == kT && without_time)) continue;
     std::string what = std::string("missing required column '") + kRoleNames[required] +
                        "' (the header must name t, gx, gy, gz";
     if (names.size() == 1 && header.find_first_of(";\t") != std::string_view::npos) {
@@ -52,7 +59,8 @@ CsvColumns ParseColumns(std::string_view header, const std::string& name) {
     } else {
       what += "; it has: " + Printable(header);
     }
-    fail(kRoleNames[required], what + ")");
+    fail(kRoleNames[required],
+         what + (required == kT ? "; a file without a time column takes --rate HZ)" : ")"));
   }
   columns.has_accel = role_seen[kAx] || role_seen[kAy] || role_seen[kAz];
   if (columns.has_accel) {

@@ -25,8 +25,9 @@ struct CsvColumns {
   bool has_accel = false;          // whether ax, ay, az are there (all three)
 };
 
-// The layout that `header` (line 1 without its line end) names. Throws InputError naming
-// the file `name`, line 1 and the column at fault.
-CsvColumns ParseColumns(std::string_view header, const std::string& name);
+// The layout that `header` (line 1 without its line end) names. `without_time`: --rate
+// stands for the t column, which must then not be there. Throws InputError naming the
+// file `name`, line 1 and the column at fault.
+CsvColumns ParseColumns(std::string_view header, const std::string& name, bool without_time);
 
 }  // namespace shankcal::internal::csv

@@ -28,6 +28,7 @@
 #include "io/csv_file.h"
 #include "io/csv_rows.h"
 #include "io/csv_text.h"
+#include "io/csv_time.h"
 #include "shankcal/errors.h"
 
 namespace shankcal {
@@ -61,6 +62,7 @@ void ResizeLarge(std::vector<T>& values, std::size_t count) {
 Recording Parse(std::string_view text, const std::string& name, const CsvReadOptions& options,
                 const CsvFile* file) {
   const auto fail = [&name](const std::string& what) { throw InputError(name, 0, "", what); };
+  options.Validate();
   if (text.empty()) fail("empty file");
 
   ChunkPlan plan = PlanChunks(text, options.threads, file);
@@ -72,7 +74,7 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   std::string_view header = text.substr(header_begin, header_end - header_begin);
   if (!header.empty() && header.back() == '\r') header.remove_suffix(1);
   CheckHeaderIsText(header, name);
-  const CsvColumns columns = ParseColumns(header, name);
+  const CsvColumns columns = ParseColumns(header, name, options.rate_hz > 0.0);
   const std::size_t data_begin = header_end == text.size() ? header_end : header_end + 1;
   if (OnlyBlankLinesFrom(text, data_begin)) fail("no data rows (the file holds only a header)");
 
@@ -89,7 +91,8 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   const RowDestination out{recording.t_s.data(), recording.gyro_rad_s.data(),
                            keep_accel ? recording.accel_m_s2.data() : nullptr};
 
-  const RowParser rows(text, name, columns, options);
+  recording.t_origin_ns = FindTimeOrigin(text, data_begin, columns, options);
+  const RowParser rows(text, name, columns, options, recording.t_origin_ns, 2);
   std::vector<ChunkResult> results(chunk_count);
   const std::vector<std::exception_ptr> errors = RunPerChunk(chunk_count, [&](std::size_t c) {
     ChunkCursor cursor{plan.first_line[c], plan.first_row[c],
@@ -123,6 +126,7 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   }
   CheckGyroPlausible(name, options.gyro_unit, largest);
   recording.t_s.resize(row_count);
+  if (options.rate_hz == 0.0) CheckSampleIntervalPlausible(name, options.time_unit, recording.t_s);
   recording.gyro_rad_s.resize(row_count);
   if (keep_accel) recording.accel_m_s2.resize(row_count);
   return recording;
@@ -135,6 +139,19 @@ GyroUnit ParseGyroUnit(std::string_view text) {
   if (text == "deg/s" || text == "deg_s") return GyroUnit::kDegPerSecond;
   throw UsageError("--gyro-unit: '" + Printable(text) +
                    "' is not a known unit; use rad/s or deg/s");
+}
+
+void CsvReadOptions::Validate() const {
+  // --rate: an IMU's rate (kMinSampleIntervalS, kMaxSampleIntervalS), or 0 for a t column.
+  if (rate_hz != 0.0 &&
+      !(rate_hz >= 1.0 / kMaxSampleIntervalS && rate_hz <= 1.0 / kMinSampleIntervalS)) {
+    throw UsageError("--rate: " + FormatNumber(rate_hz) +
+                     " Hz is not an IMU's sample rate (1 Hz to 10 kHz)");
+  }
+}
+
+const char* GyroUnitName(GyroUnit unit) {
+  return unit == GyroUnit::kDegPerSecond ? "deg/s" : "rad/s";
 }
 
 Recording ParseRecordingCsv(std::string_view text, const std::string& name,

@@ -88,9 +88,10 @@ TEST(CsvReaderTest, SpacesAroundNamesAndFields) {
 
 TEST(CsvReaderTest, NumberFormats) {
   const Recording recording =
-      ParseRecordingCsv("t,gx,gy,gz\n1e-3,.5,-2.5E-1,7.\n", "formats.csv");
-  ASSERT_EQ(recording.size(), 1u);
-  EXPECT_DOUBLE_EQ(recording.t_s[0], 0.001);
+      ParseRecordingCsv("t,gx,gy,gz\n1e-3,.5,-2.5E-1,7.\n+2.5E-2,0,0,0\n", "formats.csv");
+  ASSERT_EQ(recording.size(), 2u);
+  EXPECT_EQ(recording.t_origin_ns, 1000000);
+  EXPECT_EQ(recording.t_s[1], 0.024);
   EXPECT_EQ(recording.gyro_rad_s[0], Eigen::Vector3d(0.5, -0.25, 7.0));
 }
 
@@ -455,18 +456,66 @@ TEST(CsvReaderErrorTest, BackwardsTimestamp) {
   EXPECT_EQ(error.column(), "t");
 }
 
-// ---- t within the nanosecond clock (kMaxAbsTimeS = 4e9 s) ---------------------------------
+// ---- t: read exactly, from the first row (csv_time.h) ---------------------------------
 
-TEST(CsvReaderTest, EpochSecondsAreWithinTheClock) {
+TEST(CsvReaderTest, EpochSecondsCountFromTheFirstRowToTheNanosecond) {
+  // As doubles, 1700000000.123456789 and the next row's time are 2.4e-7 s apart from
+  // their neighbours: read as integers first, the 10 ms step stays exact.
   const Recording epoch = ParseRecordingCsv(
-      "t,gx,gy,gz\n1.7e9,0,0,0\n1700000000.01,0,0,0\n", "epoch_seconds.csv");
-  ASSERT_EQ(epoch.size(), 2u);
-  EXPECT_DOUBLE_EQ(epoch.t_s[0], 1.7e9);
-  // The bound itself is accepted, at either end.
-  EXPECT_EQ(ParseRecordingCsv("t,gx,gy,gz\n-4e9,0,0,0\n4e9,0,0,0\n", "bounds.csv").size(), 2u);
+      "t,gx,gy,gz\n1700000000.123456789,0,0,0\n1700000000.133456789,0,0,0\n"
+      "1700000000.143456789,0,0,0\n",
+      "epoch_seconds.csv");
+  ASSERT_EQ(epoch.size(), 3u);
+  EXPECT_EQ(epoch.t_origin_ns, 1700000000123456789);
+  EXPECT_EQ(epoch.t_s[0], 0.0);
+  EXPECT_EQ(epoch.t_s[1], 0.01);
+  EXPECT_EQ(epoch.t_s[2], 0.02);
 }
 
-TEST(CsvReaderErrorTest, EpochMillisecondsRefusedNamingLineAndColumn) {
+TEST(CsvReaderTest, EveryTimeUnitIsReadExactly) {
+  const std::pair<TimeUnit, const char*> files[] = {
+      {TimeUnit::kMilliseconds, "t,gx,gy,gz\n1700000000000,0,0,0\n1700000000010,0,0,0\n"
+                                "1700000000020.5,0,0,0\n"},
+      {TimeUnit::kMicroseconds, "t,gx,gy,gz\n1700000000000000,0,0,0\n1700000000010000,0,0,0\n"
+                                "1700000000020500,0,0,0\n"},
+      {TimeUnit::kNanoseconds, "t,gx,gy,gz\n1700000000000000000,0,0,0\n"
+                               "1700000000010000000,0,0,0\n1700000000020500000,0,0,0\n"},
+      {TimeUnit::kSeconds, "t,gx,gy,gz\n1.7e9,0,0,0\n1.70000000001e9,0,0,0\n"
+                           "17000000000205e-4,0,0,0\n"},
+  };
+  for (const auto& [unit, text] : files) {
+    SCOPED_TRACE(TimeUnitName(unit));
+    CsvReadOptions options;
+    options.time_unit = unit;
+    const Recording recording = ParseRecordingCsv(text, "units.csv", options);
+    ASSERT_EQ(recording.size(), 3u);
+    EXPECT_EQ(recording.t_origin_ns, 1700000000000000000);
+    EXPECT_EQ(recording.t_s[0], 0.0);
+    EXPECT_EQ(recording.t_s[1], 0.01);
+    EXPECT_EQ(recording.t_s[2], 0.0205);
+  }
+}
+
+TEST(CsvReaderTest, TimesStartingAtZeroAreTheDoublesTheirDecimalsName) {
+  // What every file before --time-unit gave: the correctly rounded value of each decimal.
+  const Recording recording =
+      ParseRecordingCsv("t,gx,gy,gz\n0,0,0,0\n0.1,0,0,0\n0.30000,0,0,0\n1.7,0,0,0\n", "z.csv");
+  ASSERT_EQ(recording.size(), 4u);
+  EXPECT_EQ(recording.t_origin_ns, 0);
+  EXPECT_EQ(recording.t_s[1], 0.1);
+  EXPECT_EQ(recording.t_s[2], 0.3);
+  EXPECT_EQ(recording.t_s[3], 1.7);
+}
+
+TEST(CsvReaderTest, TheClockBoundIsOnTheTimeSinceTheFirstRow) {
+  std::string text = GoodRows(55);
+  EXPECT_EQ(ParseRecordingCsv(text + "4e9,0,0,0\n", "bound.csv").size(), 56u);
+  const InputError error = ParseExpectingError(text + "4.0000001e9,0,0,0\n");
+  EXPECT_EQ(error.line(), 57u);
+  EXPECT_EQ(error.column(), "t");
+}
+
+TEST(CsvReaderErrorTest, AMillisecondTimeAmongSecondsIsRefusedNamingTimeUnit) {
   // Rows 2..56 are good, so the millisecond time sits on line 57.
   std::string text = GoodRows(55);
   text += "1.7e12,0.1,0.2,0.3\n1.70000000001e12,0.1,0.2,0.3\n";
@@ -474,21 +523,80 @@ TEST(CsvReaderErrorTest, EpochMillisecondsRefusedNamingLineAndColumn) {
   EXPECT_EQ(error.line(), 57u);
   EXPECT_EQ(error.column(), "t");
   EXPECT_EQ(std::string(error.what()),
-            "test.csv:57: column 't': t = 1.7e+12 s is beyond the +-4e9 s that shankcal's "
-            "nanosecond clock holds (milliseconds? epoch milliseconds?)");
-  // A file that counts epoch milliseconds from its first row is refused on line 2.
-  const InputError first = ParseExpectingError(
-      "t,gx,gy,gz\n1700000000000,0,0,0\n1700000000010,0,0,0\n");
-  EXPECT_EQ(first.line(), 2u);
-  EXPECT_EQ(first.column(), "t");
+            "test.csv:57: column 't': t = 1.7e12 s is beyond the +-292 years that shankcal's "
+            "nanosecond clock holds (read with --time-unit s; if t counts finer units, pass "
+            "--time-unit ms, us or ns)");
+  // Within int64 nanoseconds but 126 years after the first row: beyond the splines' clock.
+  const InputError late = ParseExpectingError(GoodRows(55) + "5e9,0.1,0.2,0.3\n");
+  EXPECT_EQ(late.line(), 57u);
+  EXPECT_EQ(std::string(late.what()),
+            "test.csv:57: column 't': t = 5e+09 s after the first row is beyond the +-4e9 s "
+            "that shankcal's nanosecond clock holds (read with --time-unit s; if t counts finer "
+            "units, pass --time-unit ms, us or ns)");
 }
 
-TEST(CsvReaderErrorTest, HugeNegativeTimeRefused) {
-  const InputError error = ParseExpectingError("t,gx,gy,gz\n-5e9,0,0,0\n-4.9e9,0,0,0\n");
-  EXPECT_EQ(error.line(), 2u);
+TEST(CsvReaderErrorTest, EpochMillisecondsReadAsSecondsAreRefusedOnTheFirstRow) {
+  // 1.7e12 s is 1.7e21 ns, beyond int64 nanoseconds.
+  const InputError first =
+      ParseExpectingError("t,gx,gy,gz\n1700000000000,0,0,0\n1700000000010,0,0,0\n");
+  EXPECT_EQ(first.line(), 2u);
+  EXPECT_EQ(first.column(), "t");
+  EXPECT_TRUE(Contains(first.what(), "t = 1700000000000 s is beyond the +-292 years"))
+      << first.what();
+  EXPECT_TRUE(Contains(first.what(), "--time-unit ms")) << first.what();
+  const InputError negative = ParseExpectingError("t,gx,gy,gz\n-1e10,0,0,0\n-0.99e10,0,0,0\n");
+  EXPECT_EQ(negative.line(), 2u);
+}
+
+TEST(CsvReaderErrorTest, AnImplausibleSampleIntervalIsRefusedNamingTimeUnit) {
+  // 100 Hz in milliseconds, read as seconds: a 0.1 Hz recording.
+  std::string ms = "t,gx,gy,gz\n";
+  for (int i = 0; i < 50; ++i) ms += std::to_string(10 * i) + ",0.1,0.2,0.3\n";
+  const InputError error = ParseExpectingError(ms);
+  EXPECT_EQ(error.line(), 0u);
   EXPECT_EQ(error.column(), "t");
-  EXPECT_TRUE(Contains(error.what(), "test.csv:2: column 't': t = -5e+09 s is beyond the +-4e9 s"))
-      << error.what();
+  EXPECT_TRUE(Contains(error.what(), "the median sample interval is 10 s")) << error.what();
+  EXPECT_TRUE(Contains(error.what(), "if t counts ms, pass --time-unit ms")) << error.what();
+  CsvReadOptions in_ms;
+  in_ms.time_unit = TimeUnit::kMilliseconds;
+  EXPECT_EQ(ParseRecordingCsv(ms, "ms.csv", in_ms).t_s[1], 0.01);
+
+  // Seconds read as microseconds: 10 ns apart, 100 MHz.
+  CsvReadOptions in_us;
+  in_us.time_unit = TimeUnit::kMicroseconds;
+  const InputError fast = ParseExpectingError(GoodRows(50), in_us);
+  EXPECT_TRUE(Contains(fast.what(), "pass --time-unit s")) << fast.what();
+
+  // 1 Hz is an IMU's slowest: accepted; 0.5 Hz is not.
+  EXPECT_NO_THROW(ParseRecordingCsv("t,gx,gy,gz\n0,0,0,0\n1,0,0,0\n2,0,0,0\n", "1hz.csv"));
+  EXPECT_TRUE(Contains(ParseExpectingError("t,gx,gy,gz\n0,0,0,0\n2,0,0,0\n4,0,0,0\n").what(),
+                       "--time-unit"));
+}
+
+TEST(CsvReaderTest, RateStandsForAMissingTimeColumn) {
+  CsvReadOptions options;
+  options.rate_hz = 58.82;
+  const Recording recording =
+      ParseRecordingCsv("gx,gy,gz\n1,2,3\n4,5,6\n7,8,9\n", "hugadb.csv", options);
+  ASSERT_EQ(recording.size(), 3u);
+  EXPECT_EQ(recording.t_s[0], 0.0);
+  EXPECT_EQ(recording.t_s[1], 1.0 / 58.82);
+  EXPECT_EQ(recording.t_s[2], 2.0 / 58.82);
+  EXPECT_EQ(recording.gyro_rad_s[2], Eigen::Vector3d(7, 8, 9));
+}
+
+TEST(CsvReaderErrorTest, RateWithATimeColumnOrOutOfRangeIsRefused) {
+  CsvReadOptions options;
+  options.rate_hz = 100.0;
+  const InputError error = ParseExpectingError("gx,t,gy,gz\n1,0,2,3\n", options);
+  EXPECT_EQ(error.line(), 1u);
+  EXPECT_EQ(error.column(), "t");
+  EXPECT_TRUE(Contains(error.what(), "--rate is for files without a time column")) << error.what();
+  EXPECT_TRUE(Contains(error.what(), "(column 2)")) << error.what();
+  for (const double rate_hz : {0.5, 20000.0, -1.0}) {
+    options.rate_hz = rate_hz;
+    EXPECT_THROW(ParseRecordingCsv("gx,gy,gz\n1,2,3\n", "r.csv", options), UsageError);
+  }
 }
 
 TEST(CsvReaderErrorTest, GyroInDegPerSecondReadAsRadPerSecond) {

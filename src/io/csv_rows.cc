@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "io/csv_text.h"
+#include "io/csv_time.h"
 #include "io/plain_decimal.h"
 #include "shankcal/errors.h"
 
@@ -72,16 +73,55 @@ const char* ParseNumber(const char* field, const char* end, double* value,
   return nullptr;  // not reached: fail throws
 }
 
+// Blanks, then whether `p` is at the end of a field.
+inline const char* SkipBlanksToFieldEnd(const char* p, const char* end, bool* at_field_end) {
+  while (p != end && IsBlank(*p)) ++p;
+  *at_field_end = p == end || *p == ',' || *p == '\n' || *p == '\r';
+  return p;
+}
+
 }  // namespace
 
 RowParser::RowParser(std::string_view text, const std::string& name, const CsvColumns& columns,
-                     const CsvReadOptions& options)
+                     const CsvReadOptions& options, std::int64_t origin_ns,
+                     std::size_t first_data_line)
     : text_(text),
       name_(name),
       columns_(columns),
       sensor_from_file_(options.axes.sensor_from_file()),
       gyro_rad_s_from_file_(sensor_from_file_ *
-                            (options.gyro_unit == GyroUnit::kDegPerSecond ? kRadPerDeg : 1.0)) {}
+                            (options.gyro_unit == GyroUnit::kDegPerSecond ? kRadPerDeg : 1.0)),
+      time_unit_(options.time_unit),
+      ns_digits_(NsDigits(options.time_unit)),
+      origin_ns_(origin_ns),
+      rate_hz_(options.rate_hz),
+      first_data_line_(first_data_line) {}
+
+template <typename FailField>
+const char* RowParser::ParseTime(const char* field, const char* end, std::size_t line,
+                                 double* t_s, const FailField& fail) const {
+  const char* p = field;
+  while (p != end && IsBlank(*p)) ++p;
+  std::int64_t t_ns = 0;
+  const char* after = nullptr;
+  const TimeParse parsed = ParseTimeNs(p, end, ns_digits_, &t_ns, &after);
+  if (parsed == TimeParse::kOk) {
+    bool at_field_end = false;
+    after = SkipBlanksToFieldEnd(after, end, &at_field_end);
+    if (at_field_end) {
+      if (!SecondsFromOrigin(t_ns, origin_ns_, t_s)) FailTimeBeyondInt64(line, p, end);
+      return after;
+    }
+  } else if (parsed == TimeParse::kOutOfRange) {
+    FailTimeBeyondInt64(line, p, end);
+  }
+  // Not a plain number: what std::from_chars makes of it, or its refusal.
+  double value = 0.0;
+  after = ParseNumber(field, end, &value, fail);
+  if (!TimeValueToNs(value, ns_digits_, &t_ns)) FailTimeBeyondInt64(line, p, end);
+  if (!SecondsFromOrigin(t_ns, origin_ns_, t_s)) FailTimeBeyondInt64(line, p, end);
+  return after;
+}
 
 void RowParser::Fail(std::size_t line, const std::string& column,
                      const std::string& what) const {
@@ -108,8 +148,23 @@ void RowParser::FailRowLength(std::size_t line, std::size_t found_fields) const 
 void RowParser::FailTimeBeyondClock(std::size_t line, double t_s) const {
   Fail(line, kRoleNames[kT],
        "t = " + FormatNumber(t_s) +
-           " s is beyond the +-4e9 s that shankcal's nanosecond clock holds (milliseconds? "
-           "epoch milliseconds?)");
+           " s after the first row is beyond the +-4e9 s that shankcal's nanosecond clock "
+           "holds (read with --time-unit " + TimeUnitName(time_unit_) +
+           "; if t counts finer units, pass --time-unit ms, us or ns)");
+}
+
+void RowParser::FailTimeBeyondInt64(std::size_t line, const char* field, const char* end) const {
+  const char* field_end = field;
+  while (field_end != end && *field_end != ',' && *field_end != '\n' && *field_end != '\r') {
+    ++field_end;
+  }
+  const std::string_view text =
+      TrimBlanks(std::string_view(field, static_cast<std::size_t>(field_end - field)));
+  Fail(line, kRoleNames[kT],
+       "t = " + Printable(text) + " " + TimeUnitName(time_unit_) +
+           " is beyond the +-292 years that shankcal's nanosecond clock holds (read with "
+           "--time-unit " + TimeUnitName(time_unit_) +
+           "; if t counts finer units, pass --time-unit ms, us or ns)");
 }
 
 bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t block_offset,
@@ -147,6 +202,10 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
       const Role role = roles[column];
       if (role == kIgnored) {
         while (p != end && *p != ',' && *p != '\n' && *p != '\r') ++p;
+      } else if (role == kT) {
+        p = ParseTime(p, end, line, &row[kT], [&](const std::string& what) {
+          Fail(line, columns_.names[column], what);
+        });
       } else {
         p = ParseNumber(p, end, &row[role], [&](const std::string& what) {
           Fail(line, columns_.names[column], what);
@@ -162,7 +221,8 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
       ++p;
     }
 
-    // Finite, from ParseNumber; one comparison keeps it within the nanosecond clock.
+    if (rate_hz_ > 0.0) row[kT] = static_cast<double>(line - first_data_line_) / rate_hz_;
+    // Finite, from ParseTime; one comparison keeps it within the nanosecond clock.
     if (std::abs(row[kT]) > kMaxAbsTimeS) FailTimeBeyondClock(line, row[kT]);
     if (!(row[kT] > cursor.previous_t_s)) {
       FailTimeNotIncreasing(name_, line, row[kT], cursor.previous_t_s);
@@ -189,6 +249,37 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
     next = p;
   }
   return true;
+}
+
+std::int64_t FindTimeOrigin(std::string_view text, std::size_t data_begin,
+                            const CsvColumns& columns, const CsvReadOptions& options) {
+  if (options.rate_hz > 0.0) return 0;
+  const auto t_column = static_cast<std::size_t>(
+      std::find(columns.roles.begin(), columns.roles.end(), kT) - columns.roles.begin());
+  const int ns_digits = NsDigits(options.time_unit);
+  for (std::size_t line_begin = data_begin; line_begin < text.size();) {
+    std::size_t line_end = text.find('\n', line_begin);
+    if (line_end == std::string_view::npos) line_end = text.size();
+    std::size_t field = line_begin;
+    for (std::size_t column = 0; column < t_column && field != std::string_view::npos; ++column) {
+      const std::size_t comma = text.find(',', field);
+      field = comma < line_end ? comma + 1 : std::string_view::npos;
+    }
+    if (field != std::string_view::npos) {
+      const char* p = text.data() + field;
+      const char* end = text.data() + line_end;
+      while (p != end && IsBlank(*p)) ++p;
+      std::int64_t t_ns = 0;
+      const char* after = nullptr;
+      if (ParseTimeNs(p, end, ns_digits, &t_ns, &after) == TimeParse::kOk) {
+        bool at_field_end = false;
+        SkipBlanksToFieldEnd(after, end, &at_field_end);
+        if (at_field_end) return t_ns;
+      }
+    }
+    line_begin = line_end + 1;
+  }
+  return 0;
 }
 
 void FailTimeNotIncreasing(const std::string& name, std::size_t line, double t_s,

@@ -1,12 +1,15 @@
 // Row parsing for the CSV reader: turns a block of whole data lines into samples, and
 // checks each field and each row on the way (numbers, field counts, line ends, t finite,
-// within the nanosecond clock's range and strictly increasing). It is the hot loop of the
+// within the nanosecond clock's range and strictly increasing). t is read exactly, as
+// integer nanoseconds from the first row's time (csv_time.h), or made from the line's
+// index with --rate. It is the hot loop of the
 // reader (about 1 GB/s on 2 threads): no stream per field, no allocation and no copy per
 // row. Every problem is an InputError with the file's 1-based line and the column.
 #pragma once
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -17,11 +20,10 @@
 
 namespace shankcal::internal::csv {
 
-// The largest |t| the reader accepts, in seconds. The splines and windows count time in
+// The largest |t - t of the first row| the reader accepts, in seconds. The splines and windows count time in
 // int64 nanoseconds (SecondsToNs in shankcal/uniform_bspline.h), which hold only
 // +-9.2e9 s; this bound leaves room for the sums and differences of times made from a
-// recording's t, and still admits Unix epoch seconds (about 1.7e9 s, until 2096). A larger
-// t almost always means the file counts milliseconds (epoch milliseconds are about 1.7e12).
+// recording's t: 126 years. A larger one almost always means a wrong --time-unit.
 // The refusal spells the bound out as "+-4e9 s": change both together.
 inline constexpr double kMaxAbsTimeS = 4e9;
 
@@ -54,8 +56,10 @@ class RowParser {
  public:
   // `text`: the whole file, whose rest is looked at (rarely) after a blank line; `name`
   // the file's name in messages. All must outlive the parser.
+  // `origin_ns`: the time t_s counts from (FindTimeOrigin); `first_data_line`: the
+  // file line of the first data row, for --rate.
   RowParser(std::string_view text, const std::string& name, const CsvColumns& columns,
-            const CsvReadOptions& options);
+            const CsvReadOptions& options, std::int64_t origin_ns, std::size_t first_data_line);
 
   // Parses the whole lines in [block, block_end), which hold the bytes at `block_offset` of
   // the text (a copy read with pread, or the text itself), into rows cursor.row, ... of
@@ -71,6 +75,13 @@ class RowParser {
   std::size_t CountFields(const char* line_start, const char* end) const;
   [[noreturn]] void FailRowLength(std::size_t line, std::size_t found_fields) const;
   [[noreturn]] void FailTimeBeyondClock(std::size_t line, double t_s) const;
+  [[noreturn]] void FailTimeBeyondInt64(std::size_t line, const char* field,
+                                        const char* end) const;
+  // Reads the t field at `field` into *t_s, seconds from the origin; the position past
+  // it, as ParseNumber (csv_rows.cc).
+  template <typename FailField>
+  const char* ParseTime(const char* field, const char* end, std::size_t line, double* t_s,
+                        const FailField& fail) const;
 
   std::string_view text_;
   const std::string& name_;
@@ -78,7 +89,18 @@ class RowParser {
   // The file's axes and unit onto the sensor frame, rad/s for the gyro.
   const Eigen::Matrix3d sensor_from_file_;
   const Eigen::Matrix3d gyro_rad_s_from_file_;
+  const TimeUnit time_unit_;
+  const int ns_digits_;  // of time_unit_
+  const std::int64_t origin_ns_;
+  const double rate_hz_;  // 0: t comes from the t column
+  const std::size_t first_data_line_;
 };
+
+// The time the recording counts from: the t of the first data line from `data_begin` on
+// whose t field reads as a time, in ns; 0 when none does (the row parse then reports the
+// problem) or with --rate.
+std::int64_t FindTimeOrigin(std::string_view text, std::size_t data_begin,
+                            const CsvColumns& columns, const CsvReadOptions& options);
 
 // Throws the InputError for t = `t_s` on file line `line` not above the previous row's
 // `previous_t_s`: within a chunk, or across the seam between two.

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/input_json.h"
 #include "io/json_fields.h"
 #include "shankcal/axis_mapping.h"
 #include "shankcal/csv_reader.h"
@@ -153,26 +154,7 @@ RecordedRun ParseRecordedRunJson(std::string_view text, const std::string& name)
     FailValidation(reader, e.what());
   }
 
-  const auto input = root.find("input");
-  if (input != root.end()) {
-    if (!input->is_object()) reader.Fail("input", "must be an object");
-    if (const auto unit = input->find("gyro_unit"); unit != input->end()) {
-      run.gyro_unit = reader.String(*unit, "input.gyro_unit");
-      try {
-        ParseGyroUnit(*run.gyro_unit);
-      } catch (const UsageError& e) {
-        reader.Fail("input.gyro_unit", e.what());
-      }
-    }
-    if (const auto axes = input->find("axes"); axes != input->end()) {
-      run.axes = reader.String(*axes, "input.axes");
-      try {
-        AxisMapping::Parse(*run.axes);
-      } catch (const UsageError& e) {
-        reader.Fail("input.axes", e.what());
-      }
-    }
-  }
+  run.read = ReadInputJson(reader, root).read;
   return run;
 }
 

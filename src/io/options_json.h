@@ -1,6 +1,6 @@
 // Reading back what a calibration JSON (README, "OUT.json") records of the run that wrote
-// it: its `options` object and the way its input was read (`input.gyro_unit`,
-// `input.axes`), so that `shankcal calibrate IN --options-from OUT.json` repeats the run.
+// it: its `options` object and the way its input was read (`input`: src/io/input_json.h),
+// so that `shankcal calibrate IN --options-from OUT.json` repeats the run.
 #pragma once
 
 #include <optional>
@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "shankcal/calibration_options.h"
+#include "shankcal/csv_reader.h"
 
 namespace shankcal {
 
@@ -16,8 +17,9 @@ struct RecordedRun {
   // out (one written before that option was recorded) keeps its default. threads and
   // verbose are not recorded, since they cannot change a result.
   CalibrationOptions options;
-  std::optional<std::string> gyro_unit;  // input.gyro_unit, when recorded
-  std::optional<std::string> axes;       // input.axes, when recorded
+  // How the input was read (input.gyro_unit, input.axes, ...): the defaults where the
+  // file does not say.
+  CsvReadOptions read;
 };
 
 // Throws InputError naming `name` and the JSON field ("options.knot_spacing_s") for text

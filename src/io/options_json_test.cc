@@ -87,21 +87,27 @@ TEST(RecordedRunJson, ThreadsAndVerboseAreNotRecorded) {
   EXPECT_EQ(JsonOf(options), JsonOf(CalibrationOptions{}));
 }
 
-TEST(RecordedRunJson, InputUnitAndAxesAreReadBack) {
+TEST(RecordedRunJson, EveryReaderOptionIsReadBack) {
   RunInfo run;
-  run.gyro_unit = "deg/s";
-  run.axes = "-z,y,x";
+  run.read.gyro_unit = GyroUnit::kDegPerSecond;
+  run.read.axes = AxisMapping::Parse("-z,y,x");
+  run.read.time_unit = TimeUnit::kMilliseconds;
+  run.read.rate_hz = 58.82;
   const RecordedRun read = ParseRecordedRunJson(JsonOf({}, run), "cal.json");
-  EXPECT_EQ(read.gyro_unit, "deg/s");
-  EXPECT_EQ(read.axes, "-z,y,x");
+  EXPECT_EQ(read.read.gyro_unit, GyroUnit::kDegPerSecond);
+  EXPECT_EQ(read.read.axes.ToString(), "-z,y,x");
+  EXPECT_EQ(read.read.time_unit, TimeUnit::kMilliseconds);
+  EXPECT_EQ(read.read.rate_hz, 58.82);
 }
 
 TEST(RecordedRunJson, MissingKeysKeepTheirDefaults) {
   const RecordedRun read = ParseRecordedRunJson(R"({"options": {"knot_spacing_s": 240}})", "f");
   EXPECT_EQ(read.options.knot_spacing_s, 240.0);
   EXPECT_EQ(read.options.smoothing_deg_s, CalibrationOptions{}.smoothing_deg_s);
-  EXPECT_FALSE(read.gyro_unit.has_value());
-  EXPECT_FALSE(read.axes.has_value());
+  EXPECT_EQ(read.read.gyro_unit, GyroUnit::kRadPerSecond);
+  EXPECT_EQ(read.read.axes.ToString(), "x,y,z");
+  EXPECT_EQ(read.read.time_unit, TimeUnit::kSeconds);
+  EXPECT_EQ(read.read.rate_hz, 0.0);
 }
 
 TEST(RecordedRunJson, ErrorsNameTheFileAndTheField) {

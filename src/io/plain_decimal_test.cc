@@ -63,9 +63,8 @@ TEST(PlainDecimalTest, DeclinesWhatItCannotReadExactly) {
             nullptr);
   EXPECT_EQ(value, 123456789.012345);
   const Recording recording =
-      ParseRecordingCsv("t,gx,gy,gz\n0.1234567890123456,1e-3,2.5E1,-0\n", "long.csv");
-  EXPECT_EQ(recording.t_s[0], 0.1234567890123456);
-  EXPECT_EQ(recording.gyro_rad_s[0], Eigen::Vector3d(1e-3, 25.0, 0.0));
+      ParseRecordingCsv("t,gx,gy,gz\n0,0.1234567890123456,2.5E1,-0\n", "long.csv");
+  EXPECT_EQ(recording.gyro_rad_s[0], Eigen::Vector3d(0.1234567890123456, 25.0, 0.0));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/input_json.h"
 #include "io/text_format.h"
 #include "shankcal/angles.h"
 #include "shankcal/output_files.h"
@@ -56,8 +57,7 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
   using nlohmann::json;
   json out;
   out["shankcal_version"] = SHANKCAL_VERSION;
-  out["input"] = {{"path", run.input_path}, {"gyro_unit", run.gyro_unit}, {"axes", run.axes},
-                  {"command_line", run.command_line}};
+  out["input"] = InputJson(run);
   out["options"] = {
       {"window_s", options.windows.length_s},
       {"gap_factor", options.windows.gap_factor},

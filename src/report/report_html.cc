@@ -121,7 +121,8 @@ std::string Header(const ReportData& d) {
       Escape(d.run.input_path.empty() ? d.recording.source : d.run.input_path) + " \u00b7 " +
       Fixed(span_s / 3600.0, 2) + " h, " + std::to_string(d.recording.size()) + " samples (" +
       Fixed(d.segmentation.median_dt_s > 0.0 ? 1.0 / d.segmentation.median_dt_s : 0.0, 0) +
-      " Hz) \u00b7 --gyro-unit " + Escape(d.run.gyro_unit) + " --axes=" + Escape(d.run.axes) +
+      " Hz) \u00b7 --gyro-unit " + Escape(GyroUnitName(d.run.read.gyro_unit)) +
+      " --axes=" + Escape(d.run.read.axes.ToString()) +
       " \u00b7 shankcal " + SHANKCAL_VERSION + "</p>";
   if (!Observable(d)) {
     html += "<p id=\"unobservable\" class=\"warning\"><b>No offset estimate.</b> " +

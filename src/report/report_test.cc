@@ -79,8 +79,7 @@ const Calibrated& DailyMix() {
 std::string Report(const Calibrated& c, int threads = 2) {
   CalibrationOptions options = c.options;
   options.threads = threads;
-  RunInfo run{"mix.csv", "rad/s", "x,y,z",
-              "shankcal calibrate mix.csv --out mix.json --report r.html"};
+  RunInfo run{"mix.csv", {}, "shankcal calibrate mix.csv --out mix.json --report r.html", {}};
   return CalibrationReportHtml(c.recording, c.segmentation, c.grid, c.result, options, run);
 }
 
@@ -237,7 +236,7 @@ TEST(ReportTest, XmllintFindsItWellFormed) {
   if (!fs::exists("/usr/bin/xmllint")) GTEST_SKIP() << "xmllint not installed (libxml2-utils)";
   const TestDirectory dir;
   const fs::path path = dir / "report.html";
-  RunInfo run{"mix.csv", "rad/s", "x,y,z", "test"};
+  RunInfo run{"mix.csv", {}, "test", {}};
   const Calibrated& c = DailyMix();
   WriteCalibrationReport(path.string(), c.recording, c.segmentation, c.grid, c.result, c.options,
                          run);

@@ -1,0 +1,143 @@
+// The `shankcal` tool on a device's file as it comes (issue 12): time units and epoch
+// times, files without a time column, named or numbered columns, headerless files, NaN
+// rows, warnings and --strict, and which recording a calibration belongs to. Every test
+// runs the real binary; each new reader option is checked to give the same outputs as
+// the plain file it stands for, to be recorded in OUT.json, and to be read back by
+// --options-from and apply.
+#include "cli/cli_test_support.h"
+
+namespace shankcal::cli_test {
+namespace {
+
+// The walk's rows with t rewritten by `time_text(t_10us)`, t_10us being the row's time in
+// units of 10 us (the simulator writes t with 5 decimals), or without t (`time_text`
+// empty).
+void WriteWithTime(const std::string& from, const std::string& to,
+                   const std::function<std::string(long long)>& time_text,
+                   const std::string& t_header = "t") {
+  Table table = ReadTable(from);
+  const std::size_t t_column = table.Column("t");
+  for (auto& row : table.rows) {
+    const long long t_10us = std::llround(std::stod(row[t_column]) * 1e5);
+    if (time_text) {
+      row[t_column] = time_text(t_10us);
+    } else {
+      row.erase(row.begin() + static_cast<std::ptrdiff_t>(t_column));
+    }
+  }
+  if (time_text) {
+    table.header[t_column] = t_header;
+  } else {
+    table.header.erase(table.header.begin() + static_cast<std::ptrdiff_t>(t_column));
+  }
+  WriteFile(to, WriteTable(table));
+}
+
+std::string Milliseconds(long long epoch_ms, long long t_10us) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%lld.%02lld", epoch_ms + t_10us / 100, t_10us % 100);
+  return text;
+}
+
+class CliInputTest : public CliTest {
+ protected:
+  // `grid IN --out OUT args...`, which must succeed; returns GRID.csv's text.
+  std::string Grid(const std::string& input, const std::vector<std::string>& args = {}) {
+    std::vector<std::string> all = {"grid", input, "--out", dir_ / "grid_out.csv"};
+    all.insert(all.end(), args.begin(), args.end());
+    const RunResult r = RunCli(all);
+    EXPECT_EQ(r.exit_code, kOk) << Describe(r);
+    return ReadFile(dir_ / "grid_out.csv");
+  }
+};
+
+// ---- item 1: time ----------------------------------------------------------------------
+
+TEST_F(CliInputTest, MillisecondsAndEpochMillisecondsGiveTheSecondsFilesGrid) {
+  const std::string seconds = dir_ / "walk.csv";
+  SimulateWalk(seconds);
+  WriteWithTime(seconds, dir_ / "ms.csv", [](long long t) { return Milliseconds(0, t); });
+  WriteWithTime(seconds, dir_ / "epoch_ms.csv",
+                [](long long t) { return Milliseconds(1700000000000, t); });
+  WriteWithTime(seconds, dir_ / "epoch_ns.csv", [](long long t) {
+    return std::to_string(1700000000123456789LL + t * 10000);
+  });
+  const std::string expected = Grid(seconds);
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(Grid(dir_ / "ms.csv", {"--time-unit", "ms"}), expected);
+  EXPECT_EQ(Grid(dir_ / "epoch_ms.csv", {"--time-unit", "ms"}), expected);
+  EXPECT_EQ(Grid(dir_ / "epoch_ns.csv", {"--time-unit", "ns"}), expected);
+
+  // Without --time-unit: refused, naming it, with nothing written.
+  ExpectRefused("grid", dir_ / "ms.csv", kBadInput,
+                {"ms.csv: column 't'", "median sample interval is 10 s", "--time-unit ms"});
+  ExpectRefused("grid", dir_ / "epoch_ms.csv", kBadInput,
+                {"epoch_ms.csv:2: column 't'", "beyond", "--time-unit ms"});
+}
+
+TEST_F(CliInputTest, RateStandsForTheTimeColumn) {
+  // A regular 100 Hz file, then the same without t: row k at k / 100 s either way.
+  const std::string walk = dir_ / "walk.csv";
+  SimulateWalk(walk);
+  long long row = 0;
+  WriteWithTime(walk, dir_ / "regular.csv", [&row](long long) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%lld.%02lld", row / 100, row % 100);
+    ++row;
+    return std::string(text);
+  });
+  WriteWithTime(dir_ / "regular.csv", dir_ / "no_time.csv", nullptr);
+  EXPECT_EQ(Grid(dir_ / "no_time.csv", {"--rate", "100"}), Grid(dir_ / "regular.csv"));
+
+  ExpectRefused("grid", dir_ / "no_time.csv", kBadInput,
+                {"no_time.csv:1: column 't'", "missing required column 't'", "--rate"});
+  ExpectRefused("grid", dir_ / "regular.csv", kBadInput,
+                {"regular.csv:1: column 't'", "--rate is for files without a time column"},
+                {"--rate", "100"});
+}
+
+TEST_F(CliInputTest, TimeOptionsAreRecordedAndReadBackByOptionsFromAndApply) {
+  SimulateWalk(dir_ / "walk.csv");
+  WriteWithTime(dir_ / "walk.csv", dir_ / "ms.csv",
+                [](long long t) { return Milliseconds(1700000000000, t); });
+  const RunResult first = RunCli({"calibrate", dir_ / "ms.csv", "--time-unit", "ms", "--out",
+                                  dir_ / "first.json", "--offset-csv", dir_ / "first.csv",
+                                  "--quiet"});
+  ASSERT_EQ(first.exit_code, kOk) << Describe(first);
+  const json input = json::parse(ReadFile(dir_ / "first.json"))["input"];
+  EXPECT_EQ(input["time_unit"], "ms");
+  EXPECT_EQ(input["rate_hz"], 0.0);
+  EXPECT_EQ(input["t_origin_ns"], 1700000000000000000LL);
+
+  // --time-unit is not given again: it comes from first.json.
+  const RunResult again =
+      RunCli({"calibrate", dir_ / "ms.csv", "--options-from", dir_ / "first.json", "--out",
+              dir_ / "again.json", "--offset-csv", dir_ / "again.csv", "--quiet"});
+  ASSERT_EQ(again.exit_code, kOk) << Describe(again);
+  EXPECT_TRUE(ReadFile(dir_ / "again.csv") == ReadFile(dir_ / "first.csv"));
+  const RunResult applied = RunCli({"apply", dir_ / "ms.csv", "--calibration",
+                                    dir_ / "first.json", "--out", dir_ / "leg.csv"});
+  ASSERT_EQ(applied.exit_code, kOk) << Describe(applied);
+  EXPECT_EQ(applied.err, "");
+  // Given otherwise, apply says so.
+  const RunResult overridden =
+      RunCli({"apply", dir_ / "walk.csv", "--calibration", dir_ / "first.json", "--out",
+              dir_ / "leg_s.csv", "--time-unit", "s"});
+  EXPECT_TRUE(Contains(overridden.err, "the calibration was made with --time-unit ms; applying "
+                                       "with s"))
+      << Describe(overridden);
+}
+
+TEST_F(CliInputTest, BadTimeOptionsAreUsageErrorsNamingTheOption) {
+  const std::string input = dir_ / "in.csv";
+  WriteFile(input, GoodCsv(300));
+  for (const char* command : {"grid", "calibrate"}) {
+    ExpectRefused(command, input, kUsage, {"--time-unit", "'h'"}, {"--time-unit", "h"});
+    for (const char* rate : {"0", "0.5", "20000", "nan", "-100"}) {
+      ExpectRefused(command, input, kUsage, {"--rate"}, {"--rate", rate});
+    }
+  }
+}
+
+}  // namespace
+}  // namespace shankcal::cli_test
