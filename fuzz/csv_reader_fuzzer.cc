@@ -1,7 +1,8 @@
 // libFuzzer target: shankcal::ParseRecordingCsv on arbitrary bytes.
 //
 // The first byte picks the read options (bit 0 the gyro unit, bits 1-3 the axis mapping,
-// bits 4-5 the time unit, bit 6 --rate 100 instead of a t column); the rest is the file.
+// bits 4-5 the time unit, bit 6 --rate 100 instead of a t column, bit 7 --no-header with
+// --columns t=1,gx=2,gy=3,gz=4, or gx=1,gy=2,gz=3 with --rate); the rest is the file.
 // Beyond "no crash, no leak, no UB", every outcome is checked against the reader's
 // contract: either an InputError whose line lies inside the file, or a recording whose
 // times are strictly increasing and finite, whose rates are finite and plausible, and
@@ -38,6 +39,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       shankcal::TimeUnit::kMicroseconds, shankcal::TimeUnit::kNanoseconds};
   options.time_unit = kTimeUnits[(data[0] >> 4) & 3];
   if ((data[0] & 0x40) != 0) options.rate_hz = 100.0;
+  if ((data[0] & 0x80) != 0) {
+    options.header = false;
+    options.columns = shankcal::CsvColumnChoice::Parse(
+        options.rate_hz > 0.0 ? "gx=1,gy=2,gz=3" : "t=1,gx=2,gy=3,gz=4");
+  }
   const std::string_view text(reinterpret_cast<const char*>(data + 1), size - 1);
 
   std::size_t lines = 1;
@@ -46,7 +52,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const shankcal::Recording recording = shankcal::ParseRecordingCsv(text, "fuzz.csv", options);
     Check(recording.size() >= 1);
-    Check(recording.size() < lines);  // the header is a line of its own
+    // The header is a line of its own.
+    Check(recording.size() <= (options.header ? lines - 1 : lines));
     Check(recording.gyro_rad_s.size() == recording.size());
     Check(recording.accel_m_s2.empty() || recording.accel_m_s2.size() == recording.size());
     for (std::size_t k = 0; k < recording.size(); ++k) {

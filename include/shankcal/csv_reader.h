@@ -1,6 +1,7 @@
 // Reading recordings from CSV files (DESIGN.md, "File contract").
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -25,6 +26,24 @@ enum class TimeUnit { kSeconds, kMilliseconds, kMicroseconds, kNanoseconds };
 TimeUnit ParseTimeUnit(std::string_view text);
 const char* TimeUnitName(TimeUnit unit);  // "s", "ms", "us" or "ns"
 
+// The fields a recording is read from, in the order of CsvColumnChoice::by_field; each is
+// also the header name that feeds it by default.
+inline constexpr std::array<const char*, 7> kCsvFieldNames = {"t",  "gx", "gy", "gz",
+                                                              "ax", "ay", "az"};
+
+// Which file column feeds each field (--columns t=NAME,gx=NAME,gy=NAME,gz=NAME[,ax=...]).
+struct CsvColumnChoice {
+  // Per field of kCsvFieldNames: a header name, a 1-based column number (all digits), or
+  // empty for the header column named after the field itself.
+  std::array<std::string, 7> by_field;
+
+  // Parses "t=time,gx=3,...". Throws UsageError naming --columns for an entry that is
+  // not FIELD=COLUMN, an unknown field, a field given twice, an empty column or column 0.
+  static CsvColumnChoice Parse(std::string_view spec);
+  // The chosen fields in the same form, in field order; "" when none is chosen.
+  std::string ToString() const;
+};
+
 // How to read a device's file: everything that decides which numbers a recording holds.
 // OUT.json records these fields under "input" (time_unit, rate_hz, ...), so that a later
 // run (`calibrate --options-from`, `apply`) reads the file the same way; threads and
@@ -43,6 +62,11 @@ struct CsvReadOptions {
   // (counting every data line, dropped ones too) is at k / rate_hz s. Default: 0, the
   // file has a t column.
   double rate_hz = 0.0;
+  // Which column feeds which field (--columns). Default: the columns named t, gx, ...
+  CsvColumnChoice columns;
+  // Whether line 1 is a header (false: --no-header). Without one, the data start on line
+  // 1 and every field used is chosen by column number in `columns`. Default: true.
+  bool header = true;
   // Threads that parse a large file in chunks of whole lines (one per thread, at least
   // 4 MB each). The recording, and the first error reported, are the same for any count.
   int threads = 1;
@@ -60,7 +84,8 @@ inline constexpr double kMinSampleIntervalS = 1e-4;
 inline constexpr double kMaxSampleIntervalS = 1.0;
 
 // Reads a recording. Required columns: t (strictly increasing), gx, gy, gz. Optional:
-// ax, ay, az (m/s^2). Other columns are ignored; columns may come in any order. A UTF-8
+// ax, ay, az (m/s^2). Other columns are ignored; columns may come in any order, and be
+// chosen by name or number (CsvReadOptions::columns). A UTF-8
 // BOM, CRLF line ends and a missing final newline are accepted. Throws InputError naming
 // the file, the line and the column of the first problem.
 Recording ReadRecordingCsv(const std::string& path, const CsvReadOptions& options = {});

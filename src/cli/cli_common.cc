@@ -38,6 +38,13 @@ void InputOptions::AddTo(CLI::App& app, const char* defaults_help) {
                  "Sample rate, Hz, for a file without a time column: row k is at k / rate s" +
                      defaults)
       ->check(FiniteWithin(1.0, 10000.0));
+  app.add_option("--columns", columns,
+                 "Which column feeds which field, by header name or 1-based number, as in "
+                 "t=time,gx=3,gy=4,gz=5[,ax=...]; fields not given: the column of their name" +
+                     defaults);
+  app.add_flag("--no-header", no_header,
+               "Line 1 is data, not a header; give every column by number with --columns" +
+                   defaults);
 }
 
 CsvReadOptions InputOptions::ReadOptions(int threads) const {
@@ -47,6 +54,8 @@ CsvReadOptions InputOptions::ReadOptions(int threads) const {
   options.axes = AxisMapping::Parse(axes);
   options.time_unit = ParseTimeUnit(time_unit);
   options.rate_hz = rate_hz;
+  options.columns = CsvColumnChoice::Parse(columns);
+  options.header = !no_header;
   options.Validate();
   return options;
 }
@@ -73,6 +82,10 @@ CsvReadOptions InputOptions::ReadOptionsOver(const CsvReadOptions& recorded, int
        [](const CsvReadOptions& o) { return std::string(TimeUnitName(o.time_unit)); });
   take("--rate", [](CsvReadOptions& o) -> auto& { return o.rate_hz; },
        [](const CsvReadOptions& o) { return RateText(o.rate_hz); });
+  take("--columns", [](CsvReadOptions& o) -> auto& { return o.columns; },
+       [](const CsvReadOptions& o) { return "'" + o.columns.ToString() + "'"; });
+  take("--no-header", [](CsvReadOptions& o) -> auto& { return o.header; },
+       [](const CsvReadOptions& o) { return std::string(o.header ? "a header" : "none"); });
   merged.Validate();
   return merged;
 }

@@ -29,6 +29,8 @@ struct InputOptions {
   std::string axes = "x,y,z";
   std::string time_unit = "s";
   double rate_hz = 0.0;
+  std::string columns;
+  bool no_header = false;
 
   // `defaults_help`: how the help describes the defaults (apply's come from the
   // calibration).

@@ -139,5 +139,75 @@ TEST_F(CliInputTest, BadTimeOptionsAreUsageErrorsNamingTheOption) {
   }
 }
 
+// ---- item 2: columns -------------------------------------------------------------------
+
+// The walk with its columns renamed and reordered as a device's export might have them.
+void WriteRenamed(const std::string& from, const std::string& to, bool with_header) {
+  const Table table = ReadTable(from);
+  const std::vector<std::string> order = {"gz", "t", "gx", "gy"};  // and nothing else
+  std::string text = with_header ? "gyro_z,time_s,gyro_x,gyro_y\n" : "";
+  for (const auto& row : table.rows) {
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      text += (i ? "," : "") + row[table.Column(order[i])];
+    }
+    text += '\n';
+  }
+  WriteFile(to, text);
+}
+
+TEST_F(CliInputTest, ColumnsByNameOrNumberAndHeaderlessFilesGiveThePlainFilesGrid) {
+  const std::string walk = dir_ / "walk.csv";
+  SimulateWalk(walk);
+  WriteRenamed(walk, dir_ / "renamed.csv", true);
+  WriteRenamed(walk, dir_ / "headerless.csv", false);
+  const std::string expected = Grid(walk);
+  EXPECT_EQ(Grid(dir_ / "renamed.csv", {"--columns", "t=time_s,gx=gyro_x,gy=gyro_y,gz=gyro_z"}),
+            expected);
+  EXPECT_EQ(Grid(dir_ / "renamed.csv", {"--columns", "t=2,gx=3,gy=4,gz=1"}), expected);
+  EXPECT_EQ(Grid(dir_ / "headerless.csv", {"--no-header", "--columns", "t=2,gx=3,gy=4,gz=1"}),
+            expected);
+
+  // Without --columns: the header is listed and --columns suggested.
+  ExpectRefused("grid", dir_ / "renamed.csv", kBadInput,
+                {"renamed.csv:1: column 't'", "the header has: gyro_z,time_s,gyro_x,gyro_y",
+                 "--columns t=NAME,gx=NAME,gy=NAME,gz=NAME"});
+  ExpectRefused("grid", dir_ / "headerless.csv", kBadInput,
+                {"headerless.csv:1: column 't'", "--no-header: give t's column number"},
+                {"--no-header"});
+  // A bad row of a headerless file is named by its own line and by what it feeds.
+  WriteFile(dir_ / "bad.csv", ReplaceLine(ReadFile(dir_ / "headerless.csv"), 40, "1,0.39,x,2"));
+  ExpectRefused("grid", dir_ / "bad.csv", kBadInput, {"bad.csv:40: column 'gx'", "'x'"},
+                {"--no-header", "--columns", "t=2,gx=3,gy=4,gz=1"});
+}
+
+TEST_F(CliInputTest, ColumnOptionsAreRecordedAndReadBackByOptionsFromAndApply) {
+  SimulateWalk(dir_ / "walk.csv");
+  WriteRenamed(dir_ / "walk.csv", dir_ / "headerless.csv", false);
+  const RunResult first =
+      RunCli({"calibrate", dir_ / "headerless.csv", "--no-header", "--columns",
+              "t=2,gx=3,gy=4,gz=1", "--out", dir_ / "first.json", "--offset-csv",
+              dir_ / "first.csv", "--quiet"});
+  ASSERT_EQ(first.exit_code, kOk) << Describe(first);
+  const json input = json::parse(ReadFile(dir_ / "first.json"))["input"];
+  EXPECT_EQ(input["columns"], "t=2,gx=3,gy=4,gz=1");
+  EXPECT_EQ(input["header"], false);
+  const RunResult again =
+      RunCli({"calibrate", dir_ / "headerless.csv", "--options-from", dir_ / "first.json",
+              "--out", dir_ / "again.json", "--offset-csv", dir_ / "again.csv", "--quiet"});
+  ASSERT_EQ(again.exit_code, kOk) << Describe(again);
+  EXPECT_TRUE(ReadFile(dir_ / "again.csv") == ReadFile(dir_ / "first.csv"));
+  const RunResult applied = RunCli({"apply", dir_ / "headerless.csv", "--calibration",
+                                    dir_ / "first.json", "--out", dir_ / "leg.csv"});
+  EXPECT_EQ(applied.exit_code, kOk) << Describe(applied);
+}
+
+TEST_F(CliInputTest, MalformedColumnsAreUsageErrorsNamingTheOption) {
+  const std::string input = dir_ / "in.csv";
+  WriteFile(input, GoodCsv(300));
+  for (const char* columns : {"q=1", "gx=1,gx=2", "gx=", "gx=0", "gx"}) {
+    ExpectRefused("grid", input, kUsage, {"--columns"}, {"--columns", columns});
+  }
+}
+
 }  // namespace
 }  // namespace shankcal::cli_test

@@ -80,14 +80,14 @@ ChunkPlan PlanChunks(std::string_view text, int threads, const CsvFile* file) {
   return plan;
 }
 
-std::size_t PlaceRows(std::size_t data_begin, ChunkPlan& plan) {
+std::size_t PlaceRows(std::size_t data_begin, std::size_t first_data_line, ChunkPlan& plan) {
   const std::size_t chunk_count = plan.chunk_count();
   plan.first_line.resize(chunk_count);
   plan.first_row.resize(chunk_count);
   std::size_t newlines_before = 0;
   for (std::size_t c = 0; c < chunk_count; ++c) {
-    plan.first_line[c] = std::max<std::size_t>(1 + newlines_before, 2);
-    plan.first_row[c] = plan.first_line[c] - 2;
+    plan.first_line[c] = std::max<std::size_t>(1 + newlines_before, first_data_line);
+    plan.first_row[c] = plan.first_line[c] - first_data_line;
     newlines_before += plan.scans[c].newlines;
     plan.begin[c] = std::max(plan.begin[c], data_begin);
     plan.begin[c + 1] = std::max(plan.begin[c + 1], data_begin);

@@ -42,11 +42,11 @@ struct ChunkPlan {
 // order.
 ChunkPlan PlanChunks(std::string_view text, int threads, const CsvFile* file);
 
-// Given that the data rows start at byte `data_begin` (line 2), moves the chunk bounds to
-// or past it (chunks before it hold no rows), fills first_line and first_row, and returns
-// how many rows the chunks can hold at most: every data line is a row, and the last may
-// lack its line end.
-std::size_t PlaceRows(std::size_t data_begin, ChunkPlan& plan);
+// Given that the data rows start at byte `data_begin`, file line `first_data_line` (2
+// after a header, 1 without), moves the chunk bounds to or past it (chunks before it hold
+// no rows), fills first_line and first_row, and returns how many rows the chunks can hold
+// at most: every data line is a row, and the last may lack its line end.
+std::size_t PlaceRows(std::size_t data_begin, std::size_t first_data_line, ChunkPlan& plan);
 
 // Runs work(c) for every chunk c, one thread per chunk. What a chunk throws is kept in its
 // slot, for the caller to raise in file order.

@@ -70,17 +70,20 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   const std::size_t header_begin = Utf8BomLength(text);
   if (OnlyBlankLinesFrom(text, header_begin)) fail("empty file");
 
+  // Line 1: the header, or (--no-header) the first data row, whose fields are counted.
   const std::size_t header_end = std::min(text.find('\n', header_begin), text.size());
   std::string_view header = text.substr(header_begin, header_end - header_begin);
   if (!header.empty() && header.back() == '\r') header.remove_suffix(1);
-  CheckHeaderIsText(header, name);
-  const CsvColumns columns = ParseColumns(header, name, options.rate_hz > 0.0);
-  const std::size_t data_begin = header_end == text.size() ? header_end : header_end + 1;
+  if (options.header) CheckHeaderIsText(header, name);
+  const CsvColumns columns = ParseColumns(header, name, options);
+  const std::size_t first_data_line = options.header ? 2 : 1;
+  const std::size_t data_begin =
+      !options.header ? header_begin : header_end == text.size() ? header_end : header_end + 1;
   if (OnlyBlankLinesFrom(text, data_begin)) fail("no data rows (the file holds only a header)");
 
-  // The data starts at line 2, inside chunk 0 or, for a header longer than a chunk, in a
-  // later one.
-  const std::size_t row_capacity = PlaceRows(data_begin, plan);
+  // The data start at line 2 (1 without a header), inside chunk 0 or, for a header
+  // longer than a chunk, in a later one.
+  const std::size_t row_capacity = PlaceRows(data_begin, first_data_line, plan);
   const std::size_t chunk_count = plan.chunk_count();
   Recording recording;
   recording.source = name;
@@ -92,7 +95,7 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
                            keep_accel ? recording.accel_m_s2.data() : nullptr};
 
   recording.t_origin_ns = FindTimeOrigin(text, data_begin, columns, options);
-  const RowParser rows(text, name, columns, options, recording.t_origin_ns, 2);
+  const RowParser rows(text, name, columns, options, recording.t_origin_ns, first_data_line);
   std::vector<ChunkResult> results(chunk_count);
   const std::vector<std::exception_ptr> errors = RunPerChunk(chunk_count, [&](std::size_t c) {
     ChunkCursor cursor{plan.first_line[c], plan.first_row[c],

@@ -640,5 +640,103 @@ TEST(CsvReaderErrorTest, FirstProblemIsReported) {
   EXPECT_EQ(error.line(), 3u);
 }
 
+// ---- which column is which: --columns, --no-header --------------------------------------
+
+TEST(CsvReaderTest, ColumnsChosenByNameOrNumber) {
+  CsvReadOptions options;
+  options.columns = CsvColumnChoice::Parse("t=time, gx=2,gy=wy ,gz=4");
+  const Recording recording = ParseRecordingCsv(
+      "time,wx,wy,wz,gx\n0,1,2,3,99\n0.01,4,5,6,99\n", "named.csv", options);
+  ASSERT_EQ(recording.size(), 2u);
+  EXPECT_EQ(recording.t_s[1], 0.01);
+  // gx is column 2 (wx): the column named gx is then not read.
+  EXPECT_EQ(recording.gyro_rad_s[1], Eigen::Vector3d(4, 5, 6));
+  EXPECT_FALSE(recording.has_accel());
+}
+
+TEST(CsvReaderTest, FieldsNotChosenKeepTheColumnOfTheirName) {
+  CsvReadOptions options;
+  options.columns = CsvColumnChoice::Parse("t=timestamp");
+  const Recording recording =
+      ParseRecordingCsv("gx,gy,gz,timestamp\n1,2,3,0\n4,5,6,0.01\n", "partial.csv", options);
+  ASSERT_EQ(recording.size(), 2u);
+  EXPECT_EQ(recording.gyro_rad_s[1], Eigen::Vector3d(4, 5, 6));
+}
+
+TEST(CsvReaderTest, NoHeaderReadsTheFirstLineAsData) {
+  CsvReadOptions options;
+  options.header = false;
+  options.columns = CsvColumnChoice::Parse("t=1,gx=4,gy=5,gz=6,ax=7,ay=8,az=9");
+  // PAMAP2's .dat layout, commas for spaces: t, activity, heart rate, gyro..., accel...
+  const Recording recording = ParseRecordingCsv(
+      "8.38,0,104,1,2,3,0.1,0.2,9.8\n8.39,0,104,4,5,6,0.3,0.4,9.7\n", "pamap2.csv", options);
+  ASSERT_EQ(recording.size(), 2u);
+  EXPECT_EQ(recording.t_s[1], 0.01);
+  EXPECT_EQ(recording.gyro_rad_s[0], Eigen::Vector3d(1, 2, 3));
+  ASSERT_TRUE(recording.has_accel());
+  EXPECT_EQ(recording.accel_m_s2[1], Eigen::Vector3d(0.3, 0.4, 9.7));
+  // Lines count from 1, the first data row, and fields are named by what they feed.
+  const InputError error =
+      ParseExpectingError("8.38,0,104,1,2,3,0,0,9\n8.39,0,104,abc,5,6,0,0,9\n", options);
+  EXPECT_EQ(error.line(), 2u);
+  EXPECT_EQ(error.column(), "gx");
+}
+
+TEST(CsvReaderErrorTest, AMissingColumnListsTheHeaderAndSuggestsColumns) {
+  const InputError error = ParseExpectingError("time,wx,wy,wz\n0,1,2,3\n");
+  EXPECT_EQ(error.line(), 1u);
+  EXPECT_EQ(error.column(), "t");
+  EXPECT_TRUE(Contains(error.what(), "the header has: time,wx,wy,wz")) << error.what();
+  EXPECT_TRUE(Contains(error.what(), "--columns t=NAME,gx=NAME,gy=NAME,gz=NAME")) << error.what();
+  EXPECT_TRUE(Contains(error.what(), "--rate HZ")) << error.what();
+}
+
+TEST(CsvReaderErrorTest, ColumnChoicesTheFileCannotMeetAreRefusedOnLineOne) {
+  struct Case {
+    const char* text;
+    const char* columns;
+    bool header;
+    const char* column;  // the message's column
+    const char* needle;
+  };
+  const Case cases[] = {
+      {"time,wx,wy,wz\n0,1,2,3\n", "t=time,gx=wx,gy=wy,gz=gyro_z", true, "gyro_z",
+       "--columns gz=gyro_z: no such column (the header has: time,wx,wy,wz)"},
+      {"t,gx,gy,gz\n0,1,2,3\n", "gz=9", true, "gz", "--columns gz=9: there is no column 9"},
+      {"0,1,2,3\n", "t=1,gx=2,gy=3,gz=w", false, "gz", "has no column names; give column numbers"},
+      {"0,1,2,3\n", "t=1,gx=2,gy=3", false, "gz", "--no-header: give gz's column number"},
+      {"t,gx,gy,gz\n0,1,2,3\n", "gx=gy", true, "gy",
+       "column 3 would feed both gx and gy (one chosen with --columns, one by its name)"},
+      {"0,1,2,3\n", "t=1,gx=2,gy=2,gz=4", false, "2", "column 2 would feed both gx and gy"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.columns);
+    CsvReadOptions options;
+    options.header = c.header;
+    options.columns = CsvColumnChoice::Parse(c.columns);
+    const InputError error = ParseExpectingError(c.text, options);
+    EXPECT_EQ(error.line(), 1u);
+    EXPECT_EQ(error.column(), c.column);
+    EXPECT_TRUE(Contains(error.what(), c.needle)) << error.what();
+  }
+}
+
+TEST(CsvColumnChoiceTest, ParsesAndPrintsTheSameChoice) {
+  const CsvColumnChoice choice = CsvColumnChoice::Parse(" gz = z ,t=1,gx=x,gy=y");
+  EXPECT_EQ(choice.by_field[0], "1");
+  EXPECT_EQ(choice.by_field[3], "z");
+  EXPECT_EQ(choice.ToString(), "t=1,gx=x,gy=y,gz=z");
+  EXPECT_EQ(CsvColumnChoice::Parse(choice.ToString()).ToString(), choice.ToString());
+  EXPECT_EQ(CsvColumnChoice::Parse("").ToString(), "");
+  for (const char* bad : {"q=1", "gx=1,gx=2", "gx=", "gx=0", "gx", "gx=1,,gy=2"}) {
+    try {
+      CsvColumnChoice::Parse(bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const UsageError& e) {
+      EXPECT_TRUE(Contains(e.what(), "--columns")) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace shankcal

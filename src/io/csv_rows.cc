@@ -135,14 +135,11 @@ std::size_t RowParser::CountFields(const char* line_start, const char* end) cons
 
 void RowParser::FailRowLength(std::size_t line, std::size_t found_fields) const {
   const std::vector<std::string>& names = columns_.names;
-  const std::string expected = std::to_string(names.size());
-  if (found_fields > names.size()) {
-    Fail(line, "", "too many fields: the header has " + expected + " columns, this row has " +
-                       std::to_string(found_fields));
-  }
-  Fail(line, names[found_fields],
-       "too few fields: the header has " + expected + " columns, this row has " +
-           std::to_string(found_fields));
+  const std::string expected = (columns_.from_header ? "the header has " : "the first line has ") +
+                               std::to_string(names.size()) + " columns, this row has " +
+                               std::to_string(found_fields);
+  if (found_fields > names.size()) Fail(line, "", "too many fields: " + expected);
+  Fail(line, names[found_fields], "too few fields: " + expected);
 }
 
 void RowParser::FailTimeBeyondClock(std::size_t line, double t_s) const {

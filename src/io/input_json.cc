@@ -16,6 +16,8 @@ nlohmann::json InputJson(const RunInfo& run) {
           {"axes", read.axes.ToString()},
           {"time_unit", TimeUnitName(read.time_unit)},
           {"rate_hz", read.rate_hz},
+          {"columns", read.columns.ToString()},
+          {"header", read.header},
           {"command_line", run.command_line},
           {"sha256", recording.sha256},
           {"samples", recording.samples},
@@ -63,6 +65,10 @@ RecordedInput ReadInputJson(const JsonFieldReader& reader, const nlohmann::json&
   if (const auto* v = member("rate_hz")) {
     read.rate_hz = reader.Number(*v, "input.rate_hz");
   }
+  if (const auto* v = member("columns")) {
+    read.columns = ReadText(reader, *v, "input.columns", CsvColumnChoice::Parse);
+  }
+  if (const auto* v = member("header")) read.header = reader.Bool(*v, "input.header");
   try {
     read.Validate();
   } catch (const UsageError& e) {
