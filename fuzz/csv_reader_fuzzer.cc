@@ -2,7 +2,8 @@
 //
 // The first byte picks the read options (bit 0 the gyro unit, bits 1-3 the axis mapping,
 // bits 4-5 the time unit, bit 6 --rate 100 instead of a t column, bit 7 --no-header with
-// --columns t=1,gx=2,gy=3,gz=4, or gx=1,gy=2,gz=3 with --rate); the rest is the file.
+// --columns t=1,gx=2,gy=3,gz=4, or gx=1,gy=2,gz=3 with --rate). The second byte's bit 0
+// picks --nonfinite drop. The rest is the file.
 // Beyond "no crash, no leak, no UB", every outcome is checked against the reader's
 // contract: either an InputError whose line lies inside the file, or a recording whose
 // times are strictly increasing and finite, whose rates are finite and plausible, and
@@ -44,7 +45,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     options.columns = shankcal::CsvColumnChoice::Parse(
         options.rate_hz > 0.0 ? "gx=1,gy=2,gz=3" : "t=1,gx=2,gy=3,gz=4");
   }
-  const std::string_view text(reinterpret_cast<const char*>(data + 1), size - 1);
+  if (size < 2) return 0;
+  if ((data[1] & 1) != 0) options.nonfinite = shankcal::NonFinitePolicy::kDrop;
+  const std::string_view text(reinterpret_cast<const char*>(data + 2), size - 2);
 
   std::size_t lines = 1;
   for (const char c : text) lines += c == '\n';

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -25,6 +26,13 @@ enum class TimeUnit { kSeconds, kMilliseconds, kMicroseconds, kNanoseconds };
 // Parses "s", "ms", "us" or "ns"; throws UsageError naming --time-unit otherwise.
 TimeUnit ParseTimeUnit(std::string_view text);
 const char* TimeUnitName(TimeUnit unit);  // "s", "ms", "us" or "ns"
+
+// What to do with a row that holds NaN or inf in a column used (--nonfinite).
+enum class NonFinitePolicy { kRefuse, kDrop };
+
+// Parses "refuse" or "drop"; throws UsageError naming --nonfinite otherwise.
+NonFinitePolicy ParseNonFinitePolicy(std::string_view text);
+const char* NonFinitePolicyName(NonFinitePolicy policy);  // "refuse" or "drop"
 
 // The fields a recording is read from, in the order of CsvColumnChoice::by_field; each is
 // also the header name that feeds it by default.
@@ -67,6 +75,11 @@ struct CsvReadOptions {
   // Whether line 1 is a header (false: --no-header). Without one, the data start on line
   // 1 and every field used is chosen by column number in `columns`. Default: true.
   bool header = true;
+  // A row with NaN or inf in t, the gyro or (when read) the accelerometer (--nonfinite):
+  // refused, naming its line and column, or dropped, leaving a gap in t that the windows
+  // treat as any other (a dropout when longer than the gap factor's intervals, else an
+  // irregular step). Default: refuse.
+  NonFinitePolicy nonfinite = NonFinitePolicy::kRefuse;
   // Threads that parse a large file in chunks of whole lines (one per thread, at least
   // 4 MB each). The recording, and the first error reported, are the same for any count.
   int threads = 1;
@@ -83,15 +96,23 @@ struct CsvReadOptions {
 inline constexpr double kMinSampleIntervalS = 1e-4;
 inline constexpr double kMaxSampleIntervalS = 1.0;
 
+// What a read found besides the samples.
+struct CsvReadReport {
+  std::size_t nonfinite_rows_dropped = 0;  // with NonFinitePolicy::kDrop
+  std::size_t first_dropped_line = 0;      // the file line of the first; 0 when none
+};
+
 // Reads a recording. Required columns: t (strictly increasing), gx, gy, gz. Optional:
 // ax, ay, az (m/s^2). Other columns are ignored; columns may come in any order, and be
 // chosen by name or number (CsvReadOptions::columns). A UTF-8
 // BOM, CRLF line ends and a missing final newline are accepted. Throws InputError naming
 // the file, the line and the column of the first problem.
-Recording ReadRecordingCsv(const std::string& path, const CsvReadOptions& options = {});
+// `report`, when not null, receives what the read found besides the samples.
+Recording ReadRecordingCsv(const std::string& path, const CsvReadOptions& options = {},
+                           CsvReadReport* report = nullptr);
 
 // The same on text in memory; `name` stands for the file name in messages.
 Recording ParseRecordingCsv(std::string_view text, const std::string& name,
-                            const CsvReadOptions& options = {});
+                            const CsvReadOptions& options = {}, CsvReadReport* report = nullptr);
 
 }  // namespace shankcal

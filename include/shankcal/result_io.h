@@ -26,6 +26,7 @@ struct RunInfo {
   CsvReadOptions read;  // how the input was read (its recorded fields)
   std::string command_line;
   RecordingIdentity recording;  // which recording it was
+  CsvReadReport read_report;    // rows dropped (--nonfinite drop)
 };
 
 // The calibration JSON (README, "OUT.json"). Its text is a function of the inputs alone,

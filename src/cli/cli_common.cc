@@ -42,6 +42,10 @@ void InputOptions::AddTo(CLI::App& app, const char* defaults_help) {
                  "Which column feeds which field, by header name or 1-based number, as in "
                  "t=time,gx=3,gy=4,gz=5[,ax=...]; fields not given: the column of their name" +
                      defaults);
+  option(app.add_option("--nonfinite", nonfinite,
+                        "Rows with NaN or inf in a column used: refuse (name the line) or "
+                        "drop (count them; they leave a gap in t, like a dropout)" +
+                            defaults));
   app.add_flag("--no-header", no_header,
                "Line 1 is data, not a header; give every column by number with --columns" +
                    defaults);
@@ -56,6 +60,7 @@ CsvReadOptions InputOptions::ReadOptions(int threads) const {
   options.rate_hz = rate_hz;
   options.columns = CsvColumnChoice::Parse(columns);
   options.header = !no_header;
+  options.nonfinite = ParseNonFinitePolicy(nonfinite);
   options.Validate();
   return options;
 }
@@ -84,6 +89,8 @@ CsvReadOptions InputOptions::ReadOptionsOver(const CsvReadOptions& recorded, int
        [](const CsvReadOptions& o) { return RateText(o.rate_hz); });
   take("--columns", [](CsvReadOptions& o) -> auto& { return o.columns; },
        [](const CsvReadOptions& o) { return "'" + o.columns.ToString() + "'"; });
+  take("--nonfinite", [](CsvReadOptions& o) -> auto& { return o.nonfinite; },
+       [](const CsvReadOptions& o) { return std::string(NonFinitePolicyName(o.nonfinite)); });
   take("--no-header", [](CsvReadOptions& o) -> auto& { return o.header; },
        [](const CsvReadOptions& o) { return std::string(o.header ? "a header" : "none"); });
   merged.Validate();
@@ -102,6 +109,12 @@ void RequireAtLeastOneWindow(const std::string& path, const Recording& recording
                   window_s);
     throw InputError(path, 0, "", what);
   }
+}
+
+void PrintDroppedRows(const CsvReadReport& report) {
+  if (report.nonfinite_rows_dropped == 0) return;
+  std::printf("dropped %zu rows with NaN or inf (--nonfinite drop), the first on line %zu\n",
+              report.nonfinite_rows_dropped, report.first_dropped_line);
 }
 
 CLI::Validator FiniteWithin(double min, double max) {

@@ -31,6 +31,7 @@ struct InputOptions {
   double rate_hz = 0.0;
   std::string columns;
   bool no_header = false;
+  std::string nonfinite = "refuse";
 
   // `defaults_help`: how the help describes the defaults (apply's come from the
   // calibration).
@@ -50,6 +51,9 @@ struct InputOptions {
  private:
   const CLI::App* app_ = nullptr;  // to ask which flags were given
 };
+
+// Prints, when rows were dropped (--nonfinite drop), how many and the first one's line.
+void PrintDroppedRows(const CsvReadReport& report);
 
 // A CLI11 check that the option's value is a finite number in [min, max]: NaN, infinities
 // and values that would overflow the library's integer-nanosecond time are usage errors

@@ -209,5 +209,59 @@ TEST_F(CliInputTest, MalformedColumnsAreUsageErrorsNamingTheOption) {
   }
 }
 
+// ---- item 3: NaN and inf rows ---------------------------------------------------------
+
+TEST_F(CliInputTest, NonFiniteRowsAreRefusedOrDroppedCountedAndRecorded) {
+  const std::string walk = dir_ / "walk.csv";
+  SimulateWalk(walk);
+  // PAMAP2 marks lost packets with NaN: three of them, one a run of 40 rows (a dropout).
+  std::string text = ReadFile(walk);
+  const Table table = ReadTable(walk);
+  const auto nan_row = [&](int line) {
+    std::string row = table.rows[static_cast<std::size_t>(line - 2)][0] + ",NaN,NaN,NaN";
+    for (std::size_t i = 4; i < table.header.size(); ++i) row += ",NaN";
+    return row;
+  };
+  int dropped = 0;
+  for (int line : {500, 9001}) text = ReplaceLine(text, line, nan_row(line)), ++dropped;
+  for (int line = 20000; line < 20040; ++line) text = ReplaceLine(text, line, nan_row(line)), ++dropped;
+  WriteFile(dir_ / "nan.csv", text);
+
+  ExpectRefused("grid", dir_ / "nan.csv", kBadInput,
+                {"nan.csv:500: column 'gx'", "not a finite number", "--nonfinite drop"});
+  const RunResult grid = RunCli({"grid", dir_ / "nan.csv", "--nonfinite", "drop", "--out",
+                                 dir_ / "grid.csv"});
+  ASSERT_EQ(grid.exit_code, kOk) << Describe(grid);
+  EXPECT_TRUE(Contains(grid.out, "dropped " + std::to_string(dropped) +
+                                     " rows with NaN or inf (--nonfinite drop), the first on "
+                                     "line 500"))
+      << grid.out;
+  const RunResult plain = RunCli({"grid", walk, "--out", dir_ / "plain.csv"});
+  // The 40 rows are a dropout: one more than the plain file has.
+  const auto dropouts = [](const std::string& out) {
+    const std::size_t at = out.find(" dropouts)");
+    const std::size_t open = out.rfind('(', at);
+    return std::stoi(out.substr(open + 1, at - open - 1));
+  };
+  EXPECT_EQ(dropouts(grid.out), dropouts(plain.out) + 1) << grid.out << plain.out;
+
+  const RunResult calibrated =
+      RunCli({"calibrate", dir_ / "nan.csv", "--nonfinite", "drop", "--out", dir_ / "cal.json",
+              "--quiet"});
+  ASSERT_EQ(calibrated.exit_code, kOk) << Describe(calibrated);
+  const json input = json::parse(ReadFile(dir_ / "cal.json"))["input"];
+  EXPECT_EQ(input["nonfinite"], "drop");
+  EXPECT_EQ(input["nonfinite_rows_dropped"], dropped);
+  EXPECT_EQ(input["first_dropped_line"], 500);
+  EXPECT_EQ(input["samples"], table.rows.size() - static_cast<std::size_t>(dropped));
+  // apply reads the file the way the calibration did: the NaN rows are dropped again.
+  const RunResult applied = RunCli({"apply", dir_ / "nan.csv", "--calibration",
+                                    dir_ / "cal.json", "--out", dir_ / "leg.csv"});
+  ASSERT_EQ(applied.exit_code, kOk) << Describe(applied);
+  EXPECT_EQ(ReadTable(dir_ / "leg.csv").rows.size(),
+            table.rows.size() - static_cast<std::size_t>(dropped));
+  ExpectRefused("grid", walk, kUsage, {"--nonfinite", "'keep'"}, {"--nonfinite", "keep"});
+}
+
 }  // namespace
 }  // namespace shankcal::cli_test

@@ -54,7 +54,8 @@ struct ApplyCommand {
                    "shankcal: warning: the calibration was made with %s %s; applying with %s\n",
                    o.flag.c_str(), o.recorded.c_str(), o.given.c_str());
     }
-    const Recording recording = ReadRecordingCsv(input_path, read);
+    CsvReadReport read_report;
+    const Recording recording = ReadRecordingCsv(input_path, read, &read_report);
     ApplyReport report;
     const Recording leg = ApplyCalibration(recording, calibration, &report);
     WriteLegRecordingCsv(out_path, leg);
@@ -68,6 +69,7 @@ struct ApplyCommand {
                    outside, recording.size(), calibration.t_begin_s(), calibration.t_end_s());
     }
     if (!quiet) PrintSummary(recording, calibration, read, outside);
+    if (!quiet) PrintDroppedRows(read_report);
     return 0;
   }
 

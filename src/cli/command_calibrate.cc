@@ -132,7 +132,8 @@ struct CalibrateCommand {
     // --verbose prints Ceres' log on stdout, which a progress line would garble.
     Progress progress(quiet || options.verbose);
     progress.Step(0, 4, "reading " + input.path);
-    const Recording recording = ReadRecordingCsv(input.path, read_options);
+    CsvReadReport read_report;
+    const Recording recording = ReadRecordingCsv(input.path, read_options, &read_report);
     const Segmentation segmentation = SegmentIntoWindows(recording.t_s, options.windows);
     RequireAtLeastOneWindow(input.path, recording, segmentation, options.windows.length_s);
     GridOptions grid_options;
@@ -143,7 +144,8 @@ struct CalibrateCommand {
     const CalibrationResult result = Calibrate(recording, segmentation, grid, options);
 
     progress.Step(3, 4, "writing outputs");
-    RunInfo run{input.path, read_options, command_line, RecordingIdentity::Of(recording, "")};
+    RunInfo run{input.path, read_options, command_line, RecordingIdentity::Of(recording, ""),
+                read_report};
     WriteCalibrationJson(out_path, result, options, run);
     if (!offset_csv_path.empty()) WriteOffsetCsv(offset_csv_path, result);
     const double report_s = WriteReportIfAsked(recording, segmentation, grid, result, run);
@@ -154,6 +156,7 @@ struct CalibrateCommand {
       return static_cast<int>(ExitCode::kUnobservable);
     }
     if (!quiet) PrintSummary(result);
+    if (!quiet) PrintDroppedRows(read_report);
     if (!quiet && !report_path.empty()) {
       std::printf("wrote %s (report, %.2f s)\n", report_path.c_str(), report_s);
     }

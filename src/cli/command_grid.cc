@@ -56,7 +56,8 @@ struct GridCommand {
     progress.Step(0, 3, "reading " + input.path);
     CsvReadOptions read_options = input.ReadOptions(threads);
     read_options.keep_accel = false;  // the grid reads the gyro only
-    const Recording recording = ReadRecordingCsv(input.path, read_options);
+    CsvReadReport read_report;
+    const Recording recording = ReadRecordingCsv(input.path, read_options, &read_report);
     const Segmentation segmentation = SegmentIntoWindows(recording.t_s, window_options);
     RequireAtLeastOneWindow(input.path, recording, segmentation, window_s);
     progress.Step(1, 3, "grid search over " + std::to_string(segmentation.windows.size()) + " windows");
@@ -73,6 +74,7 @@ struct GridCommand {
     }
     std::printf("grid: %zu windows of %.2f s (%zu dropouts); %zu with swinging motion\n",
                 grid.size(), window_s, segmentation.gap_count, moving.size());
+    PrintDroppedRows(read_report);
     if (!moving.empty()) {
       const double median = internal::Median(moving);
       std::vector<double> deviations;

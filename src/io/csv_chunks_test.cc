@@ -80,6 +80,34 @@ TEST(CsvReaderChunkTest, EveryThreadCountReadsTheSameRecording) {
   }
 }
 
+TEST(CsvReaderChunkTest, DroppedRowsInEveryChunkCloseUpTheSameForAnyThreadCount) {
+  // NaN in gx ("+0.4794" is 7 wide) on lines spread over all chunks, the first and last
+  // data rows among them.
+  std::string text = LargeFile();
+  const std::size_t lines[] = {2, 3, 1000, 130000, 133334, 266000, kLargeRows, kLargeRows + 1};
+  for (const std::size_t line : lines) text.replace(LineOffset(text, line) + kTWidth, 7, "    nan");
+  CsvReadOptions options = WithThreads(1);
+  options.nonfinite = NonFinitePolicy::kDrop;
+  CsvReadReport report;
+  const Recording one = ParseRecordingCsv(text, "large.csv", options, &report);
+  EXPECT_EQ(report.nonfinite_rows_dropped, std::size(lines));
+  EXPECT_EQ(report.first_dropped_line, 2u);
+  ASSERT_EQ(one.size(), static_cast<std::size_t>(kLargeRows) - std::size(lines));
+  EXPECT_EQ(one.t_origin_ns, 0);  // line 2's t: the row is dropped, its time still counts from
+  EXPECT_EQ(one.t_s[0], 0.02);
+  for (std::size_t k = 1; k < one.size(); ++k) ASSERT_GT(one.t_s[k], one.t_s[k - 1]) << k;
+  for (int threads : {2, 3, 4}) {
+    options.threads = threads;
+    CsvReadReport many_report;
+    const Recording many = ParseRecordingCsv(text, "large.csv", options, &many_report);
+    EXPECT_EQ(many.t_s, one.t_s) << threads << " threads";
+    EXPECT_EQ(many.gyro_rad_s, one.gyro_rad_s) << threads << " threads";
+    EXPECT_EQ(many.accel_m_s2, one.accel_m_s2) << threads << " threads";
+    EXPECT_EQ(many_report.nonfinite_rows_dropped, report.nonfinite_rows_dropped);
+    EXPECT_EQ(many_report.first_dropped_line, 2u);
+  }
+}
+
 TEST(CsvReaderChunkTest, ALargeFileReadFromDiskEqualsTheTextInMemory) {
   // From disk the chunks are mapped a stretch at a time and handed back once parsed.
   const std::string& text = LargeFile();

@@ -57,10 +57,21 @@ void ResizeLarge(std::vector<T>& values, std::size_t count) {
   values.resize(count);
 }
 
+// Moves the `count` rows from row `from` down to row `to` (< from).
+void MoveRowsDown(Recording& recording, std::size_t from, std::size_t count, std::size_t to) {
+  const auto move = [&](auto& values) {
+    if (values.empty()) return;
+    std::copy(values.begin() + from, values.begin() + from + count, values.begin() + to);
+  };
+  move(recording.t_s);
+  move(recording.gyro_rad_s);
+  move(recording.accel_m_s2);
+}
+
 // Reads the recording that `text` holds. `file`: the mapped file that `text` views, whose
 // rows are then read with pread rather than through the mapping; null for text in memory.
 Recording Parse(std::string_view text, const std::string& name, const CsvReadOptions& options,
-                const CsvFile* file) {
+                const CsvFile* file, CsvReadReport* report) {
   const auto fail = [&name](const std::string& what) { throw InputError(name, 0, "", what); };
   options.Validate();
   if (text.empty()) fail("empty file");
@@ -111,22 +122,34 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
     }
   });
 
-  // The first problem in file order: a chunk's own, or t going back across a seam.
+  // The first problem in file order: a chunk's own, or t going back across a seam. Each
+  // chunk's rows start at its first line's row; rows dropped before it (--nonfinite drop)
+  // leave a hole that its rows are moved down over.
   std::size_t row_count = 0;
   ChunkResult largest;
+  CsvReadReport found;
   for (std::size_t c = 0; c < chunk_count; ++c) {
-    if (c > 0 && row_count > 0 && results[c].rows > 0) {
+    const ChunkResult& result = results[c];
+    if (c > 0 && row_count > 0 && result.rows > 0) {
       const double t_s = recording.t_s[plan.first_row[c]];
-      const double previous_t_s = recording.t_s[plan.first_row[c] - 1];
+      const double previous_t_s = recording.t_s[row_count - 1];
       if (!(t_s > previous_t_s)) {
-        FailTimeNotIncreasing(name, plan.first_line[c], t_s, previous_t_s);
+        FailTimeNotIncreasing(name, result.first_row_line, t_s, previous_t_s);
       }
     }
     if (errors[c]) std::rethrow_exception(errors[c]);
     // A chunk ends early only at the blank lines that end the data: later ones are empty.
-    if (results[c].rows > 0) row_count = plan.first_row[c] + results[c].rows;
-    if (results[c].largest_gyro_abs > largest.largest_gyro_abs) largest = results[c];
+    if (result.rows > 0 && plan.first_row[c] != row_count) {
+      MoveRowsDown(recording, plan.first_row[c], result.rows, row_count);
+    }
+    row_count += result.rows;
+    if (result.dropped_rows > 0 && found.nonfinite_rows_dropped == 0) {
+      found.first_dropped_line = result.first_dropped_line;
+    }
+    found.nonfinite_rows_dropped += result.dropped_rows;
+    if (result.largest_gyro_abs > largest.largest_gyro_abs) largest = result;
   }
+  if (report != nullptr) *report = found;
   CheckGyroPlausible(name, options.gyro_unit, largest);
   recording.t_s.resize(row_count);
   if (options.rate_hz == 0.0) CheckSampleIntervalPlausible(name, options.time_unit, recording.t_s);
@@ -157,15 +180,26 @@ const char* GyroUnitName(GyroUnit unit) {
   return unit == GyroUnit::kDegPerSecond ? "deg/s" : "rad/s";
 }
 
-Recording ParseRecordingCsv(std::string_view text, const std::string& name,
-                            const CsvReadOptions& options) {
-  return Parse(text, name, options, nullptr);
+NonFinitePolicy ParseNonFinitePolicy(std::string_view text) {
+  if (text == "refuse") return NonFinitePolicy::kRefuse;
+  if (text == "drop") return NonFinitePolicy::kDrop;
+  throw UsageError("--nonfinite: '" + Printable(text) + "' is not a policy; use refuse or drop");
 }
 
-Recording ReadRecordingCsv(const std::string& path, const CsvReadOptions& options) {
+const char* NonFinitePolicyName(NonFinitePolicy policy) {
+  return policy == NonFinitePolicy::kDrop ? "drop" : "refuse";
+}
+
+Recording ParseRecordingCsv(std::string_view text, const std::string& name,
+                            const CsvReadOptions& options, CsvReadReport* report) {
+  return Parse(text, name, options, nullptr, report);
+}
+
+Recording ReadRecordingCsv(const std::string& path, const CsvReadOptions& options,
+                           CsvReadReport* report) {
   try {
     const CsvFile file(path);
-    return Parse(file.view(), path, options, file.mapped() ? &file : nullptr);
+    return Parse(file.view(), path, options, file.mapped() ? &file : nullptr, report);
   } catch (const std::bad_alloc&) {
     // A recording larger than the memory (or the address-space limit) available: say
     // which file and how much it needs, rather than dying on the allocation. The text

@@ -738,5 +738,41 @@ TEST(CsvColumnChoiceTest, ParsesAndPrintsTheSameChoice) {
   }
 }
 
+// ---- NaN and inf: refused, or dropped with --nonfinite drop -----------------------------
+
+TEST(CsvReaderErrorTest, NonFiniteIsRefusedByDefaultNamingLineAndTheWayRound) {
+  const InputError error = ParseExpectingError("t,gx,gy,gz\n0,1,2,3\n0.01,1,NaN,3\n");
+  EXPECT_EQ(error.line(), 3u);
+  EXPECT_EQ(error.column(), "gy");
+  EXPECT_TRUE(Contains(error.what(), "'NaN' is not a finite number (--nonfinite drop drops such "
+                                     "rows)"))
+      << error.what();
+}
+
+TEST(CsvReaderTest, DropRemovesTheRowsWithNaNOrInfInAColumnUsed) {
+  CsvReadOptions options;
+  options.nonfinite = NonFinitePolicy::kDrop;
+  CsvReadReport report;
+  const Recording recording = ParseRecordingCsv(
+      "t,gx,gy,gz,temp,ax,ay,az\n"
+      "0,1,2,3,nan,0,0,9.8\n"        // temp is not read: kept
+      "0.01,nan,2,3,1,0,0,9.8\n"     // line 3
+      "0.02,1,-inf,3,1,0,0,9.8\n"
+      "nan,1,2,3,1,0,0,9.8\n"
+      "0.04,1,2,3,1,0,inf,9.8\n"     // the accelerometer is used
+      "0.05,4,5,6,1,0,0,9.8\n",
+      "pamap2.csv", options, &report);
+  ASSERT_EQ(recording.size(), 2u);
+  EXPECT_EQ(recording.t_s[0], 0.0);
+  EXPECT_EQ(recording.t_s[1], 0.05);
+  EXPECT_EQ(recording.gyro_rad_s[1], Eigen::Vector3d(4, 5, 6));
+  EXPECT_EQ(recording.accel_m_s2.size(), 2u);
+  EXPECT_EQ(report.nonfinite_rows_dropped, 4u);
+  EXPECT_EQ(report.first_dropped_line, 3u);
+  // Text that is not a number is still refused, and so is an empty field.
+  EXPECT_EQ(ParseExpectingError("t,gx,gy,gz\n0,1,2,3\n0.01,x,2,3\n", options).line(), 3u);
+  EXPECT_EQ(ParseExpectingError("t,gx,gy,gz\n0,1,2,3\n0.01,,2,3\n", options).line(), 3u);
+}
+
 }  // namespace
 }  // namespace shankcal

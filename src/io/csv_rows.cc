@@ -24,11 +24,11 @@ constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 // Parses one number that starts at `field`; returns the position just past it and its
 // trailing blanks, which must be a field or line end. `end` bounds the text (a line end
 // always comes first, but for the file's last line). Otherwise calls fail(what), which
-// throws. A template of this file alone, so that it is inlined into ParseLines' loop (as
+// throws. A NaN or inf sets *nonfinite, or with `nonfinite` null fails. A template of this file alone, so that it is inlined into ParseLines' loop (as
 // an out-of-line call it costs about 15% of the parse).
 template <typename FailField>
 const char* ParseNumber(const char* field, const char* end, double* value,
-                        const FailField& fail) {
+                        const FailField& fail, bool* nonfinite) {
   const char* p = field;
   while (p != end && IsBlank(*p)) ++p;
   const char* number_start = p;
@@ -51,9 +51,13 @@ const char* ParseNumber(const char* field, const char* end, double* value,
       after == end || *after == ',' || *after == '\n' || *after == '\r';
   if (parsed.ec == std::errc() && at_field_end) {
     if (!std::isfinite(*value)) {
+      if (nonfinite != nullptr) {
+        *nonfinite = true;
+        return after;
+      }
       fail("'" + Printable(std::string_view(number_start,
                                             static_cast<std::size_t>(after - number_start))) +
-           "' is not a finite number");
+           "' is not a finite number (--nonfinite drop drops such rows)");
     }
     return after;
   }
@@ -95,11 +99,12 @@ RowParser::RowParser(std::string_view text, const std::string& name, const CsvCo
       ns_digits_(NsDigits(options.time_unit)),
       origin_ns_(origin_ns),
       rate_hz_(options.rate_hz),
-      first_data_line_(first_data_line) {}
+      first_data_line_(first_data_line),
+      drop_nonfinite_(options.nonfinite == NonFinitePolicy::kDrop) {}
 
 template <typename FailField>
 const char* RowParser::ParseTime(const char* field, const char* end, std::size_t line,
-                                 double* t_s, const FailField& fail) const {
+                                 double* t_s, const FailField& fail, bool* nonfinite) const {
   const char* p = field;
   while (p != end && IsBlank(*p)) ++p;
   std::int64_t t_ns = 0;
@@ -117,7 +122,8 @@ const char* RowParser::ParseTime(const char* field, const char* end, std::size_t
   }
   // Not a plain number: what std::from_chars makes of it, or its refusal.
   double value = 0.0;
-  after = ParseNumber(field, end, &value, fail);
+  after = ParseNumber(field, end, &value, fail, nonfinite);
+  if (!std::isfinite(value)) return after;  // a row to drop: *nonfinite is set
   if (!TimeValueToNs(value, ns_digits_, &t_ns)) FailTimeBeyondInt64(line, p, end);
   if (!SecondsFromOrigin(t_ns, origin_ns_, t_s)) FailTimeBeyondInt64(line, p, end);
   return after;
@@ -173,6 +179,10 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
   // Local copies, so the loop does not reload them through the options reference.
   const char* const end = block_end;
 
+  // With --nonfinite drop, set by a NaN or inf in the row.
+  bool nonfinite = false;
+  bool* const nonfinite_out = drop_nonfinite_ ? &nonfinite : nullptr;
+
   const char* next = block;
   while (next != end) {
     const char* line_start = next;
@@ -200,13 +210,15 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
       if (role == kIgnored) {
         while (p != end && *p != ',' && *p != '\n' && *p != '\r') ++p;
       } else if (role == kT) {
-        p = ParseTime(p, end, line, &row[kT], [&](const std::string& what) {
-          Fail(line, columns_.names[column], what);
-        });
+        p = ParseTime(
+            p, end, line, &row[kT],
+            [&](const std::string& what) { Fail(line, columns_.names[column], what); },
+            nonfinite_out);
       } else {
-        p = ParseNumber(p, end, &row[role], [&](const std::string& what) {
-          Fail(line, columns_.names[column], what);
-        });
+        p = ParseNumber(
+            p, end, &row[role],
+            [&](const std::string& what) { Fail(line, columns_.names[column], what); },
+            nonfinite_out);
       }
     }
     if (p != end && *p == ',') FailRowLength(line, CountFields(line_start, end));
@@ -218,6 +230,13 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
       ++p;
     }
 
+    if (nonfinite) {  // dropped: counted, and a gap in t
+      if (result.dropped_rows++ == 0) result.first_dropped_line = line;
+      nonfinite = false;
+      ++cursor.line;
+      next = p;
+      continue;
+    }
     if (rate_hz_ > 0.0) row[kT] = static_cast<double>(line - first_data_line_) / rate_hz_;
     // Finite, from ParseTime; one comparison keeps it within the nanosecond clock.
     if (std::abs(row[kT]) > kMaxAbsTimeS) FailTimeBeyondClock(line, row[kT]);
@@ -235,6 +254,7 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
     }
 
     const std::size_t r = cursor.row;
+    if (result.rows == 0) result.first_row_line = line;
     out.t_s[r] = row[kT];
     out.gyro_rad_s[r] = gyro_rad_s_from_file_ * Eigen::Vector3d(row[kGx], row[kGy], row[kGz]);
     if (out.accel_m_s2 != nullptr) {

@@ -38,6 +38,9 @@ struct RowDestination {
 // What one chunk of rows found, merged in file order afterwards.
 struct ChunkResult {
   std::size_t rows = 0;
+  std::size_t first_row_line = 0;  // the file line of the first row kept
+  std::size_t dropped_rows = 0;    // --nonfinite drop
+  std::size_t first_dropped_line = 0;
   // The largest |gyro| reading in the file's unit and axes, so that the message can name
   // the file's column; the first one in file order on ties.
   double largest_gyro_abs = 0.0;
@@ -78,10 +81,10 @@ class RowParser {
   [[noreturn]] void FailTimeBeyondInt64(std::size_t line, const char* field,
                                         const char* end) const;
   // Reads the t field at `field` into *t_s, seconds from the origin; the position past
-  // it, as ParseNumber (csv_rows.cc).
+  // it, as ParseNumber (csv_rows.cc), which also says how a non-finite t is handled.
   template <typename FailField>
   const char* ParseTime(const char* field, const char* end, std::size_t line, double* t_s,
-                        const FailField& fail) const;
+                        const FailField& fail, bool* nonfinite) const;
 
   std::string_view text_;
   const std::string& name_;
@@ -94,6 +97,7 @@ class RowParser {
   const std::int64_t origin_ns_;
   const double rate_hz_;  // 0: t comes from the t column
   const std::size_t first_data_line_;
+  const bool drop_nonfinite_;
 };
 
 // The time the recording counts from: the t of the first data line from `data_begin` on

@@ -1,4 +1,5 @@
-// OUT.json's "input" (src/io/input_json.h).
+// OUT.json's "input" (src/io/input_json.h). nonfinite_rows_dropped and
+// first_dropped_line are what the read found: written, not read back.
 #include "io/input_json.h"
 
 #include <string>
@@ -18,6 +19,9 @@ nlohmann::json InputJson(const RunInfo& run) {
           {"rate_hz", read.rate_hz},
           {"columns", read.columns.ToString()},
           {"header", read.header},
+          {"nonfinite", NonFinitePolicyName(read.nonfinite)},
+          {"nonfinite_rows_dropped", run.read_report.nonfinite_rows_dropped},
+          {"first_dropped_line", run.read_report.first_dropped_line},
           {"command_line", run.command_line},
           {"sha256", recording.sha256},
           {"samples", recording.samples},
@@ -69,6 +73,9 @@ RecordedInput ReadInputJson(const JsonFieldReader& reader, const nlohmann::json&
     read.columns = ReadText(reader, *v, "input.columns", CsvColumnChoice::Parse);
   }
   if (const auto* v = member("header")) read.header = reader.Bool(*v, "input.header");
+  if (const auto* v = member("nonfinite")) {
+    read.nonfinite = ReadText(reader, *v, "input.nonfinite", ParseNonFinitePolicy);
+  }
   try {
     read.Validate();
   } catch (const UsageError& e) {

@@ -1,6 +1,7 @@
 // OUT.json's "input" object, written and read in one place: how the recording was read
 // (CsvReadOptions' recorded fields: gyro_unit, axes, time_unit, rate_hz, columns,
-// header) and which recording it was (RecordingIdentity). `calibrate --options-from` reads it to read its
+// header, nonfinite), what the read found (rows dropped) and which recording it was
+// (RecordingIdentity). `calibrate --options-from` reads it to read its
 // input the same way; `apply` to read its recording the same way and to recognise it.
 #pragma once
 
