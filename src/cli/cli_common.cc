@@ -111,6 +111,21 @@ void RequireAtLeastOneWindow(const std::string& path, const Recording& recording
   }
 }
 
+void Warnings::Warn(const std::string& what) {
+  std::fprintf(stderr, "shankcal: warning: %s\n", what.c_str());
+  ++count_;
+}
+
+int Warnings::ExitStatus(bool strict) const {
+  return static_cast<int>(strict && count_ > 0 ? ExitCode::kWarnings : ExitCode::kOk);
+}
+
+void Warnings::AddStrictFlag(CLI::App& app, bool* strict) {
+  app.add_flag("--strict", *strict,
+               "Exit with code 6 when the run warned (warnings go to stderr, --quiet or not; "
+               "the outputs are still written)");
+}
+
 void PrintDroppedRows(const CsvReadReport& report) {
   if (report.nonfinite_rows_dropped == 0) return;
   std::printf("dropped %zu rows with NaN or inf (--nonfinite drop), the first on line %zu\n",

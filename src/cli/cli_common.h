@@ -1,6 +1,7 @@
 // What the subcommands of the `shankcal` tool share.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -18,7 +19,8 @@ namespace shankcal::cli {
 
 constexpr const char* kExitCodesHelp =
     "Exit codes: 0 ok, 1 usage error, 2 bad input file, 3 offset unobservable (no walking),\n"
-    "4 solver failure, 5 output could not be written.";
+    "4 solver failure, 5 output could not be written, 6 warnings under --strict (outputs\n"
+    "written).";
 
 
 // The input file and how to read it, as every reading command takes them: the flags of
@@ -50,6 +52,21 @@ struct InputOptions {
 
  private:
   const CLI::App* app_ = nullptr;  // to ask which flags were given
+};
+
+// The run's warnings: each is printed to stderr at once ("shankcal: warning: ..."),
+// whatever --quiet says, and counted, so that --strict can end the run with
+// ExitCode::kWarnings once its outputs are written.
+class Warnings {
+ public:
+  void Warn(const std::string& what);
+  // The exit code of a run that got this far: kOk, or kWarnings under --strict when
+  // anything was warned of.
+  int ExitStatus(bool strict) const;
+  static void AddStrictFlag(CLI::App& app, bool* strict);
+
+ private:
+  std::size_t count_ = 0;
 };
 
 // Prints, when rows were dropped (--nonfinite drop), how many and the first one's line.

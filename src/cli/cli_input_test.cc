@@ -263,5 +263,51 @@ TEST_F(CliInputTest, NonFiniteRowsAreRefusedOrDroppedCountedAndRecorded) {
   ExpectRefused("grid", walk, kUsage, {"--nonfinite", "'keep'"}, {"--nonfinite", "keep"});
 }
 
+// ---- item 6: warnings and --strict -------------------------------------------------------
+
+TEST_F(CliInputTest, WarningsGoToStderrWhateverQuietSaysAndStrictExitsWithSix) {
+  const std::string walk = dir_ / "walk.csv";
+  SimulateWalk(walk);
+  const RunResult calibrated =
+      RunCli({"calibrate", walk, "--out", dir_ / "cal.json", "--quiet", "--strict"});
+  ASSERT_EQ(calibrated.exit_code, kOk) << Describe(calibrated);  // nothing to warn of
+  EXPECT_EQ(calibrated.err, "");
+  EXPECT_FALSE(Contains(json::parse(ReadFile(dir_ / "cal.json"))["input"]["command_line"]
+                            .get<std::string>(),
+                        "--strict"));  // it cannot change a result
+
+  const std::vector<std::string> apply = {"apply",  walk, "--calibration", dir_ / "cal.json",
+                                          "--gyro-unit", "deg/s", "--out", dir_ / "leg.csv",
+                                          "--quiet"};
+  const RunResult warned = RunCli(apply);
+  EXPECT_EQ(warned.exit_code, kOk) << Describe(warned);
+  EXPECT_EQ(warned.out, "");
+  EXPECT_EQ(warned.err,
+            "shankcal: warning: the calibration was made with --gyro-unit rad/s; applying with "
+            "deg/s\n");
+  fs::remove(dir_ / "leg.csv");
+  std::vector<std::string> strict = apply;
+  strict.push_back("--strict");
+  const RunResult failed = RunCli(strict);
+  EXPECT_EQ(failed.exit_code, kWarnings) << Describe(failed);
+  EXPECT_EQ(failed.err, warned.err);
+  EXPECT_FALSE(ReadFile(dir_ / "leg.csv").empty()) << "--strict must still write the output";
+
+  // grid warns when no window swings: wrong axes or units, or no walking.
+  std::string still = "t,gx,gy,gz\n";
+  for (int i = 0; i < 500; ++i) still += std::to_string(0.01 * i) + ",0.001,0.002,0.001\n";
+  WriteFile(dir_ / "still.csv", still);
+  for (const bool strict_grid : {false, true}) {
+    std::vector<std::string> args = {"grid", dir_ / "still.csv", "--out", dir_ / "grid.csv"};
+    if (strict_grid) args.push_back("--strict");
+    const RunResult grid = RunCli(args);
+    EXPECT_EQ(grid.exit_code, strict_grid ? kWarnings : kOk) << Describe(grid);
+    EXPECT_TRUE(Contains(grid.err, "shankcal: warning: no window shows the shank's swing"))
+        << Describe(grid);
+    EXPECT_TRUE(Contains(grid.err, "check --axes and --gyro-unit")) << Describe(grid);
+    EXPECT_TRUE(fs::exists(dir_ / "grid.csv"));
+  }
+}
+
 }  // namespace
 }  // namespace shankcal::cli_test

@@ -50,7 +50,7 @@ constexpr bool kAddressSanitizer = false;
 
 // Exit codes (README, "Exit codes").
 constexpr int kOk = 0, kUsage = 1, kBadInput = 2, kUnobservable = 3, kSolverFailure = 4,
-              kOutputFailure = 5;
+              kOutputFailure = 5, kWarnings = 6;
 
 // ---- helpers -------------------------------------------------------------------------
 

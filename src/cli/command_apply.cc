@@ -20,6 +20,7 @@ struct ApplyCommand {
   InputOptions input;
   std::string calibration_path, out_path;
   bool quiet = false;
+  bool strict = false;
   int threads = 2;
 
   void AddTo(CLI::App& app) {
@@ -33,7 +34,8 @@ struct ApplyCommand {
     app.add_option("--threads", threads, "Threads that read the recording")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
-    app.add_flag("--quiet", quiet, "Print nothing but errors");
+    app.add_flag("--quiet", quiet, "Print nothing but errors and warnings");
+    Warnings::AddStrictFlag(app, &strict);
   }
 
   int Run() const {
@@ -47,12 +49,12 @@ struct ApplyCommand {
                               "); a calibration without an offset cannot be applied");
     }
     // A given value that differs from the calibration's is most likely a mistake: say so.
+    Warnings warnings;
     std::vector<InputOptions::Override> overrides;
     const CsvReadOptions read = input.ReadOptionsOver(calibration.read, threads, &overrides);
     for (const InputOptions::Override& o : overrides) {
-      std::fprintf(stderr,
-                   "shankcal: warning: the calibration was made with %s %s; applying with %s\n",
-                   o.flag.c_str(), o.recorded.c_str(), o.given.c_str());
+      warnings.Warn("the calibration was made with " + o.flag + " " + o.recorded +
+                    "; applying with " + o.given);
     }
     CsvReadReport read_report;
     const Recording recording = ReadRecordingCsv(input_path, read, &read_report);
@@ -63,14 +65,16 @@ struct ApplyCommand {
     // are normal; most of them outside suggests a calibration of another recording.
     const std::size_t outside = report.samples_before_span + report.samples_after_span;
     if (2 * outside > recording.size()) {
-      std::fprintf(stderr,
-                   "shankcal: warning: %zu of %zu samples lie outside the calibrated span "
-                   "[%.1f, %.1f] s; is this the calibrated recording?\n",
-                   outside, recording.size(), calibration.t_begin_s(), calibration.t_end_s());
+      char what[200];
+      std::snprintf(what, sizeof what,
+                    "%zu of %zu samples lie outside the calibrated span [%.1f, %.1f] s; is this "
+                    "the calibrated recording?",
+                    outside, recording.size(), calibration.t_begin_s(), calibration.t_end_s());
+      warnings.Warn(what);
     }
     if (!quiet) PrintSummary(recording, calibration, read, outside);
     if (!quiet) PrintDroppedRows(read_report);
-    return 0;
+    return warnings.ExitStatus(strict);
   }
 
   void PrintSummary(const Recording& recording, const CalibrationFile& calibration,

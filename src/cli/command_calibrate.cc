@@ -28,6 +28,7 @@ struct CalibrateCommand {
   std::string options_from_path;
   CsvReadOptions recorded_read;  // --options-from's input
   bool quiet = false;
+  bool strict = false;
   const CLI::App* app_ = nullptr;  // to ask which flags were given
 
   void AddTo(CLI::App& app) {
@@ -65,7 +66,8 @@ struct CalibrateCommand {
     app.add_flag("!--no-steps", options.detect_steps, "Do not detect re-seat steps");
     app.add_option("--threads", options.threads, "Worker threads")->capture_default_str();
     app.add_flag("--verbose", options.verbose, "Print Ceres' iterations");
-    app.add_flag("--quiet", quiet, "Print nothing but errors");
+    app.add_flag("--quiet", quiet, "Print nothing but errors and warnings");
+    Warnings::AddStrictFlag(app, &strict);
     app.add_option("--options-from", options_from_path,
                    "Calibration JSON whose recorded options (and the way it read its input: "
                    "--gyro-unit, --axes, --time-unit, ...) to run with; flags given here "
@@ -150,6 +152,8 @@ struct CalibrateCommand {
     if (!offset_csv_path.empty()) WriteOffsetCsv(offset_csv_path, result);
     const double report_s = WriteReportIfAsked(recording, segmentation, grid, result, run);
     progress.Clear();
+    Warnings warnings;
+    if (!result.cross_check.warning.empty()) warnings.Warn(result.cross_check.warning);
     if (!result.offset_observable) {
       std::fprintf(stderr, "shankcal: %s: %s\n", input.path.c_str(),
                    result.unobservable_reason.c_str());
@@ -160,7 +164,7 @@ struct CalibrateCommand {
     if (!quiet && !report_path.empty()) {
       std::printf("wrote %s (report, %.2f s)\n", report_path.c_str(), report_s);
     }
-    return 0;
+    return warnings.ExitStatus(strict);
   }
 
   // Returns the seconds the report took (0 when not asked for).
@@ -197,9 +201,6 @@ struct CalibrateCommand {
                 "difference %+.2f deg\n",
                 100.0 * result.cross_check.within_5deg_fraction,
                 result.cross_check.median_difference_deg);
-    if (!result.cross_check.warning.empty()) {
-      std::printf("warning: %s\n", result.cross_check.warning.c_str());
-    }
     std::printf("solver: %s after %d reweightings, %d Ceres iterations, %.2f s\n",
                 result.solver.termination.c_str(), result.solver.reweightings,
                 result.solver.ceres_iterations, result.solver.time_s);

@@ -27,9 +27,11 @@ struct GridCommand {
   double window_s = 1.0;
   int step_deg = 1;
   int threads = 2;
+  bool strict = false;
 
   void AddTo(CLI::App& app) {
     input.AddTo(app);
+    Warnings::AddStrictFlag(app, &strict);
     app.add_option("--out", out_path, "Grid CSV to write (t,grid_deg,stl_min_rad,stl_mean_rad)")
         ->required();
     app.add_option("--window", window_s, "Window length, s")
@@ -75,6 +77,13 @@ struct GridCommand {
     std::printf("grid: %zu windows of %.2f s (%zu dropouts); %zu with swinging motion\n",
                 grid.size(), window_s, segmentation.gap_count, moving.size());
     PrintDroppedRows(read_report);
+    Warnings warnings;
+    if (moving.empty()) {
+      // Walking swings the shank about one axis in the sensor's x-z plane; wrong axes or
+      // a wrong unit hide it, so say where to look.
+      warnings.Warn("no window shows the shank's swing (one dominant axis, 20 deg/s or "
+                    "more); if the recording holds walking, check --axes and --gyro-unit");
+    }
     if (!moving.empty()) {
       const double median = internal::Median(moving);
       std::vector<double> deviations;
@@ -83,7 +92,7 @@ struct GridCommand {
                   internal::Median(deviations));
     }
     std::printf("wrote %s\n", out_path.c_str());
-    return 0;
+    return warnings.ExitStatus(strict);
   }
 
   void WriteSweep(const Recording& recording, const Segmentation& segmentation,

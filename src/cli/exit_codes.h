@@ -11,6 +11,7 @@ enum class ExitCode : int {
   kUnobservable = 3,   // the recording holds no walking: the offset cannot be estimated
   kSolverFailure = 4,  // the solver did not reach a usable solution
   kOutputFailure = 5,  // an output could not be written
+  kWarnings = 6,       // --strict: the run warned (on stderr); its outputs are written
 };
 
 }  // namespace shankcal

@@ -16,13 +16,13 @@ namespace shankcal::cli {
 namespace {
 
 // The invocation, as recorded in OUT.json for reproducing the run. Options that cannot
-// change a result (--threads, --verbose, --quiet) are left out, so that the JSON is the
+// change a result (--threads, --verbose, --quiet, --strict) are left out, so that the JSON is the
 // same for any thread count (README, "Bad input and faults").
 std::string JoinArguments(int argc, char** argv) {
   std::string line;
   for (int i = 0; i < argc; ++i) {
     const std::string argument = argv[i];
-    if (i > 0 && (argument == "--verbose" || argument == "--quiet" ||
+    if (i > 0 && (argument == "--verbose" || argument == "--quiet" || argument == "--strict" ||
                   argument.rfind("--threads=", 0) == 0)) {
       continue;
     }
