@@ -20,7 +20,7 @@ PUBLIC_HEADERS = {
     "uniform_bspline.h": "core", "errors.h": "core", "calibration_model.h": "core",
     "calibration_options.h": "core", "calibration_result.h": "core", "grid_result.h": "core",
     "axis_mapping.h": "io", "csv_reader.h": "io", "calibration_file.h": "io",
-    "result_io.h": "io", "output_files.h": "io", "apply.h": "io",
+    "result_io.h": "io", "output_files.h": "io", "apply.h": "io", "file_digest.h": "io",
     "grid_search.h": "estimators", "window_classification.h": "estimators",
     "calibration.h": "calibration",
     "report.h": "report",

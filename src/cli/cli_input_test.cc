@@ -119,10 +119,10 @@ TEST_F(CliInputTest, TimeOptionsAreRecordedAndReadBackByOptionsFromAndApply) {
                                     dir_ / "first.json", "--out", dir_ / "leg.csv"});
   ASSERT_EQ(applied.exit_code, kOk) << Describe(applied);
   EXPECT_EQ(applied.err, "");
-  // Given otherwise, apply says so.
+  // Given otherwise, apply says so (on the seconds file, another recording's bytes).
   const RunResult overridden =
       RunCli({"apply", dir_ / "walk.csv", "--calibration", dir_ / "first.json", "--out",
-              dir_ / "leg_s.csv", "--time-unit", "s"});
+              dir_ / "leg_s.csv", "--time-unit", "s", "--force"});
   EXPECT_TRUE(Contains(overridden.err, "the calibration was made with --time-unit ms; applying "
                                        "with s"))
       << Describe(overridden);
@@ -307,6 +307,71 @@ TEST_F(CliInputTest, WarningsGoToStderrWhateverQuietSaysAndStrictExitsWithSix) {
     EXPECT_TRUE(Contains(grid.err, "check --axes and --gyro-unit")) << Describe(grid);
     EXPECT_TRUE(fs::exists(dir_ / "grid.csv"));
   }
+}
+
+// ---- item 7: which recording a calibration belongs to ---------------------------------------
+
+std::string Sha256Sum(const std::string& path) {
+  const std::string command = "sha256sum '" + path + "'";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  char digest[65] = {};
+  const bool read = pipe != nullptr && std::fscanf(pipe, "%64s", digest) == 1;
+  if (pipe != nullptr) ::pclose(pipe);
+  return read ? digest : "";
+}
+
+TEST_F(CliInputTest, OutJsonRecordsTheRecordingAndApplyRefusesAnotherUnlessForced) {
+  const std::string walk = dir_ / "walk.csv";
+  SimulateWalk(walk);
+  const std::string calibration = dir_ / "cal.json";
+  const RunResult calibrated = RunCli({"calibrate", walk, "--out", calibration, "--quiet"});
+  ASSERT_EQ(calibrated.exit_code, kOk) << Describe(calibrated);
+  const json input = json::parse(ReadFile(calibration))["input"];
+  const Table table = ReadTable(walk);
+  EXPECT_EQ(input["sha256"], Sha256Sum(walk));
+  EXPECT_EQ(input["sha256"].get<std::string>().size(), 64u);
+  EXPECT_EQ(input["samples"], table.rows.size());
+  EXPECT_EQ(input["t_first_s"], 0.0);
+  EXPECT_EQ(input["t_last_s"], std::stod(table.rows.back()[0]));
+
+  // Its own recording: applied without a word.
+  const RunResult own = RunCli({"apply", walk, "--calibration", calibration, "--out",
+                                dir_ / "leg.csv", "--quiet", "--strict"});
+  EXPECT_EQ(own.exit_code, kOk) << Describe(own);
+  EXPECT_EQ(own.err, "");
+  fs::remove(dir_ / "leg.csv");
+
+  // Another recording (one sample differs): refused before it is read, nothing written.
+  std::vector<std::string> row = table.rows[98];
+  row[1] = "0.1234567";
+  std::string line = row[0];
+  for (std::size_t i = 1; i < row.size(); ++i) line += "," + row[i];
+  const std::string other = dir_ / "other.csv";
+  WriteFile(other, ReplaceLine(ReadFile(walk), 100, line));
+  ExpectRefused("apply", other, kBadInput,
+                {other + ": not the recording that " + calibration + " was made from",
+                 std::to_string(table.rows.size()) + " samples", "pass --force"},
+                {"--calibration", calibration});
+  for (const bool strict : {false, true}) {
+    std::vector<std::string> args = {"apply", other, "--calibration", calibration, "--force",
+                                     "--out", dir_ / "forced.csv", "--quiet"};
+    if (strict) args.push_back("--strict");
+    const RunResult forced = RunCli(args);
+    EXPECT_EQ(forced.exit_code, strict ? kWarnings : kOk) << Describe(forced);
+    EXPECT_TRUE(Contains(forced.err, "shankcal: warning: " + other + ": not the recording"))
+        << forced.err;
+    EXPECT_TRUE(Contains(forced.err, "applying it anyway (--force)")) << forced.err;
+    EXPECT_TRUE(fs::exists(dir_ / "forced.csv"));
+  }
+
+  // A calibration written before input.sha256 was: applied, with a warning.
+  json old = json::parse(ReadFile(calibration));
+  old["input"].erase("sha256");
+  WriteFile(dir_ / "old.json", old.dump());
+  const RunResult unchecked = RunCli({"apply", other, "--calibration", dir_ / "old.json",
+                                      "--out", dir_ / "leg.csv", "--quiet"});
+  EXPECT_EQ(unchecked.exit_code, kOk) << Describe(unchecked);
+  EXPECT_TRUE(Contains(unchecked.err, "does not record its recording's sha256")) << unchecked.err;
 }
 
 }  // namespace

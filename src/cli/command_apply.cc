@@ -9,6 +9,7 @@
 #include "shankcal/apply.h"
 #include "shankcal/calibration_file.h"
 #include "shankcal/errors.h"
+#include "shankcal/file_digest.h"
 #include "shankcal/output_files.h"
 
 namespace shankcal::cli {
@@ -21,6 +22,7 @@ struct ApplyCommand {
   std::string calibration_path, out_path;
   bool quiet = false;
   bool strict = false;
+  bool force = false;
   int threads = 2;
 
   void AddTo(CLI::App& app) {
@@ -36,6 +38,9 @@ struct ApplyCommand {
         ->check(CLI::PositiveNumber);
     app.add_flag("--quiet", quiet, "Print nothing but errors and warnings");
     Warnings::AddStrictFlag(app, &strict);
+    app.add_flag("--force", force,
+                 "Apply a calibration made from another recording (one whose input.sha256 "
+                 "differs), with a warning");
   }
 
   int Run() const {
@@ -48,8 +53,9 @@ struct ApplyCommand {
                               calibration.unobservable_reason +
                               "); a calibration without an offset cannot be applied");
     }
-    // A given value that differs from the calibration's is most likely a mistake: say so.
     Warnings warnings;
+    CheckSameRecording(calibration, warnings);
+    // A given value that differs from the calibration's is most likely a mistake: say so.
     std::vector<InputOptions::Override> overrides;
     const CsvReadOptions read = input.ReadOptionsOver(calibration.read, threads, &overrides);
     for (const InputOptions::Override& o : overrides) {
@@ -75,6 +81,33 @@ struct ApplyCommand {
     if (!quiet) PrintSummary(recording, calibration, read, outside);
     if (!quiet) PrintDroppedRows(read_report);
     return warnings.ExitStatus(strict);
+  }
+
+  // Refuses, unless --force, a recording other than the one the calibration was made
+  // from (its sha256 differs). Also before reading the recording, which may be large.
+  void CheckSameRecording(const CalibrationFile& calibration, Warnings& warnings) const {
+    const RecordingIdentity& recorded = calibration.recording;
+    const std::string cannot_check = "; cannot check that " + input.path + " is its recording";
+    if (recorded.sha256.empty()) {
+      warnings.Warn(calibration_path + " does not record its recording's sha256 (input.sha256)" +
+                    cannot_check);
+      return;
+    }
+    const std::string sha256 = Sha256OfFile(input.path);
+    if (sha256.empty()) {
+      warnings.Warn(input.path + " is not a regular file" + cannot_check);
+      return;
+    }
+    if (sha256 == recorded.sha256) return;
+    char what[400];
+    std::snprintf(what, sizeof what,
+                  "not the recording that %s was made from (that one: %zu samples over %.1f s, "
+                  "sha256 %.12s...; this file: sha256 %.12s...)",
+                  calibration_path.c_str(), recorded.samples,
+                  recorded.t_last_s - recorded.t_first_s, recorded.sha256.c_str(),
+                  sha256.c_str());
+    if (!force) throw InputError(input.path, 0, "", std::string(what) + "; pass --force to apply it anyway");
+    warnings.Warn(input.path + ": " + what + "; applying it anyway (--force)");
   }
 
   void PrintSummary(const Recording& recording, const CalibrationFile& calibration,

@@ -5,12 +5,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "io/options_json.h"
 #include "shankcal/errors.h"
+#include "shankcal/file_digest.h"
 #include "shankcal/output_files.h"
 #include "shankcal/report.h"
 #include "shankcal/result_io.h"
@@ -134,6 +136,9 @@ struct CalibrateCommand {
     // --verbose prints Ceres' log on stdout, which a progress line would garble.
     Progress progress(quiet || options.verbose);
     progress.Step(0, 4, "reading " + input.path);
+    // The input's digest, for OUT.json (apply checks it), read alongside the parse.
+    std::future<std::string> sha256 =
+        std::async(std::launch::async, [path = input.path] { return Sha256OfFile(path); });
     CsvReadReport read_report;
     const Recording recording = ReadRecordingCsv(input.path, read_options, &read_report);
     const Segmentation segmentation = SegmentIntoWindows(recording.t_s, options.windows);
@@ -146,8 +151,8 @@ struct CalibrateCommand {
     const CalibrationResult result = Calibrate(recording, segmentation, grid, options);
 
     progress.Step(3, 4, "writing outputs");
-    RunInfo run{input.path, read_options, command_line, RecordingIdentity::Of(recording, ""),
-                read_report};
+    RunInfo run{input.path, read_options, command_line,
+                RecordingIdentity::Of(recording, sha256.get()), read_report};
     WriteCalibrationJson(out_path, result, options, run);
     if (!offset_csv_path.empty()) WriteOffsetCsv(offset_csv_path, result);
     const double report_s = WriteReportIfAsked(recording, segmentation, grid, result, run);
