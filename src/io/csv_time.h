@@ -24,13 +24,11 @@ int NsDigits(TimeUnit unit);
 
 enum class TimeParse : std::uint8_t { kOk, kNotPlain, kOutOfRange };
 
-// Reads the number at [p, end): [+-]digits[.digits][(e|E)[+-]digits], in units of
-// 10^ns_digits ns, into *t_ns, rounded to the nearest nanosecond (halves away from
-// zero). kOk: *end_out is just past it. kNotPlain: not such a number (nan, inf, text, an
-// empty field), for the caller to read or refuse otherwise. kOutOfRange: beyond int64
-// nanoseconds. Inline: it runs once per row in the reader's hot loop.
-inline TimeParse ParseTimeNs(const char* p, const char* end, int ns_digits, std::int64_t* t_ns,
-                             const char** end_out) {
+// ParseTimeNs for any number of digits and an exponent: significant digits beyond 19
+// are dropped (far below a nanosecond) or scaled (integer digits). Out of line: rare.
+[[gnu::noinline]] inline TimeParse ParseTimeNsGeneral(const char* p, const char* end,
+                                                      int ns_digits, std::int64_t* t_ns,
+                                                      const char** end_out) {
   static constexpr std::uint64_t kPowersOfTen[] = {1ULL,
                                                    10ULL,
                                                    100ULL,
@@ -104,6 +102,46 @@ inline TimeParse ParseTimeNs(const char* p, const char* end, int ns_digits, std:
   }
   if (magnitude > std::uint64_t{INT64_MAX}) return TimeParse::kOutOfRange;
   *t_ns = negative ? -static_cast<std::int64_t>(magnitude) : static_cast<std::int64_t>(magnitude);
+  return TimeParse::kOk;
+}
+
+// Reads the number at [p, end): [+-]digits[.digits][(e|E)[+-]digits], in units of
+// 10^ns_digits ns, into *t_ns, rounded to the nearest nanosecond (halves away from
+// zero). kOk: *end_out is just past it. kNotPlain: not such a number (nan, inf, text, an
+// empty field), for the caller to read or refuse otherwise. kOutOfRange: beyond int64
+// nanoseconds. Inline, and for what loggers write (at most 19 digits, no exponent, no
+// more fraction digits than the unit has below a nanosecond) one integer product: it
+// runs once per row in the reader's hot loop, as cheap as the plain-decimal parse of the
+// other fields (plain_decimal.h).
+inline TimeParse ParseTimeNs(const char* p, const char* end, int ns_digits, std::int64_t* t_ns,
+                             const char** end_out) {
+  static constexpr std::int64_t kScale[] = {1,         10,         100,        1000,
+                                            10000,     100000,     1000000,    10000000,
+                                            100000000, 1000000000};
+  const char* const start = p;
+  const bool negative = p != end && *p == '-';
+  if (negative) ++p;
+  std::uint64_t mantissa = 0;
+  int digits = 0, fraction_digits = 0;
+  for (; p != end && static_cast<unsigned>(*p - '0') <= 9; ++p, ++digits) {
+    mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+  }
+  if (p != end && *p == '.') {
+    for (++p; p != end && static_cast<unsigned>(*p - '0') <= 9; ++p, ++digits, ++fraction_digits) {
+      mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+    }
+  }
+  // 19 digits fit a uint64; '+', exponents, long fractions and what overflows go to the
+  // general parser.
+  std::int64_t magnitude = 0;
+  if (digits == 0 || digits > 19 || fraction_digits > ns_digits ||
+      (p != end && (*p == 'e' || *p == 'E')) || mantissa > std::uint64_t{INT64_MAX} ||
+      __builtin_mul_overflow(static_cast<std::int64_t>(mantissa),
+                             kScale[ns_digits - fraction_digits], &magnitude)) {
+    return ParseTimeNsGeneral(start, end, ns_digits, t_ns, end_out);
+  }
+  *t_ns = negative ? -magnitude : magnitude;
+  *end_out = p;
   return TimeParse::kOk;
 }
 
