@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "io/plain_decimal.h"
 #include "shankcal/csv_reader.h"
 
 namespace shankcal::internal::csv {
@@ -119,28 +120,18 @@ inline TimeParse ParseTimeNs(const char* p, const char* end, int ns_digits, std:
                                             10000,     100000,     1000000,    10000000,
                                             100000000, 1000000000};
   const char* const start = p;
-  const bool negative = p != end && *p == '-';
-  if (negative) ++p;
-  std::uint64_t mantissa = 0;
-  int digits = 0, fraction_digits = 0;
-  for (; p != end && static_cast<unsigned>(*p - '0') <= 9; ++p, ++digits) {
-    mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
-  }
-  if (p != end && *p == '.') {
-    for (++p; p != end && static_cast<unsigned>(*p - '0') <= 9; ++p, ++digits, ++fraction_digits) {
-      mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
-    }
-  }
+  PlainDigits read;
+  p = ReadPlainDigits(p, end, &read);
   // 19 digits fit a uint64; '+', exponents, long fractions and what overflows go to the
   // general parser.
   std::int64_t magnitude = 0;
-  if (digits == 0 || digits > 19 || fraction_digits > ns_digits ||
-      (p != end && (*p == 'e' || *p == 'E')) || mantissa > std::uint64_t{INT64_MAX} ||
-      __builtin_mul_overflow(static_cast<std::int64_t>(mantissa),
-                             kScale[ns_digits - fraction_digits], &magnitude)) {
+  if (read.digits == 0 || read.digits > 19 || read.fraction_digits > ns_digits ||
+      (p != end && (*p == 'e' || *p == 'E')) || read.mantissa > std::uint64_t{INT64_MAX} ||
+      __builtin_mul_overflow(static_cast<std::int64_t>(read.mantissa),
+                             kScale[ns_digits - read.fraction_digits], &magnitude)) {
     return ParseTimeNsGeneral(start, end, ns_digits, t_ns, end_out);
   }
-  *t_ns = negative ? -magnitude : magnitude;
+  *t_ns = read.negative ? -magnitude : magnitude;
   *end_out = p;
   return TimeParse::kOk;
 }

@@ -9,6 +9,33 @@
 
 namespace shankcal::internal {
 
+// The digits of [-]digits[.digits] at [p, end), as both fast paths read them: every
+// digit goes into `mantissa` (which wraps beyond 19 digits: the callers bound `digits`
+// before they use it), leading zeros included.
+struct PlainDigits {
+  bool negative = false;
+  std::uint64_t mantissa = 0;
+  int digits = 0, fraction_digits = 0;
+};
+
+// Reads the digits at `p` into *out; returns the position just past them.
+inline const char* ReadPlainDigits(const char* p, const char* end, PlainDigits* out) {
+  PlainDigits read;
+  read.negative = p != end && *p == '-';
+  if (read.negative) ++p;
+  for (; p != end && static_cast<unsigned>(*p - '0') <= 9; ++p, ++read.digits) {
+    read.mantissa = read.mantissa * 10 + static_cast<unsigned>(*p - '0');
+  }
+  if (p != end && *p == '.') {
+    for (++p; p != end && static_cast<unsigned>(*p - '0') <= 9;
+         ++p, ++read.digits, ++read.fraction_digits) {
+      read.mantissa = read.mantissa * 10 + static_cast<unsigned>(*p - '0');
+    }
+  }
+  *out = read;
+  return p;
+}
+
 // Reads the number at [p, end) into *value and returns the position just past it, or
 // returns nullptr, *value untouched, when the fast path does not apply.
 inline const char* ParsePlainDecimal(const char* p, const char* end, double* value) {
@@ -16,23 +43,14 @@ inline const char* ParsePlainDecimal(const char* p, const char* end, double* val
                                             1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                             1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
   constexpr int kMaxDigits = 15;  // 10^15 - 1 < 2^53
-  const bool negative = p != end && *p == '-';
-  if (negative) ++p;
-  std::uint64_t mantissa = 0;
-  int digits = 0, fraction_digits = 0;
-  for (; p != end && static_cast<unsigned>(*p - '0') <= 9; ++p, ++digits) {
-    mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
-  }
-  if (p != end && *p == '.') {
-    for (++p; p != end && static_cast<unsigned>(*p - '0') <= 9; ++p, ++digits, ++fraction_digits) {
-      mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
-    }
-  }
+  PlainDigits read;
+  p = ReadPlainDigits(p, end, &read);
   // Leading zeros count too: the bound only has to hold, not to be tight.
-  if (digits == 0 || digits > kMaxDigits) return nullptr;
+  if (read.digits == 0 || read.digits > kMaxDigits) return nullptr;
   if (p != end && (*p == 'e' || *p == 'E')) return nullptr;
-  const double magnitude = static_cast<double>(mantissa) / kPowersOfTen[fraction_digits];
-  *value = negative ? -magnitude : magnitude;
+  const double magnitude =
+      static_cast<double>(read.mantissa) / kPowersOfTen[read.fraction_digits];
+  *value = read.negative ? -magnitude : magnitude;
   return p;
 }
 
