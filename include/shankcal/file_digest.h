@@ -12,6 +12,9 @@ namespace shankcal {
 // SHA-256 (FIPS 180-4) over bytes given in any number of pieces.
 class Sha256 {
  public:
+  // `use_cpu_extensions`: whether to use the CPU's SHA extensions where it has them (the
+  // same digest, several times faster); false is for testing the portable code.
+  explicit Sha256(bool use_cpu_extensions = true);
   void Update(const void* bytes, std::size_t size);
   // The digest of everything given, as 64 lower-case hex digits. Call once.
   std::string HexDigest();
@@ -22,6 +25,9 @@ class Sha256 {
   std::array<unsigned char, 64> buffer_{};
   std::size_t buffered_ = 0;
   std::uint64_t total_bytes_ = 0;
+  bool use_cpu_extensions_;
+
+  void CompressBlocks(const unsigned char* data, std::size_t blocks);
 };
 
 // The SHA-256 of the file at `path` (read through, 1 MB at a time); "" when it is not a

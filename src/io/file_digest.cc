@@ -1,11 +1,17 @@
 // SHA-256 of a file (include/shankcal/file_digest.h), after FIPS 180-4. Written out here
 // rather than taken from a crypto library, which shankcal does not otherwise need; the
-// tests check it against the standard's vectors and against sha256sum.
+// tests check it against the standard's vectors and against sha256sum. On a CPU with the
+// SHA extensions (cpuid), the blocks go through them: a 14 h day (345 MB) is hashed in
+// 0.6-0.8 s here instead of 1.45 s, reading included, time `calibrate` spends on a
+// thread beside its parse.
 #include "shankcal/file_digest.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <cpuid.h>
+#include <immintrin.h>
 
 #include <algorithm>
 #include <array>
@@ -62,7 +68,75 @@ void Compress(std::array<std::uint32_t, 8>& state, const unsigned char* data, st
   }
 }
 
+// The same with the SHA extensions (Intel's SHA-NI sequence): the state is kept as ABEF and
+// CDGH, and each group of 4 rounds takes its 4 message words and constants at once.
+__attribute__((target("sha,sse4.1,ssse3"))) void CompressWithShaExtensions(
+    std::array<std::uint32_t, 8>& state, const unsigned char* data, std::size_t blocks) {
+  const __m128i byte_swap = _mm_set_epi64x(0x0c0d0e0f08090a0bULL, 0x0405060700010203ULL);
+  __m128i tmp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&state[0]));
+  __m128i state1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&state[4]));
+  tmp = _mm_shuffle_epi32(tmp, 0xB1);                // CDAB
+  state1 = _mm_shuffle_epi32(state1, 0x1B);          // EFGH
+  __m128i state0 = _mm_alignr_epi8(tmp, state1, 8);  // ABEF
+  state1 = _mm_blend_epi16(state1, tmp, 0xF0);       // CDGH
+  for (std::size_t block = 0; block < blocks; ++block, data += 64) {
+    const __m128i abef = state0, cdgh = state1;
+    __m128i w[4];
+    for (int group = 0; group < 16; ++group) {
+      __m128i& current = w[group % 4];
+      if (group < 4) {
+        current = _mm_shuffle_epi8(
+            _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + 16 * group)), byte_swap);
+      }
+      __m128i message = _mm_add_epi32(
+          current, _mm_loadu_si128(reinterpret_cast<const __m128i*>(&kRoundConstants[4 * group])));
+      state1 = _mm_sha256rnds2_epu32(state1, state0, message);
+      if (group >= 3 && group <= 14) {
+        __m128i& next = w[(group + 1) % 4];
+        next = _mm_add_epi32(next, _mm_alignr_epi8(current, w[(group + 3) % 4], 4));
+        next = _mm_sha256msg2_epu32(next, current);
+      }
+      message = _mm_shuffle_epi32(message, 0x0E);
+      state0 = _mm_sha256rnds2_epu32(state0, state1, message);
+      if (group >= 1 && group <= 12) {
+        __m128i& previous = w[(group + 3) % 4];
+        previous = _mm_sha256msg1_epu32(previous, current);
+      }
+    }
+    state0 = _mm_add_epi32(state0, abef);
+    state1 = _mm_add_epi32(state1, cdgh);
+  }
+  tmp = _mm_shuffle_epi32(state0, 0x1B);          // FEBA
+  state1 = _mm_shuffle_epi32(state1, 0xB1);       // DCHG
+  state0 = _mm_blend_epi16(tmp, state1, 0xF0);    // DCBA
+  state1 = _mm_alignr_epi8(state1, tmp, 8);       // HGFE
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&state[0]), state0);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&state[4]), state1);
+}
+
+bool CpuHasShaExtensions() {
+  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+  if (__get_cpuid(1, &eax, &ebx, &ecx, &edx) == 0) return false;
+  const bool sse41_ssse3 = (ecx & bit_SSE4_1) != 0 && (ecx & bit_SSSE3) != 0;
+  if (__get_cpuid_count(7, 0, &eax, &ebx, &ecx, &edx) == 0) return false;
+  return sse41_ssse3 && (ebx & bit_SHA) != 0;
+}
+
 }  // namespace
+
+Sha256::Sha256(bool use_cpu_extensions)
+    : use_cpu_extensions_(use_cpu_extensions && [] {
+        static const bool has = CpuHasShaExtensions();
+        return has;
+      }()) {}
+
+void Sha256::CompressBlocks(const unsigned char* data, std::size_t blocks) {
+  if (use_cpu_extensions_) {
+    CompressWithShaExtensions(state_, data, blocks);
+  } else {
+    Compress(state_, data, blocks);
+  }
+}
 
 void Sha256::Update(const void* bytes, std::size_t size) {
   const auto* data = static_cast<const unsigned char*>(bytes);
@@ -72,10 +146,10 @@ void Sha256::Update(const void* bytes, std::size_t size) {
     std::memcpy(buffer_.data() + buffered_, data, take);
     buffered_ += take, data += take, size -= take;
     if (buffered_ < buffer_.size()) return;
-    Compress(state_, buffer_.data(), 1);
+    CompressBlocks(buffer_.data(), 1);
     buffered_ = 0;
   }
-  Compress(state_, data, size / 64);
+  CompressBlocks(data, size / 64);
   data += size / 64 * 64;
   buffered_ = size % 64;
   std::memcpy(buffer_.data(), data, buffered_);

@@ -14,19 +14,24 @@
 namespace shankcal {
 namespace {
 
-std::string Digest(const std::string& bytes) {
-  Sha256 digest;
+std::string Digest(const std::string& bytes, bool use_cpu_extensions = true) {
+  Sha256 digest(use_cpu_extensions);
   digest.Update(bytes.data(), bytes.size());
   return digest.HexDigest();
 }
 
-TEST(Sha256Test, TheStandardsExamples) {
-  EXPECT_EQ(Digest(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  EXPECT_EQ(Digest("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  EXPECT_EQ(Digest("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
-            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  EXPECT_EQ(Digest(std::string(1000000, 'a')),
-            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+TEST(Sha256Test, TheStandardsExamplesWithAndWithoutTheCpusExtensions) {
+  for (const bool extensions : {true, false}) {
+    SCOPED_TRACE(extensions ? "the CPU's SHA extensions where it has them" : "portable");
+    EXPECT_EQ(Digest("", extensions),
+              "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+    EXPECT_EQ(Digest("abc", extensions),
+              "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    EXPECT_EQ(Digest("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq", extensions),
+              "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+    EXPECT_EQ(Digest(std::string(1000000, 'a'), extensions),
+              "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  }
 }
 
 TEST(Sha256Test, PiecesOfAnySizeGiveTheWholesDigest) {
@@ -37,7 +42,7 @@ TEST(Sha256Test, PiecesOfAnySizeGiveTheWholesDigest) {
     for (std::size_t at = 0; at < bytes.size(); at += piece) {
       digest.Update(bytes.data() + at, std::min(piece, bytes.size() - at));
     }
-    EXPECT_EQ(digest.HexDigest(), Digest(bytes)) << piece;
+    EXPECT_EQ(digest.HexDigest(), Digest(bytes, false)) << piece;
   }
 }
 
