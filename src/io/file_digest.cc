@@ -10,8 +10,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#if defined(__x86_64__) || defined(__i386__)
+#define SHANKCAL_SHA_EXTENSIONS 1
 #include <cpuid.h>
 #include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -68,6 +71,7 @@ void Compress(std::array<std::uint32_t, 8>& state, const unsigned char* data, st
   }
 }
 
+#ifdef SHANKCAL_SHA_EXTENSIONS
 // The same with the SHA extensions (Intel's SHA-NI sequence): the state is kept as ABEF and
 // CDGH, and each group of 4 rounds takes its 4 message words and constants at once.
 __attribute__((target("sha,sse4.1,ssse3"))) void CompressWithShaExtensions(
@@ -121,6 +125,9 @@ bool CpuHasShaExtensions() {
   if (__get_cpuid_count(7, 0, &eax, &ebx, &ecx, &edx) == 0) return false;
   return sse41_ssse3 && (ebx & bit_SHA) != 0;
 }
+#else
+bool CpuHasShaExtensions() { return false; }
+#endif
 
 }  // namespace
 
@@ -131,11 +138,13 @@ Sha256::Sha256(bool use_cpu_extensions)
       }()) {}
 
 void Sha256::CompressBlocks(const unsigned char* data, std::size_t blocks) {
+#ifdef SHANKCAL_SHA_EXTENSIONS
   if (use_cpu_extensions_) {
     CompressWithShaExtensions(state_, data, blocks);
-  } else {
-    Compress(state_, data, blocks);
+    return;
   }
+#endif
+  Compress(state_, data, blocks);
 }
 
 void Sha256::Update(const void* bytes, std::size_t size) {
