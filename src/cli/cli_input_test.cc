@@ -309,6 +309,30 @@ TEST_F(CliInputTest, WarningsGoToStderrWhateverQuietSaysAndStrictExitsWithSix) {
   }
 }
 
+// calibrate's cross-check warning, which --quiet used to hide on stdout, on a shared
+// recording where the grid and the calibration disagree (HuGaDB subject 2, with running).
+TEST_F(CliInputTest, CalibratesDisagreementWarningIsOnStderrUnderQuiet) {
+  const std::string input =
+      std::string(SHANKCAL_SHARED_DIR) + "/realdata/hugadb_various_02_00_RS.csv";
+  if (!fs::exists(input)) GTEST_SKIP() << input << " is not here (../shared is not part of a clone)";
+  for (const bool strict : {false, true}) {
+    std::vector<std::string> args = {"calibrate", input, "--axes=z,-x,-y", "--out",
+                                     dir_ / "cal.json", "--quiet"};
+    if (strict) args.push_back("--strict");
+    const RunResult r = RunCli(args);
+    EXPECT_EQ(r.exit_code, strict ? kWarnings : kOk) << Describe(r);
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err.rfind("shankcal: warning: the grid and the calibration disagree "
+                          "systematically", 0),
+              0u)
+        << r.err;
+    EXPECT_TRUE(fs::exists(dir_ / "cal.json"));
+  }
+  const RunResult loud = RunCli({"calibrate", input, "--axes=z,-x,-y", "--out", dir_ / "cal.json"});
+  EXPECT_FALSE(Contains(loud.out, "warning")) << loud.out;
+  EXPECT_TRUE(Contains(loud.err, "disagree systematically")) << loud.err;
+}
+
 // ---- item 7: which recording a calibration belongs to ---------------------------------------
 
 std::string Sha256Sum(const std::string& path) {
