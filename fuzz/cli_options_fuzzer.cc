@@ -1,8 +1,9 @@
 // libFuzzer target: the `shankcal` command line, as main.cc parses it (BuildApp in
 // src/cli/app.cc, CLI11 over the real subcommands), then the option values through the
 // parsers and validators that every run applies before any work: --axes
-// (AxisMapping::Parse), --gyro-unit (ParseGyroUnit), --time-unit (ParseTimeUnit), the
-// reader's options (CsvReadOptions::Validate) and the calibration and grid options'
+// (AxisMapping::Parse), --gyro-unit (ParseGyroUnit), --time-unit (ParseTimeUnit),
+// --columns (CsvColumnChoice::Parse), --nonfinite (ParseNonFinitePolicy), the reader's
+// options (CsvReadOptions::Validate) and the calibration and grid options'
 // Validate(). Nothing is run, so nothing is read or written.
 //
 // Input: the arguments, one per line. Only the error types that main.cc maps onto exit 1
@@ -38,6 +39,12 @@ void ValidateValues(CLI::App* command) {
   }
   if (CLI::Option* unit = command->get_option_no_throw("--time-unit")) {
     shankcal::ParseTimeUnit(unit->as<std::string>());
+  }
+  if (CLI::Option* columns = command->get_option_no_throw("--columns")) {
+    shankcal::CsvColumnChoice::Parse(columns->as<std::string>());
+  }
+  if (CLI::Option* policy = command->get_option_no_throw("--nonfinite")) {
+    shankcal::ParseNonFinitePolicy(policy->as<std::string>());
   }
   if (command->get_option_no_throw("--rate") != nullptr) {
     shankcal::CsvReadOptions read;
