@@ -1,6 +1,9 @@
 // libFuzzer target: shankcal::ParseRecordingCsv on arbitrary bytes.
 //
-// The first byte picks the read options (gyro unit, axis mapping); the rest is the file.
+// The first byte picks the read options (bit 0 the gyro unit, bits 1-3 the axis mapping,
+// bits 4-5 the time unit, bit 6 --rate 100 instead of a t column, bit 7 --no-header with
+// --columns t=1,gx=2,gy=3,gz=4, or gx=1,gy=2,gz=3 with --rate). The second byte's bit 0
+// picks --nonfinite drop. The rest is the file.
 // Beyond "no crash, no leak, no UB", every outcome is checked against the reader's
 // contract: either an InputError whose line lies inside the file, or a recording whose
 // times are strictly increasing and finite, whose rates are finite and plausible, and
@@ -32,7 +35,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.gyro_unit = (data[0] & 1) != 0 ? shankcal::GyroUnit::kDegPerSecond
                                          : shankcal::GyroUnit::kRadPerSecond;
   options.axes = shankcal::AxisMapping::Parse(kMappings[(data[0] >> 1) & 7]);
-  const std::string_view text(reinterpret_cast<const char*>(data + 1), size - 1);
+  constexpr shankcal::TimeUnit kTimeUnits[] = {
+      shankcal::TimeUnit::kSeconds, shankcal::TimeUnit::kMilliseconds,
+      shankcal::TimeUnit::kMicroseconds, shankcal::TimeUnit::kNanoseconds};
+  options.time_unit = kTimeUnits[(data[0] >> 4) & 3];
+  if ((data[0] & 0x40) != 0) options.rate_hz = 100.0;
+  if ((data[0] & 0x80) != 0) {
+    options.header = false;
+    options.columns = shankcal::CsvColumnChoice::Parse(
+        options.rate_hz > 0.0 ? "gx=1,gy=2,gz=3" : "t=1,gx=2,gy=3,gz=4");
+  }
+  if (size < 2) return 0;
+  if ((data[1] & 1) != 0) options.nonfinite = shankcal::NonFinitePolicy::kDrop;
+  const std::string_view text(reinterpret_cast<const char*>(data + 2), size - 2);
 
   std::size_t lines = 1;
   for (const char c : text) lines += c == '\n';
@@ -40,7 +55,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const shankcal::Recording recording = shankcal::ParseRecordingCsv(text, "fuzz.csv", options);
     Check(recording.size() >= 1);
-    Check(recording.size() < lines);  // the header is a line of its own
+    // The header is a line of its own.
+    Check(recording.size() <= (options.header ? lines - 1 : lines));
     Check(recording.gyro_rad_s.size() == recording.size());
     Check(recording.accel_m_s2.empty() || recording.accel_m_s2.size() == recording.size());
     for (std::size_t k = 0; k < recording.size(); ++k) {

@@ -219,8 +219,8 @@ class PyCalibration {
         run_(std::move(run)) {
     static_cast<Calibration&>(model_) = *result_;
     model_.path = run_.input_path;
-    model_.gyro_unit = run_.gyro_unit;
-    model_.axes = run_.axes;
+    model_.read = run_.read;
+    model_.recording = run_.recording;
   }
   PyCalibration(CalibrationFile file, std::string text)
       : model_(std::move(file)), text_(std::move(text)) {}
@@ -298,8 +298,8 @@ class PyCalibration {
     out["offset_observable"] = model_.offset_observable;
     out["t_begin_s"] = model_.t_begin_s();
     out["t_end_s"] = model_.t_end_s();
-    out["gyro_unit"] = model_.gyro_unit;
-    out["axes"] = model_.axes;
+    out["gyro_unit"] = std::string(GyroUnitName(model_.read.gyro_unit));
+    out["axes"] = model_.read.axes.ToString();
     if (!from_file()) {
       const CalibrationResult& r = *result_;
       out["bias_mean_rad_s"] = std::vector<double>(r.bias_mean_rad_s.data(), r.bias_mean_rad_s.data() + 3);
@@ -423,7 +423,14 @@ PYBIND11_MODULE(_shankcal, m) {
   });
 
   py::class_<RunInfo>(m, "RunInfo")
-      .def(py::init<std::string, std::string, std::string, std::string>(),
+      .def(py::init([](std::string input_path, const std::string& gyro_unit,
+                       const std::string& axes, std::string command_line) {
+             RunInfo run;
+             run.input_path = std::move(input_path);
+             run.read = ReadOptions(gyro_unit, axes, 1);
+             run.command_line = std::move(command_line);
+             return run;
+           }),
            py::arg("input_path"), py::arg("gyro_unit"), py::arg("axes"), py::arg("command_line"))
       .def_readwrite("command_line", &RunInfo::command_line);
   m.def("option_keywords", &OptionKeywords);

@@ -167,6 +167,14 @@ def test_threads_do_not_change_the_result(day, cal):
     np.testing.assert_array_equal(one.offset_deg(t), cal.offset_deg(t))
 
 
+def test_the_calibration_keeps_the_callers_time_axis(day, cal):
+    # A file's times are counted from its first row (the CLI's outputs are); arrays'
+    # times are the caller's own, so an epoch-like axis evaluates where it was given.
+    later = shankcal.calibrate(day["t_s"] + 1000.0, day["gyro_rad_s"])
+    t = cal.windows["t"].to_numpy()
+    np.testing.assert_allclose(later.offset_deg(t + 1000.0), cal.offset_deg(t), rtol=0, atol=1e-6)
+
+
 def test_an_unknown_keyword_is_a_type_error(day):
     with pytest.raises(TypeError, match="knot_spacing"):
         shankcal.calibrate(day["t_s"], day["gyro_rad_s"], knot_spacing=60.0)

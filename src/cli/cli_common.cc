@@ -8,14 +8,47 @@
 #include "shankcal/errors.h"
 
 namespace shankcal::cli {
+namespace {
 
-void InputOptions::AddTo(CLI::App& app) {
+std::string RateText(double rate_hz) {
+  if (rate_hz == 0.0) return "(none: the t column)";
+  char text[32];
+  std::snprintf(text, sizeof text, "%g Hz", rate_hz);
+  return text;
+}
+
+}  // namespace
+
+void InputOptions::AddTo(CLI::App& app, const char* defaults_help) {
+  app_ = &app;
+  const std::string defaults = defaults_help != nullptr ? std::string(" ") + defaults_help : "";
+  const auto option = [&](CLI::Option* added) {
+    if (defaults_help == nullptr) added->capture_default_str();
+    return added;
+  };
   app.add_option("input", path, "Recording CSV (t,gx,gy,gz[,ax,ay,az])")->required();
-  app.add_option("--gyro-unit", gyro_unit, "Unit of gx,gy,gz: rad/s or deg/s")
-      ->capture_default_str();
-  app.add_option("--axes", axes,
-                 "File axes onto sensor axes with signs, e.g. -z,y,x (S.x = -file.z, ...)")
-      ->capture_default_str();
+  option(app.add_option("--gyro-unit", gyro_unit, "Unit of gx,gy,gz: rad/s or deg/s" + defaults));
+  option(app.add_option(
+      "--axes", axes,
+      "File axes onto sensor axes with signs, e.g. -z,y,x (S.x = -file.z, ...)" + defaults));
+  option(app.add_option("--time-unit", time_unit,
+                        "Unit of the t column: s, ms, us or ns (read exactly; the outputs' "
+                        "times count from the first row)" + defaults));
+  app.add_option("--rate", rate_hz,
+                 "Sample rate, Hz, for a file without a time column: row k is at k / rate s" +
+                     defaults)
+      ->check(FiniteWithin(1.0, 10000.0));
+  app.add_option("--columns", columns,
+                 "Which column feeds which field, by header name or 1-based number, as in "
+                 "t=time,gx=3,gy=4,gz=5[,ax=...]; fields not given: the column of their name" +
+                     defaults);
+  option(app.add_option("--nonfinite", nonfinite,
+                        "Rows with NaN or inf in a column used: refuse (name the line) or "
+                        "drop (count them; they leave a gap in t, like a dropout)" +
+                            defaults));
+  app.add_flag("--no-header", no_header,
+               "Line 1 is data, not a header; give every column by number with --columns" +
+                   defaults);
 }
 
 CsvReadOptions InputOptions::ReadOptions(int threads) const {
@@ -23,7 +56,66 @@ CsvReadOptions InputOptions::ReadOptions(int threads) const {
   options.threads = threads;
   options.gyro_unit = ParseGyroUnit(gyro_unit);
   options.axes = AxisMapping::Parse(axes);
+  options.time_unit = ParseTimeUnit(time_unit);
+  options.rate_hz = rate_hz;
+  options.columns = CsvColumnChoice::Parse(columns);
+  options.header = !no_header;
+  options.nonfinite = ParseNonFinitePolicy(nonfinite);
+  options.Validate();
   return options;
+}
+
+CsvReadOptions InputOptions::ReadOptionsOver(const CsvReadOptions& recorded, int threads,
+                                             std::vector<Override>* overrides) const {
+  CsvReadOptions given = ReadOptions(threads);
+  CsvReadOptions merged = recorded;
+  merged.threads = threads;
+  merged.keep_accel = given.keep_accel;
+  // One flag: take the given value if the flag was given, and note a difference.
+  const auto take = [&](const char* flag, auto field, auto text) {
+    if (app_->count(flag) == 0) return;
+    if (overrides != nullptr && text(given) != text(recorded)) {
+      overrides->push_back({flag, text(recorded), text(given)});
+    }
+    field(merged) = field(given);
+  };
+  take("--gyro-unit", [](CsvReadOptions& o) -> auto& { return o.gyro_unit; },
+       [](const CsvReadOptions& o) { return std::string(GyroUnitName(o.gyro_unit)); });
+  take("--axes", [](CsvReadOptions& o) -> auto& { return o.axes; },
+       [](const CsvReadOptions& o) { return o.axes.ToString(); });
+  take("--time-unit", [](CsvReadOptions& o) -> auto& { return o.time_unit; },
+       [](const CsvReadOptions& o) { return std::string(TimeUnitName(o.time_unit)); });
+  take("--rate", [](CsvReadOptions& o) -> auto& { return o.rate_hz; },
+       [](const CsvReadOptions& o) { return RateText(o.rate_hz); });
+  take("--columns", [](CsvReadOptions& o) -> auto& { return o.columns; },
+       [](const CsvReadOptions& o) { return "'" + o.columns.ToString() + "'"; });
+  take("--nonfinite", [](CsvReadOptions& o) -> auto& { return o.nonfinite; },
+       [](const CsvReadOptions& o) { return std::string(NonFinitePolicyName(o.nonfinite)); });
+  take("--no-header", [](CsvReadOptions& o) -> auto& { return o.header; },
+       [](const CsvReadOptions& o) { return std::string(o.header ? "a header" : "none"); });
+  merged.Validate();
+  return merged;
+}
+
+void Warnings::Warn(const std::string& what) {
+  std::fprintf(stderr, "shankcal: warning: %s\n", what.c_str());
+  ++count_;
+}
+
+int Warnings::ExitStatus(bool strict) const {
+  return static_cast<int>(strict && count_ > 0 ? ExitCode::kWarnings : ExitCode::kOk);
+}
+
+void Warnings::AddStrictFlag(CLI::App& app, bool* strict) {
+  app.add_flag("--strict", *strict,
+               "Exit with code 6 when the run warned (warnings go to stderr, --quiet or not; "
+               "the outputs are still written)");
+}
+
+void PrintDroppedRows(const CsvReadReport& report) {
+  if (report.nonfinite_rows_dropped == 0) return;
+  std::printf("dropped %zu rows with NaN or inf (--nonfinite drop), the first on line %zu\n",
+              report.nonfinite_rows_dropped, report.first_dropped_line);
 }
 
 CLI::Validator FiniteWithin(double min, double max) {

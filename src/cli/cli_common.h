@@ -1,6 +1,7 @@
 // What the subcommands of the `shankcal` tool share.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -18,18 +19,58 @@ namespace shankcal::cli {
 
 constexpr const char* kExitCodesHelp =
     "Exit codes: 0 ok, 1 usage error, 2 bad input file, 3 offset unobservable (no walking),\n"
-    "4 solver failure, 5 output could not be written.";
+    "4 solver failure, 5 output could not be written, 6 warnings under --strict (outputs\n"
+    "written).";
 
 
-// The input file and how to read it, as every reading command takes them.
+// The input file and how to read it, as every reading command takes them: the flags of
+// CsvReadOptions (include/shankcal/csv_reader.h, which documents each).
 struct InputOptions {
   std::string path;
   std::string gyro_unit = "rad/s";
   std::string axes = "x,y,z";
+  std::string time_unit = "s";
+  double rate_hz = 0.0;
+  std::string columns;
+  bool no_header = false;
+  std::string nonfinite = "refuse";
 
-  void AddTo(CLI::App& app);
+  // `defaults_help`: how the help describes the defaults (apply's come from the
+  // calibration).
+  void AddTo(CLI::App& app, const char* defaults_help = nullptr);
   CsvReadOptions ReadOptions(int threads) const;
+
+  // A reader flag given on the command line that differs from the recorded options.
+  struct Override {
+    std::string flag, recorded, given;
+  };
+  // The options as given, but each reader flag not given on the command line takes
+  // `recorded`'s value (OUT.json's input). `overrides`, when not null, receives every
+  // flag given with a value other than the recorded one.
+  CsvReadOptions ReadOptionsOver(const CsvReadOptions& recorded, int threads,
+                                 std::vector<Override>* overrides = nullptr) const;
+
+ private:
+  const CLI::App* app_ = nullptr;  // to ask which flags were given
 };
+
+// The run's warnings: each is printed to stderr at once ("shankcal: warning: ..."),
+// whatever --quiet says, and counted, so that --strict can end the run with
+// ExitCode::kWarnings once its outputs are written.
+class Warnings {
+ public:
+  void Warn(const std::string& what);
+  // The exit code of a run that got this far: kOk, or kWarnings under --strict when
+  // anything was warned of.
+  int ExitStatus(bool strict) const;
+  static void AddStrictFlag(CLI::App& app, bool* strict);
+
+ private:
+  std::size_t count_ = 0;
+};
+
+// Prints, when rows were dropped (--nonfinite drop), how many and the first one's line.
+void PrintDroppedRows(const CsvReadReport& report);
 
 // A CLI11 check that the option's value is a finite number in [min, max]: NaN, infinities
 // and values that would overflow the library's integer-nanosecond time are usage errors

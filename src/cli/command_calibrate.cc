@@ -5,12 +5,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "io/options_json.h"
 #include "shankcal/errors.h"
+#include "shankcal/file_digest.h"
 #include "shankcal/output_files.h"
 #include "shankcal/report.h"
 #include "shankcal/result_io.h"
@@ -26,7 +28,9 @@ struct CalibrateCommand {
   CalibrationOptions options;
   std::string bias_model = "spline";
   std::string options_from_path;
+  CsvReadOptions recorded_read;  // --options-from's input
   bool quiet = false;
+  bool strict = false;
   const CLI::App* app_ = nullptr;  // to ask which flags were given
 
   void AddTo(CLI::App& app) {
@@ -64,10 +68,12 @@ struct CalibrateCommand {
     app.add_flag("!--no-steps", options.detect_steps, "Do not detect re-seat steps");
     app.add_option("--threads", options.threads, "Worker threads")->capture_default_str();
     app.add_flag("--verbose", options.verbose, "Print Ceres' iterations");
-    app.add_flag("--quiet", quiet, "Print nothing but errors");
+    app.add_flag("--quiet", quiet, "Print nothing but errors and warnings");
+    Warnings::AddStrictFlag(app, &strict);
     app.add_option("--options-from", options_from_path,
-                   "Calibration JSON whose recorded options (and input.gyro_unit, input.axes) "
-                   "to run with; flags given here override them");
+                   "Calibration JSON whose recorded options (and the way it read its input: "
+                   "--gyro-unit, --axes, --time-unit, ...) to run with; flags given here "
+                   "override them");
   }
 
   bool Given(const char* flag) const { return app_->count(flag) > 0; }
@@ -97,8 +103,7 @@ struct CalibrateCommand {
     merged.threads = given.threads;
     merged.verbose = given.verbose;
     options = merged;
-    if (!Given("--gyro-unit") && recorded.gyro_unit) input.gyro_unit = *recorded.gyro_unit;
-    if (!Given("--axes") && recorded.axes) input.axes = *recorded.axes;
+    recorded_read = recorded.read;
   }
 
   int Run(const std::string& command_line) {
@@ -124,12 +129,18 @@ struct CalibrateCommand {
     }
     if (!options_from_path.empty()) TakeOptionsFrom(options_from_path);
     options.Validate();
-    CsvReadOptions read_options = input.ReadOptions(options.threads);
+    CsvReadOptions read_options = options_from_path.empty()
+                                      ? input.ReadOptions(options.threads)
+                                      : input.ReadOptionsOver(recorded_read, options.threads);
     read_options.keep_accel = false;  // the calibration reads the gyro only
     // --verbose prints Ceres' log on stdout, which a progress line would garble.
     Progress progress(quiet || options.verbose);
     progress.Step(0, 4, "reading " + input.path);
-    const Recording recording = ReadRecordingCsv(input.path, read_options);
+    // The input's digest, for OUT.json (apply checks it), read alongside the parse.
+    std::future<std::string> sha256 =
+        std::async(std::launch::async, [path = input.path] { return Sha256OfFile(path); });
+    CsvReadReport read_report;
+    const Recording recording = ReadRecordingCsv(input.path, read_options, &read_report);
     GridOptions grid_options;
     grid_options.threads = options.threads;
     progress.Step(1, 4, "grid search");
@@ -141,21 +152,25 @@ struct CalibrateCommand {
     const CalibrationResult result = Calibrate(recording, segmentation, grid, options);
 
     progress.Step(3, 4, "writing outputs");
-    RunInfo run{input.path, input.gyro_unit, input.axes, command_line};
+    RunInfo run{input.path, read_options, command_line,
+                RecordingIdentity::Of(recording, sha256.get()), read_report};
     WriteCalibrationJson(out_path, result, options, run);
     if (!offset_csv_path.empty()) WriteOffsetCsv(offset_csv_path, result);
     const double report_s = WriteReportIfAsked(recording, segmentation, grid, result, run);
     progress.Clear();
+    Warnings warnings;
+    if (!result.cross_check.warning.empty()) warnings.Warn(result.cross_check.warning);
     if (!result.offset_observable) {
       std::fprintf(stderr, "shankcal: %s: %s\n", input.path.c_str(),
                    result.unobservable_reason.c_str());
       return static_cast<int>(ExitCode::kUnobservable);
     }
     if (!quiet) PrintSummary(result);
+    if (!quiet) PrintDroppedRows(read_report);
     if (!quiet && !report_path.empty()) {
       std::printf("wrote %s (report, %.2f s)\n", report_path.c_str(), report_s);
     }
-    return 0;
+    return warnings.ExitStatus(strict);
   }
 
   // Returns the seconds the report took (0 when not asked for).
@@ -192,9 +207,6 @@ struct CalibrateCommand {
                 "difference %+.2f deg\n",
                 100.0 * result.cross_check.within_5deg_fraction,
                 result.cross_check.median_difference_deg);
-    if (!result.cross_check.warning.empty()) {
-      std::printf("warning: %s\n", result.cross_check.warning.c_str());
-    }
     std::printf("solver: %s after %d reweightings, %d Ceres iterations, %.2f s\n",
                 result.solver.termination.c_str(), result.solver.reweightings,
                 result.solver.ceres_iterations, result.solver.time_s);

@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "io/csv_text.h"
+#include "io/csv_time.h"
 #include "io/plain_decimal.h"
 #include "shankcal/errors.h"
 
@@ -20,11 +21,11 @@ constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 // Parses one number that starts at `field`; returns the position just past it and its
 // trailing blanks, which must be a field or line end. `end` bounds the text (a line end
 // always comes first, but for the file's last line). Otherwise calls fail(what), which
-// throws. A template of this file alone, so that it is inlined into ParseLines' loop (as
+// throws. A NaN or inf sets *nonfinite, or with `nonfinite` null fails. A template of this file alone, so that it is inlined into ParseLines' loop (as
 // an out-of-line call it costs about 15% of the parse).
 template <typename FailField>
 const char* ParseNumber(const char* field, const char* end, double* value,
-                        const FailField& fail) {
+                        const FailField& fail, bool* nonfinite) {
   const char* p = field;
   while (p != end && IsBlank(*p)) ++p;
   const char* number_start = p;
@@ -47,9 +48,13 @@ const char* ParseNumber(const char* field, const char* end, double* value,
       after == end || *after == ',' || *after == '\n' || *after == '\r';
   if (parsed.ec == std::errc() && at_field_end) {
     if (!std::isfinite(*value)) {
+      if (nonfinite != nullptr) {
+        *nonfinite = true;
+        return after;
+      }
       fail("'" + Printable(std::string_view(number_start,
                                             static_cast<std::size_t>(after - number_start))) +
-           "' is not a finite number");
+           "' is not a finite number (--nonfinite drop drops such rows)");
     }
     return after;
   }
@@ -69,16 +74,57 @@ const char* ParseNumber(const char* field, const char* end, double* value,
   return nullptr;  // not reached: fail throws
 }
 
+// Blanks, then whether `p` is at the end of a field.
+inline const char* SkipBlanksToFieldEnd(const char* p, const char* end, bool* at_field_end) {
+  while (p != end && IsBlank(*p)) ++p;
+  *at_field_end = p == end || *p == ',' || *p == '\n' || *p == '\r';
+  return p;
+}
+
 }  // namespace
 
 RowParser::RowParser(std::string_view text, const std::string& name, const CsvColumns& columns,
-                     const CsvReadOptions& options)
+                     const CsvReadOptions& options, std::int64_t origin_ns,
+                     std::size_t first_data_line)
     : text_(text),
       name_(name),
       columns_(columns),
       sensor_from_file_(options.axes.sensor_from_file()),
       gyro_rad_s_from_file_(sensor_from_file_ *
-                            (options.gyro_unit == GyroUnit::kDegPerSecond ? kRadPerDeg : 1.0)) {}
+                            (options.gyro_unit == GyroUnit::kDegPerSecond ? kRadPerDeg : 1.0)),
+      time_unit_(options.time_unit),
+      ns_digits_(NsDigits(options.time_unit)),
+      origin_ns_(origin_ns),
+      rate_hz_(options.rate_hz),
+      first_data_line_(first_data_line),
+      drop_nonfinite_(options.nonfinite == NonFinitePolicy::kDrop) {}
+
+template <typename FailField>
+const char* RowParser::ParseTime(const char* field, const char* end, std::size_t line,
+                                 double* t_s, const FailField& fail, bool* nonfinite) const {
+  const char* p = field;
+  while (p != end && IsBlank(*p)) ++p;
+  std::int64_t t_ns = 0;
+  const char* after = nullptr;
+  const TimeParse parsed = ParseTimeNs(p, end, ns_digits_, &t_ns, &after);
+  if (parsed == TimeParse::kOk) {
+    bool at_field_end = false;
+    after = SkipBlanksToFieldEnd(after, end, &at_field_end);
+    if (at_field_end) {
+      if (!SecondsFromOrigin(t_ns, origin_ns_, t_s)) FailTimeBeyondInt64(line, p, end);
+      return after;
+    }
+  } else if (parsed == TimeParse::kOutOfRange) {
+    FailTimeBeyondInt64(line, p, end);
+  }
+  // Not a plain number: what std::from_chars makes of it, or its refusal.
+  double value = 0.0;
+  after = ParseNumber(field, end, &value, fail, nonfinite);
+  if (!std::isfinite(value)) return after;  // a row to drop: *nonfinite is set
+  if (!TimeValueToNs(value, ns_digits_, &t_ns)) FailTimeBeyondInt64(line, p, end);
+  if (!SecondsFromOrigin(t_ns, origin_ns_, t_s)) FailTimeBeyondInt64(line, p, end);
+  return after;
+}
 
 void RowParser::Fail(std::size_t line, const std::string& column,
                      const std::string& what) const {
@@ -92,21 +138,33 @@ std::size_t RowParser::CountFields(const char* line_start, const char* end) cons
 
 void RowParser::FailRowLength(std::size_t line, std::size_t found_fields) const {
   const std::vector<std::string>& names = columns_.names;
-  const std::string expected = std::to_string(names.size());
-  if (found_fields > names.size()) {
-    Fail(line, "", "too many fields: the header has " + expected + " columns, this row has " +
-                       std::to_string(found_fields));
-  }
-  Fail(line, names[found_fields],
-       "too few fields: the header has " + expected + " columns, this row has " +
-           std::to_string(found_fields));
+  const std::string expected = (columns_.from_header ? "the header has " : "the first line has ") +
+                               std::to_string(names.size()) + " columns, this row has " +
+                               std::to_string(found_fields);
+  if (found_fields > names.size()) Fail(line, "", "too many fields: " + expected);
+  Fail(line, names[found_fields], "too few fields: " + expected);
 }
 
 void RowParser::FailTimeBeyondClock(std::size_t line, double t_s) const {
   Fail(line, kRoleNames[kT],
        "t = " + FormatNumber(t_s) +
-           " s is beyond the +-4e9 s that shankcal's nanosecond clock holds (milliseconds? "
-           "epoch milliseconds?)");
+           " s after the first row is beyond the +-4e9 s that shankcal's nanosecond clock "
+           "holds (read with --time-unit " + TimeUnitName(time_unit_) +
+           "; if t counts finer units, pass --time-unit ms, us or ns)");
+}
+
+void RowParser::FailTimeBeyondInt64(std::size_t line, const char* field, const char* end) const {
+  const char* field_end = field;
+  while (field_end != end && *field_end != ',' && *field_end != '\n' && *field_end != '\r') {
+    ++field_end;
+  }
+  const std::string_view text =
+      TrimBlanks(std::string_view(field, static_cast<std::size_t>(field_end - field)));
+  Fail(line, kRoleNames[kT],
+       "t = " + Printable(text) + " " + TimeUnitName(time_unit_) +
+           " is beyond the +-292 years that shankcal's nanosecond clock holds (read with "
+           "--time-unit " + TimeUnitName(time_unit_) +
+           "; if t counts finer units, pass --time-unit ms, us or ns)");
 }
 
 bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t block_offset,
@@ -117,6 +175,10 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
   std::array<double, kRoleCount> row{};
   // Local copies, so the loop does not reload them through the options reference.
   const char* const end = block_end;
+
+  // With --nonfinite drop, set by a NaN or inf in the row.
+  bool nonfinite = false;
+  bool* const nonfinite_out = drop_nonfinite_ ? &nonfinite : nullptr;
 
   const char* next = block;
   while (next != end) {
@@ -144,10 +206,16 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
       const Role role = roles[column];
       if (role == kIgnored) {
         while (p != end && *p != ',' && *p != '\n' && *p != '\r') ++p;
+      } else if (role == kT) {
+        p = ParseTime(
+            p, end, line, &row[kT],
+            [&](const std::string& what) { Fail(line, columns_.names[column], what); },
+            nonfinite_out);
       } else {
-        p = ParseNumber(p, end, &row[role], [&](const std::string& what) {
-          Fail(line, columns_.names[column], what);
-        });
+        p = ParseNumber(
+            p, end, &row[role],
+            [&](const std::string& what) { Fail(line, columns_.names[column], what); },
+            nonfinite_out);
       }
     }
     if (p != end && *p == ',') FailRowLength(line, CountFields(line_start, end));
@@ -159,7 +227,15 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
       ++p;
     }
 
-    // Finite, from ParseNumber; one comparison keeps it within the nanosecond clock.
+    if (nonfinite) {  // dropped: counted, and a gap in t
+      if (result.dropped_rows++ == 0) result.first_dropped_line = line;
+      nonfinite = false;
+      ++cursor.line;
+      next = p;
+      continue;
+    }
+    if (rate_hz_ > 0.0) row[kT] = static_cast<double>(line - first_data_line_) / rate_hz_;
+    // Finite, from ParseTime; one comparison keeps it within the nanosecond clock.
     if (std::abs(row[kT]) > kMaxAbsTimeS) FailTimeBeyondClock(line, row[kT]);
     if (!(row[kT] > cursor.previous_t_s)) {
       FailTimeNotIncreasing(name_, line, row[kT], cursor.previous_t_s);
@@ -175,6 +251,7 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
     }
 
     const std::size_t r = cursor.row;
+    if (result.rows == 0) result.first_row_line = line;
     out.t_s[r] = row[kT];
     out.gyro_rad_s[r] = gyro_rad_s_from_file_ * Eigen::Vector3d(row[kGx], row[kGy], row[kGz]);
     if (out.accel_m_s2 != nullptr) {
@@ -186,6 +263,37 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
     next = p;
   }
   return true;
+}
+
+std::int64_t FindTimeOrigin(std::string_view text, std::size_t data_begin,
+                            const CsvColumns& columns, const CsvReadOptions& options) {
+  if (options.rate_hz > 0.0) return 0;
+  const auto t_column = static_cast<std::size_t>(
+      std::find(columns.roles.begin(), columns.roles.end(), kT) - columns.roles.begin());
+  const int ns_digits = NsDigits(options.time_unit);
+  for (std::size_t line_begin = data_begin; line_begin < text.size();) {
+    std::size_t line_end = text.find('\n', line_begin);
+    if (line_end == std::string_view::npos) line_end = text.size();
+    std::size_t field = line_begin;
+    for (std::size_t column = 0; column < t_column && field != std::string_view::npos; ++column) {
+      const std::size_t comma = text.find(',', field);
+      field = comma < line_end ? comma + 1 : std::string_view::npos;
+    }
+    if (field != std::string_view::npos) {
+      const char* p = text.data() + field;
+      const char* end = text.data() + line_end;
+      while (p != end && IsBlank(*p)) ++p;
+      std::int64_t t_ns = 0;
+      const char* after = nullptr;
+      if (ParseTimeNs(p, end, ns_digits, &t_ns, &after) == TimeParse::kOk) {
+        bool at_field_end = false;
+        SkipBlanksToFieldEnd(after, end, &at_field_end);
+        if (at_field_end) return t_ns;
+      }
+    }
+    line_begin = line_end + 1;
+  }
+  return 0;
 }
 
 void FailTimeNotIncreasing(const std::string& name, std::size_t line, double t_s,

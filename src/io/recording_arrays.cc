@@ -7,6 +7,7 @@
 #include <string>
 
 #include "io/csv_rows.h"
+#include "io/csv_time.h"
 #include "io/csv_text.h"
 #include "shankcal/angles.h"
 #include "shankcal/errors.h"
@@ -96,7 +97,16 @@ Recording RecordingFromArrays(const std::string& name, const SampleArrays& sampl
   const Eigen::Matrix3d gyro_rad_s_from_file = sensor_from_file * (in_deg_s ? kDegToRad : 1.0);
   Recording recording;
   recording.source = name;
-  recording.t_s.assign(samples.t_s, samples.t_s + samples.count);
+  // The CSV reader's clock, each time in whole nanoseconds (the same doubles as a file of
+  // the same numbers from t = 0 gives; times are checked to fit above). Unlike a file's,
+  // the caller's times are kept, not counted from the first: the caller evaluates the
+  // calibration on its own time axis.
+  recording.t_s.resize(samples.count);
+  for (std::size_t k = 0; k < samples.count; ++k) {
+    std::int64_t t_ns = 0;
+    internal::csv::TimeValueToNs(samples.t_s[k], internal::csv::NsDigits(TimeUnit::kSeconds), &t_ns);
+    internal::csv::SecondsFromOrigin(t_ns, 0, &recording.t_s[k]);
+  }
   recording.gyro_rad_s.resize(samples.count);
   for (std::size_t k = 0; k < samples.count; ++k) {
     recording.gyro_rad_s[k] = gyro_rad_s_from_file * Eigen::Vector3d::Map(samples.gyro + 3 * k);
