@@ -32,7 +32,8 @@ void CopyIfGiven(CLI::App* app, const char* name, T* value) {
 
 void ValidateValues(CLI::App* command) {
   if (CLI::Option* axes = command->get_option_no_throw("--axes")) {
-    shankcal::AxisMapping::Parse(axes->as<std::string>());
+    const std::string spec = axes->as<std::string>();
+    if (spec != "auto") shankcal::AxisMapping::Parse(spec);  // auto is found from the data
   }
   if (CLI::Option* unit = command->get_option_no_throw("--gyro-unit")) {
     shankcal::ParseGyroUnit(unit->as<std::string>());

@@ -21,12 +21,21 @@ void WriteRecordingCsv(const std::string& path, const Recording& recording);
 void WriteGridCsv(const std::string& path, const std::vector<GridWindowResult>& grid);
 
 // What produced a result, for reproducing it: OUT.json's "input".
+// What --axes auto found (read.axes then holds the mapping chosen), for OUT.json's
+// input.axes_auto; not written when the axes were given.
+struct AxesFound {
+  bool found = false;
+  double leg_alignment = 0.0, flexion_alignment = 0.0, swing_skewness = 0.0;
+  std::string leg_from, unresolved;
+};
+
 struct RunInfo {
   std::string input_path;
   CsvReadOptions read;  // how the input was read (its recorded fields)
   std::string command_line;
   RecordingIdentity recording;  // which recording it was
   CsvReadReport read_report;    // rows dropped (--nonfinite drop)
+  AxesFound axes_found;         // --axes auto
 };
 
 // The calibration JSON (README, "OUT.json"). Its text is a function of the inputs alone,

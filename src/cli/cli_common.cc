@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "estimators/axis_detection.h"
 #include "shankcal/errors.h"
 
 namespace shankcal::cli {
@@ -30,7 +31,8 @@ void InputOptions::AddTo(CLI::App& app, const char* defaults_help) {
   option(app.add_option("--gyro-unit", gyro_unit, "Unit of gx,gy,gz: rad/s or deg/s" + defaults));
   option(app.add_option(
       "--axes", axes,
-      "File axes onto sensor axes with signs, e.g. -z,y,x (S.x = -file.z, ...)" + defaults));
+      "File axes onto sensor axes with signs, e.g. -z,y,x (S.x = -file.z, ...), or auto: "
+      "found from gravity and the swing (y up the leg, z to the subject's right)" + defaults));
   option(app.add_option("--time-unit", time_unit,
                         "Unit of the t column: s, ms, us or ns (read exactly; the outputs' "
                         "times count from the first row)" + defaults));
@@ -55,7 +57,7 @@ CsvReadOptions InputOptions::ReadOptions(int threads) const {
   CsvReadOptions options;
   options.threads = threads;
   options.gyro_unit = ParseGyroUnit(gyro_unit);
-  options.axes = AxisMapping::Parse(axes);
+  options.axes = AutoAxes() ? AxisMapping() : AxisMapping::Parse(axes);
   options.time_unit = ParseTimeUnit(time_unit);
   options.rate_hz = rate_hz;
   options.columns = CsvColumnChoice::Parse(columns);
@@ -95,6 +97,35 @@ CsvReadOptions InputOptions::ReadOptionsOver(const CsvReadOptions& recorded, int
        [](const CsvReadOptions& o) { return std::string(o.header ? "a header" : "none"); });
   merged.Validate();
   return merged;
+}
+
+Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadReport* report,
+                    bool quiet, Warnings& warnings, AxesFound* found) {
+  if (!input.AutoAxes()) return ReadRecordingCsv(input.path, read, report);
+  CsvReadOptions file_axes = read;
+  file_axes.axes = AxisMapping();
+  file_axes.keep_accel = true;  // gravity tells the leg axis
+  Recording recording = ReadRecordingCsv(input.path, file_axes, report);
+  const internal::AxisDetection detection = internal::DetectAxes(recording);
+  read.axes = AxisMapping::Parse(detection.spec);
+  for (auto& w : recording.gyro_rad_s) w = detection.sensor_from_file * w;
+  for (auto& a : recording.accel_m_s2) a = detection.sensor_from_file * a;
+  if (!read.keep_accel) recording.accel_m_s2.clear();
+  if (!quiet) {
+    std::printf("axes auto: --axes=%s (leg axis from %s, alignment %.2f; flexion axis %.2f "
+                "of the walking rate; swing skewness %.2f)\n",
+                detection.spec.c_str(),
+                detection.leg_from == "still"     ? "gravity while still"
+                : detection.leg_from == "walking" ? "the mean specific force while walking"
+                                                  : "the gyro alone",
+                detection.leg_alignment, detection.flexion_alignment, detection.swing_skewness);
+  }
+  if (!detection.unresolved.empty()) warnings.Warn("--axes auto: " + detection.unresolved);
+  if (found != nullptr) {
+    *found = {true, detection.leg_alignment, detection.flexion_alignment,
+              detection.swing_skewness, detection.leg_from, detection.unresolved};
+  }
+  return recording;
 }
 
 void Warnings::Warn(const std::string& what) {

@@ -13,6 +13,7 @@
 #include "shankcal/angles.h"
 #include "shankcal/csv_reader.h"
 #include "shankcal/recording.h"
+#include "shankcal/result_io.h"
 #include "shankcal/windows.h"
 
 namespace shankcal::cli {
@@ -38,7 +39,9 @@ struct InputOptions {
   // `defaults_help`: how the help describes the defaults (apply's come from the
   // calibration).
   void AddTo(CLI::App& app, const char* defaults_help = nullptr);
+  // With --axes auto, the mapping is the identity until ReadInput finds it.
   CsvReadOptions ReadOptions(int threads) const;
+  bool AutoAxes() const { return axes == "auto"; }
 
   // A reader flag given on the command line that differs from the recorded options.
   struct Override {
@@ -53,6 +56,15 @@ struct InputOptions {
  private:
   const CLI::App* app_ = nullptr;  // to ask which flags were given
 };
+
+class Warnings;
+
+// Reads input.path with `read`. With --axes auto it reads the file's own axes (and its
+// accelerometer), finds the mapping (estimators/axis_detection.h), turns the samples into
+// the sensor frame, sets read.axes to the mapping found (so OUT.json records it), prints
+// it unless `quiet`, and warns of what it could not tell; `found` receives what it found.
+Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadReport* report,
+                    bool quiet, Warnings& warnings, AxesFound* found = nullptr);
 
 // The run's warnings: each is printed to stderr at once ("shankcal: warning: ..."),
 // whatever --quiet says, and counted, so that --strict can end the run with

@@ -57,6 +57,10 @@ struct ApplyCommand {
     CheckSameRecording(calibration, warnings);
     // A given value that differs from the calibration's is most likely a mistake: say so.
     std::vector<InputOptions::Override> overrides;
+    if (input.AutoAxes()) {
+      throw UsageError("apply reads the recording with the axes its calibration recorded; "
+                       "--axes auto is for grid and calibrate");
+    }
     const CsvReadOptions read = input.ReadOptionsOver(calibration.read, threads, &overrides);
     for (const InputOptions::Override& o : overrides) {
       warnings.Warn("the calibration was made with " + o.flag + " " + o.recorded +

@@ -140,7 +140,10 @@ struct CalibrateCommand {
     std::future<std::string> sha256 =
         std::async(std::launch::async, [path = input.path] { return Sha256OfFile(path); });
     CsvReadReport read_report;
-    const Recording recording = ReadRecordingCsv(input.path, read_options, &read_report);
+    Warnings warnings;
+    AxesFound axes_found;
+    const Recording recording =
+        ReadInput(input, read_options, &read_report, quiet, warnings, &axes_found);
     GridOptions grid_options;
     grid_options.threads = options.threads;
     progress.Step(1, 4, "grid search");
@@ -153,12 +156,11 @@ struct CalibrateCommand {
 
     progress.Step(3, 4, "writing outputs");
     RunInfo run{input.path, read_options, command_line,
-                RecordingIdentity::Of(recording, sha256.get()), read_report};
+                RecordingIdentity::Of(recording, sha256.get()), read_report, axes_found};
     WriteCalibrationJson(out_path, result, options, run);
     if (!offset_csv_path.empty()) WriteOffsetCsv(offset_csv_path, result);
     const double report_s = WriteReportIfAsked(recording, segmentation, grid, result, run);
     progress.Clear();
-    Warnings warnings;
     if (!result.cross_check.warning.empty()) warnings.Warn(result.cross_check.warning);
     if (!result.offset_observable) {
       std::fprintf(stderr, "shankcal: %s: %s\n", input.path.c_str(),

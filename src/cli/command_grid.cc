@@ -59,7 +59,8 @@ struct GridCommand {
     CsvReadOptions read_options = input.ReadOptions(threads);
     read_options.keep_accel = false;  // the grid reads the gyro only
     CsvReadReport read_report;
-    const Recording recording = ReadRecordingCsv(input.path, read_options, &read_report);
+    Warnings warnings;
+    const Recording recording = ReadInput(input, read_options, &read_report, false, warnings);
     progress.Step(1, 3, "grid search");
     const RecordingGrid gridded =
         GridRecording(input.path, recording, window_options, grid_options);
@@ -78,7 +79,6 @@ struct GridCommand {
     std::printf("grid: %zu windows of %.2f s (%zu dropouts); %zu with swinging motion\n",
                 grid.size(), window_s, segmentation.gap_count, moving.size());
     PrintDroppedRows(read_report);
-    Warnings warnings;
     if (moving.empty()) {
       // Walking swings the shank about one axis in the sensor's x-z plane; wrong axes or
       // a wrong unit hide it, so say where to look.

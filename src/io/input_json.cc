@@ -12,7 +12,7 @@ namespace shankcal {
 nlohmann::json InputJson(const RunInfo& run) {
   const CsvReadOptions& read = run.read;
   const RecordingIdentity& recording = run.recording;
-  return {{"path", run.input_path},
+  nlohmann::json input = {{"path", run.input_path},
           {"gyro_unit", GyroUnitName(read.gyro_unit)},
           {"axes", read.axes.ToString()},
           {"time_unit", TimeUnitName(read.time_unit)},
@@ -28,6 +28,15 @@ nlohmann::json InputJson(const RunInfo& run) {
           {"t_first_s", recording.t_first_s},
           {"t_last_s", recording.t_last_s},
           {"t_origin_ns", recording.t_origin_ns}};
+  if (run.axes_found.found) {
+    const AxesFound& found = run.axes_found;
+    input["axes_auto"] = {{"leg_axis_from", found.leg_from},
+                          {"leg_alignment", found.leg_alignment},
+                          {"flexion_alignment", found.flexion_alignment},
+                          {"swing_skewness", found.swing_skewness},
+                          {"unresolved", found.unresolved}};
+  }
+  return input;
 }
 
 namespace {

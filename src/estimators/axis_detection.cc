@@ -1,0 +1,184 @@
+// Which file axis is which (src/estimators/axis_detection.h).
+#include "estimators/axis_detection.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Eigenvalues>
+
+#include "shankcal/angles.h"
+#include "shankcal/errors.h"
+
+namespace shankcal::internal {
+namespace {
+
+constexpr double kBlockS = 1.0;
+constexpr double kStillMeanRateDegS = 10.0;
+constexpr double kStillAccelStdMS2 = 0.3;
+constexpr double kWalkingRmsRateDegS = 50.0;
+constexpr int kMinWalkingBlocks = 10;
+constexpr int kMinStillBlocks = 3;
+constexpr double kMinLegAlignment = 0.8;
+constexpr double kMinFlexionAlignment = 0.75;
+constexpr double kMinSwingSkewness = 0.3;
+// Rotation about the shank over ab/adduction, RMS, beside the flexion axis: 1.9-8.3 on the
+// 16 shared shin recordings with walking.
+constexpr double kMinAxialRatio = 1.25;
+
+// Sums over the samples of one kind of block.
+struct Sums {
+  double count = 0.0;
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rate_outer = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rate2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rate3 = Eigen::Vector3d::Zero();
+  int blocks = 0;
+};
+
+void Refuse(const std::string& why) {
+  throw UsageError("--axes auto: " + why + "; give the mapping with --axes (README, \"Bring "
+                   "your own device\")");
+}
+
+// "x", "-y", ...: the signed file axis of a signed unit vector along one file axis.
+std::string AxisName(const Eigen::Vector3d& v) {
+  int axis = 0;
+  v.cwiseAbs().maxCoeff(&axis);
+  return std::string(v[axis] < 0.0 ? "-" : "") + "xyz"[axis];
+}
+
+}  // namespace
+
+AxisDetection DetectAxes(const Recording& file_frame) {
+  const Recording& r = file_frame;
+  const bool has_accel = r.has_accel();
+  Sums still, walking;
+  // One block of samples [begin, end): classify it and add it to its sums.
+  const auto add_block = [&](std::size_t begin, std::size_t end) {
+    const double n = static_cast<double>(end - begin);
+    if (n < 2.0) return;
+    double rate_sum = 0.0, rate2_sum = 0.0;
+    Eigen::Vector3d accel_sum = Eigen::Vector3d::Zero(), accel2_sum = Eigen::Vector3d::Zero();
+    for (std::size_t k = begin; k < end; ++k) {
+      rate_sum += r.gyro_rad_s[k].norm();
+      rate2_sum += r.gyro_rad_s[k].squaredNorm();
+      if (has_accel) {
+        accel_sum += r.accel_m_s2[k];
+        accel2_sum += r.accel_m_s2[k].cwiseAbs2();
+      }
+    }
+    const double accel_std =
+        has_accel ? (accel2_sum / n - (accel_sum / n).cwiseAbs2()).cwiseMax(0.0).cwiseSqrt().maxCoeff()
+                  : 0.0;
+    const bool is_still = rate_sum / n < kStillMeanRateDegS * kDegToRad &&
+                          (!has_accel || accel_std < kStillAccelStdMS2);
+    const bool is_walking = std::sqrt(rate2_sum / n) > kWalkingRmsRateDegS * kDegToRad;
+    if (!is_still && !is_walking) return;
+    Sums& sums = is_still ? still : walking;
+    ++sums.blocks;
+    sums.count += n;
+    sums.accel += accel_sum;
+    if (!is_walking) return;
+    for (std::size_t k = begin; k < end; ++k) {
+      const Eigen::Vector3d& w = r.gyro_rad_s[k];
+      sums.rate_outer += w * w.transpose();
+      sums.rate2 += w.cwiseAbs2();
+      sums.rate3 += w.cwiseAbs2().cwiseProduct(w);
+    }
+  };
+  std::size_t begin = 0;
+  for (std::size_t k = 1; k <= r.size(); ++k) {
+    if (k == r.size() || r.t_s[k] - r.t_s[begin] >= kBlockS) {
+      add_block(begin, k);
+      begin = k;
+    }
+  }
+
+  AxisDetection out;
+  out.walking_blocks = walking.blocks;
+  out.still_blocks = still.blocks;
+  if (walking.blocks < kMinWalkingBlocks) {
+    Refuse("found " + std::to_string(walking.blocks) + " s of walking (an RMS rate above 50 " +
+           "deg/s), fewer than the 10 s needed to tell the axes");
+  }
+  // The flexion axis: the walking rate's principal axis.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(walking.rate_outer / walking.count);
+  const Eigen::Vector3d principal = eigen.eigenvectors().col(2);
+  int flexion = 0;
+  principal.cwiseAbs().maxCoeff(&flexion);
+  out.flexion_alignment = std::abs(principal[flexion]);
+
+  // The leg axis: along the mean specific force, or from the gyro alone.
+  int leg = 0;
+  double leg_sign = 1.0;
+  if (has_accel) {
+    const bool from_still = still.blocks >= kMinStillBlocks;
+    const Eigen::Vector3d mean = (from_still ? still.accel / still.count : walking.accel / walking.count);
+    if (!(mean.norm() > 0.0)) Refuse("the accelerometer reads zero");
+    const Eigen::Vector3d up = mean.normalized();
+    up.cwiseAbs().maxCoeff(&leg);
+    leg_sign = up[leg] < 0.0 ? -1.0 : 1.0;
+    out.leg_alignment = std::abs(up[leg]);
+    out.leg_from = from_still ? "still" : "walking";
+    char what[160];
+    if (out.leg_alignment < kMinLegAlignment) {
+      std::snprintf(what, sizeof what,
+                    "gravity lies between the file's axes (%s; its largest part is %.2f of it, "
+                    "under %.2f)", out.leg_from.c_str(), out.leg_alignment, kMinLegAlignment);
+      Refuse(what);
+    }
+    if (leg == flexion) {
+      Refuse("the walking rate's main axis is the leg axis (" + std::string(1, "xyz"[leg]) +
+             "): is this a shank sensor?");
+    }
+  } else {
+    // The rate beside the flexion axis's: with the principal component taken out, so that
+    // the flexion rate leaking into x through the offset does not count.
+    const Eigen::Matrix3d beside = walking.rate_outer / walking.count -
+                                   eigen.eigenvalues()[2] * principal * principal.transpose();
+    const int a = (flexion + 1) % 3, b = (flexion + 2) % 3;
+    leg = beside(a, a) >= beside(b, b) ? a : b;
+    const int other = leg == a ? b : a;
+    const double ratio = std::sqrt(beside(leg, leg) / std::max(beside(other, other), 1e-12));
+    if (ratio < kMinAxialRatio) {
+      char what[200];
+      std::snprintf(what, sizeof what,
+                    "without an accelerometer the leg axis is the one that turns more beside the "
+                    "flexion axis, but %c and %c turn alike (%.2f times)",
+                    "xyz"[leg], "xyz"[other], ratio);
+      Refuse(what);
+    }
+    out.leg_from = "gyro";
+    out.unresolved = "without an accelerometer the sign of y (up or down the leg) is not known: "
+                     "it turns the offset's sign";
+  }
+  if (out.flexion_alignment < kMinFlexionAlignment) {
+    char what[160];
+    std::snprintf(what, sizeof what,
+                  "walking turns about no one file axis (the main axis is %.2f along its "
+                  "largest, under %.2f)", out.flexion_alignment, kMinFlexionAlignment);
+    Refuse(what);
+  }
+  const double m2 = walking.rate2[flexion] / walking.count;
+  const double m3 = walking.rate3[flexion] / walking.count;
+  const double skewness = m2 > 0.0 ? m3 / std::pow(m2, 1.5) : 0.0;
+  if (std::abs(skewness) < kMinSwingSkewness) {
+    char what[160];
+    std::snprintf(what, sizeof what,
+                  "the swing's direction is not clear (skewness %.2f of the rate about %c, "
+                  "under %.1f)", skewness, "xyz"[flexion], kMinSwingSkewness);
+    Refuse(what);
+  }
+  Eigen::Vector3d y = Eigen::Vector3d::Zero(), z = Eigen::Vector3d::Zero();
+  y[leg] = leg_sign;
+  z[flexion] = skewness > 0.0 ? 1.0 : -1.0;
+  out.swing_skewness = std::abs(skewness);
+  const Eigen::Vector3d x = y.cross(z);
+  out.spec = AxisName(x) + "," + AxisName(y) + "," + AxisName(z);
+  out.sensor_from_file.row(0) = x.transpose();
+  out.sensor_from_file.row(1) = y.transpose();
+  out.sensor_from_file.row(2) = z.transpose();
+  return out;
+}
+
+}  // namespace shankcal::internal

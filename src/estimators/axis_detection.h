@@ -1,0 +1,46 @@
+// Which file axis is which (internal): the sensor frame S found from the data, for
+// --axes auto. S.y runs along the shank, pointing up; S.z is the flexion axis, pointing to
+// the subject's right, for either leg; S.x = S.y x S.z, forward when the offset is zero.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "shankcal/recording.h"
+
+namespace shankcal::internal {
+
+struct AxisDetection {
+  std::string spec;  // the mapping found, as --axes takes it ("-z,y,x")
+  // The same as a rotation: row i is sensor axis i in file coordinates.
+  Eigen::Matrix3d sensor_from_file = Eigen::Matrix3d::Identity();
+  // |cos| of the angle between the leg axis chosen and the mean specific force (still
+  // blocks, else walking ones: the shank's mean over a stride is about vertical). 0
+  // without an accelerometer.
+  double leg_alignment = 0.0;
+  // |component| of the walking rate's principal axis on the flexion axis chosen.
+  double flexion_alignment = 0.0;
+  // Third standardised moment of the walking rate about S.z: the forward swing is a short
+  // peak of 300-400 deg/s, stance a longer, slower return, so it is positive when S.z
+  // points to the subject's right (0.9-1.1 on the shared shin recordings).
+  double swing_skewness = 0.0;
+  std::string leg_from;    // "still", "walking" or "gyro" (no accelerometer)
+  std::string unresolved;  // what the data cannot tell ("" when all is known)
+  int walking_blocks = 0, still_blocks = 0;
+};
+
+// From a recording read with the identity mapping (the file's own axes), in 1 s blocks:
+// still ones (mean rate below 10 deg/s, each specific-force axis steadier than 0.3 m/s^2)
+// give gravity; walking ones (RMS rate above 50 deg/s) the flexion axis and its sign.
+// Without an accelerometer the leg axis is the one of the other two that turns more
+// beside the flexion axis (the principal component taken out): rotation about the shank
+// exceeds ab/adduction 1.9-8.3 times on every shared shin recording, though not in gait
+// model A, whose two are alike. Its sign cannot be told: y points up or down, which turns
+// the offset's sign. Throws UsageError naming --axes when the data cannot decide: fewer than 10
+// walking blocks, a leg axis within 37 degrees of no file axis (alignment below 0.8), a
+// flexion axis below 0.75 alignment or along the leg axis, a swing skewness below 0.3, or
+// (without an accelerometer) the two other axes turning within 1.25 times of each other.
+AxisDetection DetectAxes(const Recording& file_frame);
+
+}  // namespace shankcal::internal
