@@ -69,6 +69,21 @@ TEST(CliAxes, AutoFindsTheBoardsAxesAndCalibratesAsTheRightAxesDo) {
   }
 }
 
+TEST(CliAxes, AGivenMappingWhoseZPointsLeftIsWarnedOf) {
+  TempDir dir;
+  SimulateWalk(dir / "walk.csv");
+  WriteTurned(dir / "walk.csv", dir / "board.csv", "-z,y,x");
+  // The right mapping: no warning. Turned by 180 degrees about y: the same offset, but the
+  // leg frame backwards, which the swing shows.
+  const RunResult right = RunCli({"grid", dir / "board.csv", "--axes", "-z,y,x", "--out",
+                                  dir / "grid.csv", "--strict"});
+  EXPECT_EQ(right.exit_code, kOk) << Describe(right);
+  const RunResult turned = RunCli({"grid", dir / "board.csv", "--axes", "z,y,-x", "--out",
+                                   dir / "grid.csv", "--strict"});
+  EXPECT_EQ(turned.exit_code, kWarnings) << Describe(turned);
+  EXPECT_TRUE(Contains(turned.err, "points to the subject's left")) << turned.err;
+}
+
 TEST(CliAxes, WithoutAnAccelerometerAutoWarnsOfTheSignItCannotTell) {
   TempDir dir;
   SimulateWalk(dir / "walk.csv");

@@ -101,7 +101,22 @@ CsvReadOptions InputOptions::ReadOptionsOver(const CsvReadOptions& recorded, int
 
 Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadReport* report,
                     bool quiet, Warnings& warnings, AxesFound* found) {
-  if (!input.AutoAxes()) return ReadRecordingCsv(input.path, read, report);
+  if (!input.AutoAxes()) {
+    Recording recording = ReadRecordingCsv(input.path, read, report);
+    // The offset is a half-turn angle: --axes with x and z both negated gives the same
+    // offset and a leg frame turned by 180 degrees. The swing tells which way is forward.
+    const double skewness = internal::SwingSkewnessAboutZ(recording);
+    if (skewness < -0.3) {
+      char what[320];
+      std::snprintf(what, sizeof what,
+                    "the forward swing turns about -z (skewness %.2f of the rate about z): z "
+                    "points to the subject's left, so the leg frame is turned by 180 degrees "
+                    "about y; negate the x and z entries of --axes, or use --axes auto",
+                    skewness);
+      warnings.Warn(what);
+    }
+    return recording;
+  }
   CsvReadOptions file_axes = read;
   file_axes.axes = AxisMapping();
   file_axes.keep_accel = true;  // gravity tells the leg axis

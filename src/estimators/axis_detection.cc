@@ -47,12 +47,9 @@ std::string AxisName(const Eigen::Vector3d& v) {
   return std::string(v[axis] < 0.0 ? "-" : "") + "xyz"[axis];
 }
 
-}  // namespace
-
-AxisDetection DetectAxes(const Recording& file_frame) {
-  const Recording& r = file_frame;
+// Sums the still and the walking 1 s blocks of `r`.
+void SumBlocks(const Recording& r, Sums& still, Sums& walking) {
   const bool has_accel = r.has_accel();
-  Sums still, walking;
   // One block of samples [begin, end): classify it and add it to its sums.
   const auto add_block = [&](std::size_t begin, std::size_t end) {
     const double n = static_cast<double>(end - begin);
@@ -93,7 +90,14 @@ AxisDetection DetectAxes(const Recording& file_frame) {
       begin = k;
     }
   }
+}
 
+}  // namespace
+
+AxisDetection DetectAxes(const Recording& file_frame) {
+  Sums still, walking;
+  SumBlocks(file_frame, still, walking);
+  const bool has_accel = file_frame.has_accel();
   AxisDetection out;
   out.walking_blocks = walking.blocks;
   out.still_blocks = still.blocks;
@@ -179,6 +183,14 @@ AxisDetection DetectAxes(const Recording& file_frame) {
   out.sensor_from_file.row(1) = y.transpose();
   out.sensor_from_file.row(2) = z.transpose();
   return out;
+}
+
+double SwingSkewnessAboutZ(const Recording& sensor_frame) {
+  Sums still, walking;
+  SumBlocks(sensor_frame, still, walking);
+  if (walking.blocks < kMinWalkingBlocks) return 0.0;
+  const double m2 = walking.rate2.z() / walking.count;
+  return m2 > 0.0 ? walking.rate3.z() / walking.count / std::pow(m2, 1.5) : 0.0;
 }
 
 }  // namespace shankcal::internal

@@ -43,4 +43,9 @@ struct AxisDetection {
 // (without an accelerometer) the two other axes turning within 1.25 times of each other.
 AxisDetection DetectAxes(const Recording& file_frame);
 
+// The swing skewness about S.z of a recording in the sensor frame (given --axes): below
+// -0.3, S.z points to the subject's left, and the leg frame comes out turned by 180
+// degrees about y. 0 with fewer than 10 walking blocks.
+double SwingSkewnessAboutZ(const Recording& sensor_frame);
+
 }  // namespace shankcal::internal

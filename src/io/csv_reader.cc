@@ -150,6 +150,14 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
     if (result.largest_gyro_abs > largest.largest_gyro_abs) largest = result;
   }
   if (report != nullptr) *report = found;
+  if (row_count == 0) {
+    // Every row had NaN or inf (--nonfinite drop): nothing is left to read, which is the
+    // file's problem, not a zero-length recording for the caller to trip over.
+    throw InputError(name, found.first_dropped_line, "",
+                     "every data row has NaN or inf in a column used (" +
+                         std::to_string(found.nonfinite_rows_dropped) +
+                         " dropped by --nonfinite drop): no samples are left");
+  }
   CheckGyroPlausible(name, options.gyro_unit, largest);
   recording.t_s.resize(row_count);
   if (options.rate_hz == 0.0) CheckSampleIntervalPlausible(name, options.time_unit, recording.t_s);

@@ -774,5 +774,16 @@ TEST(CsvReaderTest, DropRemovesTheRowsWithNaNOrInfInAColumnUsed) {
   EXPECT_EQ(ParseExpectingError("t,gx,gy,gz\n0,1,2,3\n0.01,,2,3\n", options).line(), 3u);
 }
 
+TEST(CsvReaderErrorTest, DroppingEveryRowIsRefusedNotAnEmptyRecording) {
+  // Found by the fuzzer: a file whose only row has a NaN read as 0 samples.
+  CsvReadOptions options;
+  options.nonfinite = NonFinitePolicy::kDrop;
+  const InputError error =
+      ParseExpectingError("t,gx,gy,gz\n0.01,nan,2,1700000000123456789\n", options);
+  EXPECT_EQ(error.line(), 2u);
+  EXPECT_TRUE(Contains(error.what(), "every data row has NaN or inf")) << error.what();
+  EXPECT_TRUE(Contains(error.what(), "1 dropped")) << error.what();
+}
+
 }  // namespace
 }  // namespace shankcal
