@@ -110,33 +110,35 @@ void ParameterLayout::InitialisePieceFromGrid(std::size_t p, const Segmentation&
                                               const std::vector<GridWindowResult>& grid,
                                               const std::vector<char>& trusted) {
   const auto& windows = segmentation.windows;
-  {
-    auto& spline = pieces[p].spline;
-    const double half_span_s = 1.5 * NsToSeconds(spline.spacing_ns());
-    // The piece's windows, in time order (links are), with their grid angles.
-    std::vector<double> t_s, angles_rad;
+  auto& spline = pieces[p].spline;
+  const double half_span_s = 1.5 * NsToSeconds(spline.spacing_ns());
+  // The piece's (trusted) windows, in time order (links are), with their grid angles; all
+  // of its windows when none is trusted.
+  std::vector<double> t_s, angles_rad;
+  for (const bool only_trusted : {!trusted.empty(), false}) {
     for (std::size_t i = 0; i < links.size(); ++i) {
       const WindowLink& link = links[i];
-      if (link.piece != static_cast<int>(p) || (!trusted.empty() && trusted[i] == 0)) continue;
+      if (link.piece != static_cast<int>(p) || (only_trusted && trusted[i] == 0)) continue;
       t_s.push_back(windows[link.window].t_center_s());
       angles_rad.push_back(grid[link.window].grid_deg * kDegToRad);
     }
-    double previous = HalfTurnMedianRad(angles_rad, HalfTurnMeanRad(angles_rad));
-    // Knot times increase, so the windows within +-half_span of each form a sliding range.
-    std::size_t first = 0, last = 0;
-    for (int j = 0; j < spline.knot_count(); ++j) {
-      const double knot_t = NsToSeconds(spline.knot_time_ns(j));
-      while (first < t_s.size() && t_s[first] < knot_t - half_span_s) ++first;
-      last = std::max(last, first);
-      while (last < t_s.size() && t_s[last] <= knot_t + half_span_s) ++last;
-      if (last > first) {
-        previous = HalfTurnMedianRad(
-            std::vector<double>(angles_rad.begin() + static_cast<std::ptrdiff_t>(first),
-                                angles_rad.begin() + static_cast<std::ptrdiff_t>(last)),
-            previous);
-      }
-      spline.mutable_knots()[j][0] = previous;
+    if (!t_s.empty() || !only_trusted) break;
+  }
+  double previous = HalfTurnMedianRad(angles_rad, HalfTurnMeanRad(angles_rad));
+  // Knot times increase, so the windows within +-half_span of each form a sliding range.
+  std::size_t first = 0, last = 0;
+  for (int j = 0; j < spline.knot_count(); ++j) {
+    const double knot_t = NsToSeconds(spline.knot_time_ns(j));
+    while (first < t_s.size() && t_s[first] < knot_t - half_span_s) ++first;
+    last = std::max(last, first);
+    while (last < t_s.size() && t_s[last] <= knot_t + half_span_s) ++last;
+    if (last > first) {
+      previous = HalfTurnMedianRad(
+          std::vector<double>(angles_rad.begin() + static_cast<std::ptrdiff_t>(first),
+                              angles_rad.begin() + static_cast<std::ptrdiff_t>(last)),
+          previous);
     }
+    spline.mutable_knots()[j][0] = previous;
   }
 }
 

@@ -70,7 +70,7 @@ class ParameterLayout {
   void InitialiseFromGrid(const Segmentation& segmentation,
                           const std::vector<GridWindowResult>& grid, const WindowClasses& classes);
   // The grid start of piece p alone, from its own windows (so never across a step) that
-  // are `trusted` (one flag per link; empty: all).
+  // are `trusted` (one flag per link; empty, or none of the piece's: all).
   void InitialisePieceFromGrid(std::size_t p, const Segmentation& segmentation,
                                const std::vector<GridWindowResult>& grid,
                                const std::vector<char>& trusted);

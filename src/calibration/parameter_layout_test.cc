@@ -99,6 +99,12 @@ TEST(ParameterLayout, PiecesAtANewStepStartFromTheirTrustedGridWindowsNotTheSmea
   EXPECT_NEAR(refit.pieces[0].OffsetRadAt(590.0), 10.0 * kDegToRad, 1e-12);
   EXPECT_NEAR(refit.pieces[1].OffsetRadAt(610.0), 15.0 * kDegToRad, 1e-12);
   EXPECT_NEAR(refit.pieces[1].OffsetRadAt(710.0), 15.0 * kDegToRad, 1e-12);
+  // A piece with no trusted window starts from all of its own, not from nothing.
+  ParameterLayout untrusted(f.segmentation, f.informative, {600.0}, options);
+  untrusted.InitialiseFrom(first_fit, f.segmentation, grid,
+                           std::vector<char>(f.informative.size(), 0));
+  EXPECT_NEAR(untrusted.pieces[0].OffsetRadAt(590.0), 10.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(untrusted.pieces[1].OffsetRadAt(610.0), 15.0 * kDegToRad, 1e-12);
 }
 
 }  // namespace

@@ -32,53 +32,51 @@ struct Side {
   std::vector<std::size_t> near, far;
 };
 
+// Fills a Side from windows offered nearest first: near until it holds side_windows or a
+// window lies beyond max_side_span_s, far (up to 2 x side_windows) after that.
+class SideBuilder {
+ public:
+  explicit SideBuilder(const StepDetectionOptions& options)
+      : options_(options), n_(static_cast<std::size_t>(options.side_windows)) {}
+  // Window k, `distance_s` from the pause edge; false once the side is full.
+  bool Add(std::size_t k, double distance_s) {
+    near_closed_ = near_closed_ || side.near.size() >= n_ || distance_s > options_.max_side_span_s;
+    if (!near_closed_) {
+      side.near.push_back(k);
+      return true;
+    }
+    if (side.far.size() >= 2 * n_) return false;
+    side.far.push_back(k);
+    return true;
+  }
+  Side side;
+
+ private:
+  const StepDetectionOptions& options_;
+  std::size_t n_;
+  bool near_closed_ = false;
+};
+
 // Before the pause: windows first_after - 1, first_after - 2, ... down to `floor`.
 Side SideBefore(const std::vector<StepEvidence>& w, std::size_t first_after, std::size_t floor,
                 const StepDetectionOptions& options) {
-  Side side;
-  bool near_closed = false;  // by the span: what lies beyond is the far block
+  SideBuilder builder(options);
   const double edge_s = w[first_after - 1].t_end_s;
-  const auto n = static_cast<std::size_t>(options.side_windows);
-  for (std::size_t i = first_after; i > floor; --i) {
-    const std::size_t k = i - 1;
-    if (side.near.size() < n && !near_closed) {
-      if (edge_s - w[k].t_start_s > options.max_side_span_s) {
-        near_closed = true;
-        side.far.push_back(k);
-        continue;
-      }
-      side.near.push_back(k);
-    } else if (side.far.size() < 2 * n) {
-      side.far.push_back(k);
-    } else {
-      break;
-    }
+  for (std::size_t k = first_after; k-- > floor;) {
+    if (!builder.Add(k, edge_s - w[k].t_start_s)) break;
   }
-  return side;
+  return builder.side;
 }
 
 // After the pause: windows first_after, first_after + 1, ... up to `ceiling` (exclusive).
 Side SideAfter(const std::vector<StepEvidence>& w, std::size_t first_after, std::size_t ceiling,
                const StepDetectionOptions& options) {
-  Side side;
-  bool near_closed = false;
+  SideBuilder builder(options);
   const double edge_s = w[first_after].t_start_s;
-  const auto n = static_cast<std::size_t>(options.side_windows);
   for (std::size_t k = first_after; k < ceiling; ++k) {
-    if (side.near.size() < n && !near_closed) {
-      if (w[k].t_end_s - edge_s > options.max_side_span_s) {
-        near_closed = true;
-        side.far.push_back(k);
-        continue;
-      }
-      side.near.push_back(k);
-    } else if (side.far.size() < 2 * n) {
-      side.far.push_back(k);
-    } else {
-      break;
-    }
+    if (!builder.Add(k, w[k].t_end_s - edge_s)) break;
   }
-  return side;
+  return builder.side;
 }
 
 double MedianOf(const std::vector<StepEvidence>& w, const std::vector<std::size_t>& indices) {
@@ -100,7 +98,8 @@ void AppendDeviations(const std::vector<StepEvidence>& w, const std::vector<std:
   }
 }
 
-// The test of one pause, bounded by accepted steps at window indices floor and ceiling.
+// The test of the pause before sustained window j, bounded by accepted steps at window
+// indices floor and ceiling; `step` comes with its pause and gets the rest.
 // Returns false when the pause cannot be tested or the step does not persist.
 bool TestPause(const std::vector<StepEvidence>& w, std::size_t j, std::size_t floor,
                std::size_t ceiling, double candidates, const StepDetectionOptions& options,
@@ -119,10 +118,6 @@ bool TestPause(const std::vector<StepEvidence>& w, std::size_t j, std::size_t fl
   const double r = square_sum > 0.0 ? std::clamp(lag_sum / square_sum, 0.0, 0.8) : 0.0;
   const double n_b = static_cast<double>(before.near.size());
   const double n_a = static_cast<double>(after.near.size());
-  step.first_after = j;
-  step.pause_begin_s = w[j - 1].t_end_s;
-  step.pause_end_s = w[j].t_start_s;
-  step.t_s = 0.5 * (step.pause_begin_s + step.pause_end_s);
   step.level_before_rad = m_before;
   step.level_after_rad = m_after;
   step.size_rad = m_after - m_before;
@@ -209,14 +204,14 @@ std::vector<DetectedStep> DetectSteps(const std::vector<StepEvidence>& all_windo
       const std::size_t floor = above == bounds.begin() ? 0 : *(above - 1);
       const std::size_t ceiling = above == bounds.end() ? windows.size() : *above;
       DetectedStep step;
+      step.first_after = pause.first_after_all;
+      step.pause_begin_s = pause.begin_s;
+      step.pause_end_s = pause.end_s;
+      step.t_s = 0.5 * (pause.begin_s + pause.end_s);
       if (!TestPause(windows, j, floor, ceiling, candidates, options, step)) continue;
       if (step.z2 <= step.penalty) continue;
       if (std::abs(step.size_rad) < options.min_step_deg * kDegToRad) continue;
       if (!found || step.z2 > best.z2) {
-        step.first_after = pause.first_after_all;
-        step.pause_begin_s = pause.begin_s;
-        step.pause_end_s = pause.end_s;
-        step.t_s = 0.5 * (pause.begin_s + pause.end_s);
         best = step;
         found = true;
       }
