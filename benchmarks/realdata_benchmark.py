@@ -189,6 +189,20 @@ def still_cells(rec):
     return ids, cells, rec.g[in_still].mean(0)
 
 
+def quiet_reference(rec, still_ids, cells):
+    """The mean rate of the quietest quarter of the still cells (at least 3, or all of
+    them), by their largest per-axis std, in rad/s. Still cells that sway carry real
+    rotation in their means (on NCSU s002_04 they scatter by 0.5 deg/s around a mean
+    0.2 deg/s away from the quiet cells'), so this is a second reference for the bias,
+    closer to what a sensor at rest reads; it is not the issue's target."""
+    if len(still_ids) == 0:
+        return None
+    std = np.array([rec.g[cells == c].std(0).max() for c in still_ids])
+    keep = max(3, len(still_ids) // 4)
+    quiet = still_ids[np.argsort(std, kind="stable")[:keep]]
+    return rec.g[np.isin(cells, quiet)].mean(0)
+
+
 def cell_labels(rec, t0):
     """Majority label per 1 s cell from t0 (dict cell -> label)."""
     cells = cell_index(rec.t, t0)
@@ -292,6 +306,7 @@ COLUMNS = [
     ("name", "recording"),
     ("still", "still win"),
     ("b_rest", "1. bias err, rest (deg/s, max axis)"),
+    ("b_quiet", "1b. bias err vs the quietest still quarter (deg/s, max axis; the two refs apart)"),
     ("b_norest", "2. bias err, no rest (deg/s, norm)"),
     ("z_norest", "2. max abs z"),
     ("shift_norest", "2. offset shift (deg)"),
@@ -311,12 +326,14 @@ COLUMNS = [
 
 # ----------------------------------------------------------------------------- parts
 
-def part_rest(row, full, ref_bias_deg):
+def part_rest(row, full, ref_bias_deg, quiet_bias_deg):
     if isinstance(full, Failure):
-        row.fail(["bias_rest"], ["b_rest"], str(full))
+        row.fail(["bias_rest"], ["b_rest", "b_quiet"], str(full))
         return
     err = np.abs(full.bias_deg_s - ref_bias_deg).max()
     row.measure("bias_rest", "b_rest", err, f"{err:.3f}")
+    quiet_err = np.abs(full.bias_deg_s - quiet_bias_deg).max()
+    row.put("b_quiet", f"{quiet_err:.3f} (ref. {np.abs(ref_bias_deg - quiet_bias_deg).max():.3f})")
 
 
 def part_no_rest(row, sc, rec, full, still_ids, cells, ref_bias_deg):
@@ -542,7 +559,8 @@ def measure(sc, rec):
             row.put(key, "n/a")
         row.notes.append("no still windows: parts 1-3 do not apply")
     else:
-        part_rest(row, full, np.degrees(ref_bias))
+        part_rest(row, full, np.degrees(ref_bias),
+                  np.degrees(quiet_reference(rec, still_ids, cells)))
         part_no_rest(row, sc, rec, full, still_ids, cells, np.degrees(ref_bias))
         part_step(row, sc, rec, full, still_ids, cells)
     if rec.labels is not None and rec.kind in STAIRS_LABELS:
