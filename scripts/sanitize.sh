@@ -13,10 +13,14 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-fr
 # Keep both sides on glibc's aligned malloc, as in the normal build.
 flags="$flags -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 jobs=$(nproc 2>/dev/null || echo 2)
-# -O1 keeps the instrumented suite fast enough while leaving stacks readable. No Python
-# module: an instrumented extension does not load into Debian's uninstrumented python3.
+# -O1 keeps the instrumented suite fast enough while leaving stacks readable, and -g1
+# (line tables: stacks keep file and line) compiles in 0.84x the time of -g. Not -O0 for
+# the tests' own code: the inline functions they share with the library (Eigen's) were
+# then linked from the -O0 copies, and the suite took 3x as long to run as it saved in
+# compiling. No Python module: an instrumented extension does not load into Debian's
+# uninstrumented python3.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
-  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="$flags" \
   -DSHANKCAL_BUILD_PYTHON=OFF "$@" >/dev/null

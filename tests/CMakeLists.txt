@@ -7,6 +7,14 @@ include(GoogleTest)
 # cleanly when the folder is absent (a user's clone does not have it).
 get_filename_component(SHANKCAL_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 
+# The test programs' own code is compiled at -O1, whatever the build type: what they
+# test is the library, built with the build type's flags; the tests' code only drives it,
+# and at -O3 it took 1.6x as long to compile as at -O1 (csv_reader_test.cc, 14.2 s ->
+# 8.9 s of CPU). Not lower: inline functions the tests share with the library (Eigen's)
+# may be linked from the tests' copies, and at -O0 the suite ran 3x slower.
+set(SHANKCAL_TEST_OPTIMIZATION "-O1" CACHE STRING
+  "Optimisation flag for the test programs' own code (the library keeps the build type's)")
+
 # shankcal_layer_tests(LAYER LIBS <targets>): LIBS are what the tests use beyond the layer
 # (a calibration test simulates its data, say).
 function(shankcal_layer_tests layer)
@@ -15,6 +23,7 @@ function(shankcal_layer_tests layer)
   set(target shankcal_${layer}_tests)
   add_executable(${target} ${sources})
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${target} PRIVATE ${SHANKCAL_TEST_OPTIMIZATION})
   target_link_libraries(${target} PRIVATE ${TESTS_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE
     SHANKCAL_SHARED_DIR="${SHANKCAL_SHARED_DIR}"

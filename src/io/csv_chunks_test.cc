@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "shankcal/csv_reader.h"
+#include "testing/test_files.h"
 
 namespace shankcal {
 namespace {
@@ -111,8 +112,8 @@ TEST(CsvReaderChunkTest, DroppedRowsInEveryChunkCloseUpTheSameForAnyThreadCount)
 TEST(CsvReaderChunkTest, ALargeFileReadFromDiskEqualsTheTextInMemory) {
   // From disk the chunks are mapped a stretch at a time and handed back once parsed.
   const std::string& text = LargeFile();
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "shankcal_csv_reader_test_large.csv";
+  const shankcal::testing::TestDirectory dir;  // per process: parallel runs do not share it
+  const std::filesystem::path path = dir / "shankcal_csv_reader_test_large.csv";
   {
     std::ofstream out(path, std::ios::binary);
     out << text;
@@ -143,8 +144,8 @@ TEST(CsvReaderChunkTest, ALargeFileReadFromDiskEqualsTheTextInMemory) {
 
 TEST(CsvReaderChunkTest, ALineLongerThanTheReadBufferIsReadWhole) {
   // From disk rows are read 1 MB at a time; a 3 MB note grows the buffer.
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "shankcal_csv_reader_test_long_line.csv";
+  const shankcal::testing::TestDirectory dir;  // per process: parallel runs do not share it
+  const std::filesystem::path path = dir / "shankcal_csv_reader_test_long_line.csv";
   {
     std::ofstream out(path, std::ios::binary);
     out << "t,gx,gy,gz,note\n0,1,2,3,short\n0.01,4,5,6," << std::string(3u << 20, 'x')
@@ -199,8 +200,8 @@ TEST(CsvReaderChunkTest, TimeBeyondTheClockIsFoundInAnyChunk) {
     EXPECT_TRUE(Contains(error.what(), "is beyond the +-292 years")) << error.what();
   }
   // The same from disk, where the rows are read with pread.
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "shankcal_csv_reader_test_clock.csv";
+  const shankcal::testing::TestDirectory dir;  // per process: parallel runs do not share it
+  const std::filesystem::path path = dir / "shankcal_csv_reader_test_clock.csv";
   {
     std::ofstream out(path, std::ios::binary);
     out << text;

@@ -15,6 +15,7 @@
 
 #include "shankcal/errors.h"
 #include "io/csv_test_support.h"
+#include "testing/test_files.h"
 
 namespace shankcal {
 namespace {
@@ -169,8 +170,8 @@ TEST(CsvReaderTest, GyroJustBelowPlausibleLimitAccepted) {
 }
 
 TEST(CsvReaderTest, ReadsFileFromDisk) {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "shankcal_csv_reader_test_read.csv";
+  const shankcal::testing::TestDirectory dir;  // per process: parallel runs do not share it
+  const std::filesystem::path path = dir / "shankcal_csv_reader_test_read.csv";
   {
     std::ofstream out(path, std::ios::binary);
     out << "t,gx,gy,gz\n0,1,2,3\n0.01,4,5,6\n";
@@ -183,8 +184,8 @@ TEST(CsvReaderTest, ReadsFileFromDisk) {
 }
 
 TEST(CsvReaderTest, ReadsFileErrorsNameThePath) {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "shankcal_csv_reader_test_bad.csv";
+  const shankcal::testing::TestDirectory dir;  // per process: parallel runs do not share it
+  const std::filesystem::path path = dir / "shankcal_csv_reader_test_bad.csv";
   {
     std::ofstream out(path, std::ios::binary);
     out << "t,gx,gy,gz\n0,1,2,3\n0.01,4,oops,6\n";

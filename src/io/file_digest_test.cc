@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "shankcal/errors.h"
+#include "testing/test_files.h"
 
 namespace shankcal {
 namespace {
@@ -47,8 +48,8 @@ TEST(Sha256Test, PiecesOfAnySizeGiveTheWholesDigest) {
 }
 
 TEST(Sha256Test, OfAFileAndOfAMissingOne) {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "shankcal_file_digest_test.csv";
+  const shankcal::testing::TestDirectory dir;  // per process: parallel runs do not share it
+  const std::filesystem::path path = dir / "shankcal_file_digest_test.csv";
   std::string text;
   for (int i = 0; i < 300000; ++i) text += std::to_string(i) + ",0.1,0.2,0.3\n";  // > 1 MB
   std::ofstream(path, std::ios::binary) << text;
