@@ -257,6 +257,7 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   }
 
   // Results.
+  solve->ComputeCovariance();
   result.solver = solve->report;
   for (std::size_t p = 0; p < solve->layout().pieces.size(); ++p) {
     OffsetSegment segment;

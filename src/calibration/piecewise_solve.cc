@@ -11,7 +11,6 @@
 #include <ceres/ceres.h>
 
 #include "calibration/problems/window_moments.h"
-#include "core/parallel_for.h"
 #include "shankcal/angles.h"
 #include "shankcal/errors.h"
 
@@ -25,25 +24,28 @@ constexpr int kNewStepGateDelayReweightings = 2;
 PiecewiseSolve::PiecewiseSolve(const SolveInputs& inputs, std::vector<double> step_times_s,
                                bool consistency_gate)
     : inputs_(inputs), step_times_s_(std::move(step_times_s)),
-      reweighter_(inputs.recording, inputs.segmentation, inputs.options, consistency_gate) {}
+      reweighter_(inputs.segmentation, inputs.options, consistency_gate) {}
 
-double PiecewiseSolve::Objective() {
-  const auto& windows = inputs_.segmentation.windows;
-  const auto& links = layout_->links;
-  const double epsilon_rad_s = inputs_.options.smoothing_deg_s * kDegToRad;
-  std::vector<double> data(links.size(), 0.0);
-  ParallelForBlocks(links.size(), inputs_.options.threads, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      const WindowLink& link = links[i];
-      const auto m = problems::ReweightedMoments(inputs_.recording, windows[link.window],
-                                                 layout_->ThetaAt(link), layout_->BiasAt(link),
-                                                 epsilon_rad_s);
-      data[i] = 0.5 * problem_->window_models()[i].weight * m.smoothed_stl_rad;
-    }
-  });
+const std::vector<problems::WindowMoments>& PiecewiseSolve::Moments() {
+  return MomentsAtCurrent(inputs_.recording, inputs_.segmentation, *layout_, inputs_.options,
+                          moments_);
+}
+
+double PiecewiseSolve::ObjectiveFrom(const std::vector<double>& smoothed_stl_rad) {
+  std::vector<double> data(smoothed_stl_rad.size(), 0.0);
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    data[i] = 0.5 * problem_->window_models()[i].weight * smoothed_stl_rad[i];
+  }
   const double auxiliary = problem_->AuxiliaryCost();
   // Summed in index order: the same for any thread count.
   return std::accumulate(data.begin(), data.end(), 0.0) + auxiliary;
+}
+
+double PiecewiseSolve::Objective() {
+  const auto& moments = Moments();
+  std::vector<double> smoothed_stl_rad(moments.size());
+  for (std::size_t i = 0; i < moments.size(); ++i) smoothed_stl_rad[i] = moments[i].smoothed_stl_rad;
+  return ObjectiveFrom(smoothed_stl_rad);
 }
 
 void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg,
@@ -66,8 +68,11 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg,
   // After the knots have their storage for good: their addresses are the blocks.
   problem_ = std::make_unique<CalibrationProblem>(*layout_, options);
 
-  // The initial parameters, to report the cost there with the final weights.
+  // The initial parameters and each window's smoothed STL there, to report the cost
+  // there with the final weights (the first reweighting reads the same moments).
   const std::vector<double> initial = layout_->Flatten();
+  std::vector<double> initial_stl_rad;
+  for (const auto& m : Moments()) initial_stl_rad.push_back(m.smoothed_stl_rad);
 
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -86,7 +91,7 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg,
   bool extrapolated_last = false;
   for (int outer = 0; outer < max_reweightings; ++outer) {
     const std::vector<double> before = layout_->Flatten();
-    reweighter_.Reweight(*layout_, *problem_);
+    reweighter_.Reweight(*layout_, Moments(), *problem_);
     ceres::Solve(solver_options, &problem_->problem(), &summary);
     if (options.verbose) std::cout << summary.BriefReport() << "\n";
     ++report.reweightings;
@@ -130,7 +135,7 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg,
     previous_step = std::move(step);
   }
   // The final weights, for the costs and the covariance.
-  reweighter_.Reweight(*layout_, *problem_);
+  reweighter_.Reweight(*layout_, Moments(), *problem_);
   report.final_cost = Objective();
   const std::vector<double> final_parameters = layout_->Flatten();
   // Ceres reports success on a problem whose scale overflows (a prior of 1e-300 deg/sqrt(h)
@@ -144,13 +149,21 @@ void PiecewiseSolve::Run(const PiecewiseSolve* warm_start, double tolerance_deg,
                       "--offset-random-walk, --bias-random-walk and --bias-prior");
   }
   layout_->Assign(initial);
-  report.initial_cost = Objective();
+  report.initial_cost = ObjectiveFrom(initial_stl_rad);
   layout_->Assign(final_parameters);
   report.variance_factor = reweighter_.weights().variance_factor;
-  if (options.compute_covariance) covariance_ = ComputeKnotCovariance(*layout_, inputs_.segmentation, reweighter_.weights(), options);
+  report.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void PiecewiseSolve::ComputeCovariance() {
+  const auto start = std::chrono::steady_clock::now();
+  if (inputs_.options.compute_covariance) {
+    covariance_ = ComputeKnotCovariance(*layout_, inputs_.segmentation, reweighter_.weights(),
+                                        inputs_.options);
+  }
   report.covariance_inflation = covariance_.autocorrelation_inflation;
   report.bout_sigma_deg = covariance_.bout_sigma_rad * kRadToDeg;
-  report.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace shankcal::internal

@@ -2,7 +2,8 @@
 // lay out the parameters, start them, build the problem, then alternate a reweighting and
 // a Ceres solve until no knot moves by more than the tolerance, jumping along steady steps
 // (a guarded geometric-series extrapolation). Ceres' pose_graph_3d splits its driver into
-// Build, Solve and IsSolutionUsable the same way: each part is its own file here.
+// Build, Solve and IsSolutionUsable the same way: each part is its own file here. The
+// covariance is a step of its own (ComputeCovariance), taken on the final solve only.
 #pragma once
 
 #include <memory>
@@ -43,6 +44,10 @@ class PiecewiseSolve {
   // warm_start does not have (ParameterLayout::InitialiseFrom); empty: all.
   void Run(const PiecewiseSolve* warm_start, double tolerance_deg, int max_reweightings,
            const std::vector<char>& trusted = {});
+  // The knots' covariance at Run's solution and final weights (when
+  // options.compute_covariance), with its report fields. Only the solve whose result is
+  // kept needs it: the first fit and the refits that a dropped step replaces do not.
+  void ComputeCovariance();
 
   const ParameterLayout& layout() const { return *layout_; }
   const std::vector<double>& step_times_s() const { return step_times_s_; }
@@ -56,6 +61,9 @@ class PiecewiseSolve {
   // J at the current parameters with the current weights (the smoothed STL itself, not
   // its bound), so that costs at different parameters compare.
   double Objective();
+  // The same from each window's smoothed STL at the current parameters.
+  double ObjectiveFrom(const std::vector<double>& smoothed_stl_rad);
+  const std::vector<problems::WindowMoments>& Moments();
 
   const SolveInputs& inputs_;
   std::vector<double> step_times_s_;
@@ -63,6 +71,10 @@ class PiecewiseSolve {
   // The layout owns the knots the problem points at: built first, destroyed last.
   std::unique_ptr<ParameterLayout> layout_;
   std::unique_ptr<CalibrationProblem> problem_;
+  // The moments at the last parameters they were needed at: a reweighting after an
+  // objective evaluation there (and the final objective after the final reweighting)
+  // reads them instead of another pass over the samples.
+  WindowMomentsAt moments_;
   KnotCovariance covariance_;
 };
 

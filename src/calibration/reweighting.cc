@@ -17,16 +17,41 @@ constexpr int kGateSettlingReweightings = 4;
 
 }  // namespace
 
-Reweighter::Reweighter(const Recording& recording, const Segmentation& segmentation,
-                       const CalibrationOptions& options, bool consistency_gate)
-    : recording_(recording), segmentation_(segmentation), options_(options),
-      consistency_gate_(consistency_gate), epsilon_rad_s_(options.smoothing_deg_s * kDegToRad) {}
+const std::vector<problems::WindowMoments>& MomentsAtCurrent(const Recording& recording,
+                                                             const Segmentation& segmentation,
+                                                             const ParameterLayout& layout,
+                                                             const CalibrationOptions& options,
+                                                             WindowMomentsAt& cache) {
+  std::vector<double> parameters = layout.Flatten();
+  if (parameters == cache.parameters && cache.moments.size() == layout.links.size()) {
+    return cache.moments;
+  }
+  const auto& windows = segmentation.windows;
+  const auto& links = layout.links;
+  const double epsilon_rad_s = options.smoothing_deg_s * kDegToRad;
+  cache.moments.resize(links.size());
+  ParallelForBlocks(links.size(), options.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const WindowLink& link = links[i];
+      cache.moments[i] = problems::ReweightedMoments(recording, windows[link.window],
+                                                     layout.ThetaAt(link), layout.BiasAt(link),
+                                                     epsilon_rad_s);
+    }
+  });
+  cache.parameters = std::move(parameters);
+  return cache.moments;
+}
 
-void Reweighter::Reweight(const ParameterLayout& layout, CalibrationProblem& problem) {
+Reweighter::Reweighter(const Segmentation& segmentation, const CalibrationOptions& options,
+                       bool consistency_gate)
+    : segmentation_(segmentation), options_(options), consistency_gate_(consistency_gate) {}
+
+void Reweighter::Reweight(const ParameterLayout& layout,
+                          const std::vector<problems::WindowMoments>& moments,
+                          CalibrationProblem& problem) {
   const auto& windows = segmentation_.windows;
   const auto& links = layout.links;
   const std::size_t count = links.size();
-  std::vector<problems::WindowMoments> moments(count);
   WindowWeights& out = weights_;
   out.theta_star_rad.assign(count, 0.0);
   out.curvature.assign(count, 0.0);
@@ -35,10 +60,7 @@ void Reweighter::Reweight(const ParameterLayout& layout, CalibrationProblem& pro
     for (std::size_t i = begin; i < end; ++i) {
       const WindowLink& link = links[i];
       const double theta = layout.ThetaAt(link);
-      const Eigen::Vector3d b = layout.BiasAt(link);
-      moments[i] = problems::ReweightedMoments(recording_, windows[link.window], theta, b,
-                                               epsilon_rad_s_);
-      const problems::WindowAxisFit fit = problems::FitWindowAxis(moments[i], b);
+      const problems::WindowAxisFit fit = problems::FitWindowAxis(moments[i], layout.BiasAt(link));
       deviation[i] = WrapHalfTurnRad(fit.theta_rad - theta);
       out.theta_star_rad[i] = theta + deviation[i];
       out.curvature[i] = std::max(fit.curvature, 1e-12);
@@ -83,14 +105,17 @@ void Reweighter::Reweight(const ParameterLayout& layout, CalibrationProblem& pro
   }
   ++reweightings_done_;
   out.information.assign(count, 0.0);
-  for (std::size_t i = 0; i < count; ++i) {
-    problems::WindowStlModel& model = problem.window_models()[i];
-    model.weight = out.robust_weight[i] / out.variance_factor;
-    model.scatter_root = problems::SymmetricSquareRoot(moments[i].scatter);
-    model.m0 = moments[i].m0;
-    model.mean_rate_rad_s = moments[i].mean_rate_rad_s;
-    out.information[i] = out.robust_weight[i] * out.curvature[i] / (2.0 * out.variance_factor);
-  }
+  // Each window's 3 x 3 eigen-decomposition (its square root) on the workers too.
+  ParallelForBlocks(count, options_.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      problems::WindowStlModel& model = problem.window_models()[i];
+      model.weight = out.robust_weight[i] / out.variance_factor;
+      model.scatter_root = problems::SymmetricSquareRoot(moments[i].scatter);
+      model.m0 = moments[i].m0;
+      model.mean_rate_rad_s = moments[i].mean_rate_rad_s;
+      out.information[i] = out.robust_weight[i] * out.curvature[i] / (2.0 * out.variance_factor);
+    }
+  });
 }
 
 }  // namespace shankcal::internal
