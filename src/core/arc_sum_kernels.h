@@ -8,9 +8,10 @@ namespace shankcal::internal {
 
 constexpr std::size_t kArcSumLanes = 4;
 
-// kScalar takes any half chord; kSse2 and kAvx (x86-64 only) need every |v|^2
-// within the arcsine series' range (arc_series.h).
-enum class ArcSumPath { kScalar, kSse2, kAvx };
+// kScalar takes any half chord; kSse2, kAvx and kAvx512 (x86-64 only) need every
+// |v|^2 within the arcsine series' range (arc_series.h). kAvx512 evaluates two angles
+// per pass, one in each half of a 512-bit register, each half in kAvx's lane order.
+enum class ArcSumPath { kScalar, kSse2, kAvx, kAvx512 };
 
 bool ArcSumPathAvailable(ArcSumPath path);
 
@@ -18,5 +19,11 @@ bool ArcSumPathAvailable(ArcSumPath path);
 // kArcSumLanes.
 double SumStepArcsRad(ArcSumPath path, const double *vx, const double *vz, const double *v_norm2,
                       std::size_t padded_count, double sin_theta, double cos_theta);
+
+// The same sums at two angles at once: sum_rad[a] is SumStepArcsRad at angle a, bit for
+// bit, on every path.
+void SumStepArcsPairRad(ArcSumPath path, const double *vx, const double *vz,
+                        const double *v_norm2, std::size_t padded_count,
+                        const double sin_theta[2], const double cos_theta[2], double sum_rad[2]);
 
 }  // namespace shankcal::internal

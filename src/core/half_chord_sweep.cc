@@ -5,8 +5,9 @@
 // Every path adds the same terms in the same order: four lanes, lane l taking
 // the steps k = l (mod 4) in turn, then (lane 0 + lane 1) + (lane 2 + lane 3).
 // Each term is computed with the same IEEE operations in each path (no fused
-// multiply-add: neither the SSE2 baseline nor the AVX target has it), so the
-// AVX, SSE2 and scalar sums agree bit for bit.
+// multiply-add: neither the SSE2 baseline nor the AVX target has it, and the
+// AVX-512 path rounds each product and sum on its own), so the AVX-512, AVX, SSE2
+// and scalar sums agree bit for bit.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -28,6 +29,9 @@ constexpr std::size_t kLanes = internal::kArcSumLanes;
 
 using SumFunction = double (*)(const double *vx, const double *vz, const double *v_norm2,
                                std::size_t padded_count, double sin_theta, double cos_theta);
+using PairSumFunction = void (*)(const double *vx, const double *vz, const double *v_norm2,
+                                 std::size_t padded_count, const double sin_theta[2],
+                                 const double cos_theta[2], double sum_rad[2]);
 
 // The reference order, and the path for windows with a step beyond the series'
 // range.
@@ -102,6 +106,53 @@ __attribute__((target("avx"))) double SumSeriesArcsAvx(const double *vx, const d
   return (lane[0] + lane[1]) + (lane[2] + lane[3]);
 }
 
+// Two angles, one in each 256-bit half (lanes 0-3: sin_theta[0], lanes 4-7:
+// sin_theta[1]), each half the AVX path's four lanes. GCC would fuse a plain
+// multiply and add into an FMA here (AVX-512F has it, and GCC contracts by
+// default), which rounds once instead of twice: every product, sum and root is
+// therefore taken with explicit round-to-nearest, which is never fused.
+#define SHANKCAL_RN (_MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd, which its own
+// -Wuninitialized flags once inlined (seen with GCC 12.2): not this code's.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+__attribute__((target("avx512f"))) void SumSeriesArcsPairAvx512(
+    const double *vx, const double *vz, const double *v_norm2, std::size_t padded_count,
+    const double sin_theta[2], const double cos_theta[2], double sum_rad[2]) {
+  const __m512d s = _mm512_insertf64x4(_mm512_set1_pd(sin_theta[0]),
+                                       _mm256_set1_pd(sin_theta[1]), 1);
+  const __m512d c = _mm512_insertf64x4(_mm512_set1_pd(cos_theta[0]),
+                                       _mm256_set1_pd(cos_theta[1]), 1);
+  const __m512d two = _mm512_set1_pd(2.0);
+  __m512d lanes = _mm512_setzero_pd();
+  for (std::size_t k = 0; k < padded_count; k += kLanes) {
+    const __m512d x = _mm512_broadcast_f64x4(_mm256_loadu_pd(vx + k));
+    const __m512d z = _mm512_broadcast_f64x4(_mm256_loadu_pd(vz + k));
+    const __m512d n2 = _mm512_broadcast_f64x4(_mm256_loadu_pd(v_norm2 + k));
+    const __m512d along = _mm512_add_round_pd(_mm512_mul_round_pd(x, s, SHANKCAL_RN),
+                                              _mm512_mul_round_pd(z, c, SHANKCAL_RN), SHANKCAL_RN);
+    const __m512d half_chord2 = _mm512_max_pd(
+        _mm512_sub_round_pd(n2, _mm512_mul_round_pd(along, along, SHANKCAL_RN), SHANKCAL_RN),
+        _mm512_setzero_pd());
+    __m512d p = _mm512_set1_pd(internal::kAsinSeries[0]);
+    for (int i = 1; i < internal::kAsinSeriesTerms; ++i) {
+      p = _mm512_add_round_pd(_mm512_mul_round_pd(p, half_chord2, SHANKCAL_RN),
+                              _mm512_set1_pd(internal::kAsinSeries[i]), SHANKCAL_RN);
+    }
+    const __m512d root = _mm512_sqrt_round_pd(half_chord2, SHANKCAL_RN);
+    lanes = _mm512_add_round_pd(
+        lanes, _mm512_mul_round_pd(_mm512_mul_round_pd(two, root, SHANKCAL_RN), p, SHANKCAL_RN),
+        SHANKCAL_RN);
+  }
+  double lane[2 * kLanes];
+  _mm512_storeu_pd(lane, lanes);
+  sum_rad[0] = (lane[0] + lane[1]) + (lane[2] + lane[3]);
+  sum_rad[1] = (lane[4] + lane[5]) + (lane[6] + lane[7]);
+}
+#pragma GCC diagnostic pop
+#undef SHANKCAL_RN
+
 SumFunction ChooseSeriesSum() {
   return __builtin_cpu_supports("avx") ? SumSeriesArcsAvx : SumSeriesArcsSse2;
 }
@@ -111,6 +162,32 @@ SumFunction ChooseSeriesSum() {
 SumFunction ChooseSeriesSum() { return SumArcsScalar; }
 
 #endif
+
+// Two angles by the single-angle path, one after the other.
+template <SumFunction sum>
+void SumPairBySingles(const double *vx, const double *vz, const double *v_norm2,
+                      std::size_t padded_count, const double sin_theta[2],
+                      const double cos_theta[2], double sum_rad[2]) {
+  for (int a = 0; a < 2; ++a) {
+    sum_rad[a] = sum(vx, vz, v_norm2, padded_count, sin_theta[a], cos_theta[a]);
+  }
+}
+
+void SumSeriesPairBySingles(const double *vx, const double *vz, const double *v_norm2,
+                            std::size_t padded_count, const double sin_theta[2],
+                            const double cos_theta[2], double sum_rad[2]) {
+  static const SumFunction series_sum = ChooseSeriesSum();
+  for (int a = 0; a < 2; ++a) {
+    sum_rad[a] = series_sum(vx, vz, v_norm2, padded_count, sin_theta[a], cos_theta[a]);
+  }
+}
+
+PairSumFunction ChooseSeriesPairSum() {
+#ifdef SHANKCAL_X86_SIMD
+  if (__builtin_cpu_supports("avx512f")) return SumSeriesArcsPairAvx512;
+#endif
+  return SumSeriesPairBySingles;
+}
 
 }  // namespace
 
@@ -142,6 +219,13 @@ double HalfChordSweep::StlRad(double sin_theta, double cos_theta) const {
   return sum(vx_.data(), vz_.data(), v_norm2_.data(), vx_.size(), sin_theta, cos_theta);
 }
 
+void HalfChordSweep::StlRadPair(const double sin_theta[2], const double cos_theta[2],
+                                double stl_rad[2]) const {
+  static const PairSumFunction series_pair_sum = ChooseSeriesPairSum();
+  const PairSumFunction sum = series_exact_ ? series_pair_sum : SumPairBySingles<SumArcsScalar>;
+  sum(vx_.data(), vz_.data(), v_norm2_.data(), vx_.size(), sin_theta, cos_theta, stl_rad);
+}
+
 namespace internal {
 
 bool ArcSumPathAvailable(ArcSumPath path) {
@@ -153,6 +237,8 @@ bool ArcSumPathAvailable(ArcSumPath path) {
       return true;
     case ArcSumPath::kAvx:
       return __builtin_cpu_supports("avx");
+    case ArcSumPath::kAvx512:
+      return __builtin_cpu_supports("avx512f");
 #endif
     default:
       return false;
@@ -167,9 +253,30 @@ double SumStepArcsRad(ArcSumPath path, const double *vx, const double *vz, const
       return SumSeriesArcsSse2(vx, vz, v_norm2, padded_count, sin_theta, cos_theta);
     case ArcSumPath::kAvx:
       return SumSeriesArcsAvx(vx, vz, v_norm2, padded_count, sin_theta, cos_theta);
+    case ArcSumPath::kAvx512: {
+      // The angle in both halves.
+      const double s[2] = {sin_theta, sin_theta}, c[2] = {cos_theta, cos_theta};
+      double sum_rad[2];
+      SumSeriesArcsPairAvx512(vx, vz, v_norm2, padded_count, s, c, sum_rad);
+      return sum_rad[0];
+    }
 #endif
     default:
       return SumArcsScalar(vx, vz, v_norm2, padded_count, sin_theta, cos_theta);
+  }
+}
+
+void SumStepArcsPairRad(ArcSumPath path, const double *vx, const double *vz,
+                        const double *v_norm2, std::size_t padded_count,
+                        const double sin_theta[2], const double cos_theta[2], double sum_rad[2]) {
+#ifdef SHANKCAL_X86_SIMD
+  if (path == ArcSumPath::kAvx512) {
+    SumSeriesArcsPairAvx512(vx, vz, v_norm2, padded_count, sin_theta, cos_theta, sum_rad);
+    return;
+  }
+#endif
+  for (int a = 0; a < 2; ++a) {
+    sum_rad[a] = SumStepArcsRad(path, vx, vz, v_norm2, padded_count, sin_theta[a], cos_theta[a]);
   }
 }
 

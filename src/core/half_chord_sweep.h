@@ -25,8 +25,8 @@ double StepArcRad(const StepHalfChord& step, double sin_theta, double cos_theta)
 
 // One window's steps as half chords, laid out for sweeping theta: STL at one angle is the
 // sum of the step arcs, taken four steps at a time (lane k % 4, lanes added as
-// (0 + 1) + (2 + 3)). The sums are the same bit for bit with or without SIMD (AVX2 or
-// SSE2, chosen at run time), so a grid result does not depend on the CPU it ran on.
+// (0 + 1) + (2 + 3)). The sums are the same bit for bit with or without SIMD (AVX-512,
+// AVX or SSE2, chosen at run time), so a grid result does not depend on the CPU it ran on.
 class HalfChordSweep {
  public:
   // Takes the steps of `window`, the bias removed from each rate.
@@ -35,6 +35,9 @@ class HalfChordSweep {
 
   // STL, rad, at the angle whose sine and cosine these are.
   double StlRad(double sin_theta, double cos_theta) const;
+  // STL at two angles, stl_rad[a] = StlRad(sin_theta[a], cos_theta[a]) bit for bit; with
+  // AVX-512, one pass over the steps takes both (half the time of two StlRad calls).
+  void StlRadPair(const double sin_theta[2], const double cos_theta[2], double stl_rad[2]) const;
 
   std::size_t step_count() const { return step_count_; }
   // A bound on |d STL / d theta|, rad per rad: each half chord changes no faster than

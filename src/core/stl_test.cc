@@ -104,6 +104,12 @@ TEST(HalfChordSweep, EqualsTheSumOfStepArcsWithAndWithoutLargeSteps) {
           << "max rate " << max_rate_rad_s << ", theta " << theta_deg;
       EXPECT_NEAR(sweep.StlRad(s, c), WindowStlRad(recording, window, theta_deg * kDegToRad, bias),
                   1e-9 * expected_rad);
+      // Paired with another angle, bit for bit the single evaluation.
+      const double sines[2] = {std::sin(0.3), s}, cosines[2] = {std::cos(0.3), c};
+      double pair_rad[2] = {NAN, NAN};
+      sweep.StlRadPair(sines, cosines, pair_rad);
+      EXPECT_EQ(pair_rad[1], sweep.StlRad(s, c));
+      EXPECT_EQ(pair_rad[0], sweep.StlRad(sines[0], cosines[0]));
     }
   }
 }
@@ -120,7 +126,8 @@ TEST(HalfChordSweep, SimdPathsAgreeWithTheScalarReferenceBitForBit) {
     v_norm2.push_back(x * x + y * y + z * z);
   }
   int paths_checked = 0;
-  for (const auto path : {internal::ArcSumPath::kSse2, internal::ArcSumPath::kAvx}) {
+  for (const auto path : {internal::ArcSumPath::kScalar, internal::ArcSumPath::kSse2,
+                          internal::ArcSumPath::kAvx, internal::ArcSumPath::kAvx512}) {
     if (!internal::ArcSumPathAvailable(path)) continue;
     ++paths_checked;
     for (double theta_deg = -89.0; theta_deg <= 90.0; theta_deg += 7.0) {
@@ -131,10 +138,23 @@ TEST(HalfChordSweep, SimdPathsAgreeWithTheScalarReferenceBitForBit) {
           internal::SumStepArcsRad(path, vx.data(), vz.data(), v_norm2.data(), vx.size(), s, c),
           reference)
           << "path " << static_cast<int>(path) << ", theta " << theta_deg;
+      // Two angles at once, this one in either half, the other 40 degrees on.
+      const double s2 = std::sin((theta_deg + 40.0) * kDegToRad);
+      const double c2 = std::cos((theta_deg + 40.0) * kDegToRad);
+      const double reference2 = internal::SumStepArcsRad(internal::ArcSumPath::kScalar, vx.data(),
+                                                         vz.data(), v_norm2.data(), vx.size(), s2, c2);
+      const double sines[2][2] = {{s, s2}, {s2, s}}, cosines[2][2] = {{c, c2}, {c2, c}};
+      for (int order = 0; order < 2; ++order) {
+        double pair_rad[2] = {NAN, NAN};
+        internal::SumStepArcsPairRad(path, vx.data(), vz.data(), v_norm2.data(), vx.size(),
+                                     sines[order], cosines[order], pair_rad);
+        EXPECT_EQ(pair_rad[order], reference) << "pair, path " << static_cast<int>(path);
+        EXPECT_EQ(pair_rad[1 - order], reference2) << "pair, path " << static_cast<int>(path);
+      }
     }
   }
 #if defined(__x86_64__)
-  EXPECT_GE(paths_checked, 1);  // SSE2 is part of x86-64
+  EXPECT_GE(paths_checked, 2);  // SSE2 is part of x86-64
 #endif
 }
 

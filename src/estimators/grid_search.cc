@@ -46,28 +46,50 @@ struct SweepTable {
 // angles only where the slope bound says that a lower STL could hide. Every angle left
 // out is provably above an evaluated one, so the minimum and its tie rule (the first
 // angle in sweep order wins) are the full sweep's. stl_mean is over the coarse angles.
+// Angles are evaluated two at a time (HalfChordSweep::StlRadPair): a fine angle is
+// judged against the best value known when it is queued, which is never below the
+// final minimum, so at most one more angle is evaluated and none is wrongly left out.
 GridWindowResult PrunedSweep(const HalfChordSweep& sweep, const SweepTable& table,
                              std::vector<double>& stl_rad, std::vector<char>& evaluated) {
   const std::size_t count = table.angles_deg.size();
   stl_rad.assign(count, 0.0);
   evaluated.assign(count, 0);
-  auto evaluate = [&](std::size_t i) {
-    stl_rad[i] = sweep.StlRad(table.sin_theta[i], table.cos_theta[i]);
-    evaluated[i] = 1;
+  // Queued angles, evaluated in pairs; `flush` evaluates a lone one.
+  std::size_t queued = count;
+  double best = INFINITY;
+  auto evaluate = [&](std::size_t i, bool flush) {
+    if (queued == count && !flush) {
+      queued = i;
+      return;
+    }
+    if (queued == count) {
+      stl_rad[i] = sweep.StlRad(table.sin_theta[i], table.cos_theta[i]);
+    } else {
+      const double sin_theta[2] = {table.sin_theta[queued], table.sin_theta[i]};
+      const double cos_theta[2] = {table.cos_theta[queued], table.cos_theta[i]};
+      double pair_rad[2];
+      sweep.StlRadPair(sin_theta, cos_theta, pair_rad);
+      stl_rad[queued] = pair_rad[0];
+      stl_rad[i] = pair_rad[1];
+      best = std::min(best, stl_rad[queued]);
+      queued = count;
+    }
+    best = std::min(best, stl_rad[i]);
   };
   // Coarse angles are the multiples of 5 degrees; with a step that does not divide 5,
   // every angle is coarse.
   const int coarse_deg = (table.step_deg < 5 && 5 % table.step_deg == 0) ? 5 : table.step_deg;
   const auto half_span = static_cast<long long>(coarse_deg / table.step_deg / 2);
   std::vector<std::size_t> coarse;
-  double coarse_sum = 0.0, best = INFINITY;
   for (std::size_t i = 0; i < count; ++i) {
-    if (table.angles_deg[i] % coarse_deg != 0) continue;
-    coarse.push_back(i);
-    evaluate(i);
-    coarse_sum += stl_rad[i];
-    best = std::min(best, stl_rad[i]);
+    if (table.angles_deg[i] % coarse_deg == 0) coarse.push_back(i);
   }
+  for (std::size_t n = 0; n < coarse.size(); ++n) {
+    evaluated[coarse[n]] = 1;
+    evaluate(coarse[n], n + 1 == coarse.size());
+  }
+  double coarse_sum = 0.0;
+  for (std::size_t i : coarse) coarse_sum += stl_rad[i];
   // Refine around the lowest coarse angles first, so that the bound prunes the most.
   std::vector<std::size_t> order = coarse;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -85,9 +107,14 @@ GridWindowResult PrunedSweep(const HalfChordSweep& sweep, const SweepTable& tabl
       if (stl_rad[c] - sweep.slope_bound() * distance_rad > best) {
         continue;
       }
-      evaluate(i);
-      best = std::min(best, stl_rad[i]);
+      evaluated[i] = 1;
+      evaluate(i, false);
     }
+  }
+  if (queued != count) {
+    const std::size_t last = queued;
+    queued = count;
+    evaluate(last, true);
   }
   std::size_t argmin = count;
   for (std::size_t i = 0; i < count; ++i) {
