@@ -114,9 +114,11 @@ __attribute__((target("avx"))) double SumSeriesArcsAvx(const double *vx, const d
 #define SHANKCAL_RN (_MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd, which its own
 // -Wuninitialized flags once inlined (seen with GCC 12.2): not this code's.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 __attribute__((target("avx512f"))) void SumSeriesArcsPairAvx512(
     const double *vx, const double *vz, const double *v_norm2, std::size_t padded_count,
     const double sin_theta[2], const double cos_theta[2], double sum_rad[2]) {
@@ -150,7 +152,9 @@ __attribute__((target("avx512f"))) void SumSeriesArcsPairAvx512(
   sum_rad[0] = (lane[0] + lane[1]) + (lane[2] + lane[3]);
   sum_rad[1] = (lane[4] + lane[5]) + (lane[6] + lane[7]);
 }
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 #undef SHANKCAL_RN
 
 SumFunction ChooseSeriesSum() {
