@@ -6,7 +6,8 @@
 //
 // Copies: an input array is read in place when it is float64 and C-contiguous (numpy's
 // default), and copied once into the library's Recording (which owns its samples);
-// calibrate() only checks an accelerometer array, it never copies it. Arrays returned are
+// calibrate() checks an accelerometer array and reads gravity from it in blocks of 65536
+// samples (each copied in turn), never the whole. Arrays returned are
 // views of the library's own vectors, handed over without a copy.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -25,8 +26,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "estimators/axis_detection.h"
 #include "io/json_fields.h"
 #include "io/options_json.h"
+#include "shankcal/angles.h"
 #include "shankcal/apply.h"
 #include "shankcal/calibration.h"
 #include "shankcal/calibration_file.h"
@@ -221,6 +224,7 @@ class PyCalibration {
     model_.path = run_.input_path;
     model_.read = run_.read;
     model_.recording = run_.recording;
+    model_.leg_frame_recorded = true;
   }
   PyCalibration(CalibrationFile file, std::string text)
       : model_(std::move(file)), text_(std::move(text)) {}
@@ -300,6 +304,17 @@ class PyCalibration {
     out["t_end_s"] = model_.t_end_s();
     out["gyro_unit"] = std::string(GyroUnitName(model_.read.gyro_unit));
     out["axes"] = model_.read.axes.ToString();
+    const LegFrame& frame = model_.leg_frame;
+    py::dict leg_frame;
+    leg_frame["recorded"] = model_.leg_frame_recorded;
+    leg_frame["turn"] = frame.TurnName();
+    leg_frame["tilt_deg"] = frame.tilt_rad * kRadToDeg;
+    leg_frame["forward_resolved"] = frame.forward_resolved;
+    leg_frame["swing_skewness"] = frame.swing_skewness;
+    leg_frame["up_resolved"] = frame.up_resolved;
+    leg_frame["gravity_from"] = frame.gravity_from;
+    leg_frame["gravity_alignment"] = frame.gravity_alignment;
+    out["leg_frame"] = leg_frame;
     if (!from_file()) {
       const CalibrationResult& r = *result_;
       out["bias_mean_rad_s"] = std::vector<double>(r.bias_mean_rad_s.data(), r.bias_mean_rad_s.data() + 3);
@@ -343,6 +358,27 @@ class PyCalibration {
   std::string text_;       // read from a file: its text
 };
 
+// The accelerometer's still and walking seconds (estimators/axis_detection.h), from blocks
+// of the arrays, so that the whole accelerometer is never copied.
+internal::GravitySums GravityInBlocks(const std::string& name, const DoubleArray& t_s,
+                                      const DoubleArray& gyro, const DoubleArray& accel,
+                                      CsvReadOptions read) {
+  read.keep_accel = true;
+  constexpr std::size_t kBlock = 65536;
+  const char* gyro_name = read.gyro_unit == GyroUnit::kDegPerSecond ? "gyro_deg_s" : "gyro_rad_s";
+  const SampleArrays all = Samples(name, t_s, gyro, accel, gyro_name);
+  internal::GravitySums sums;
+  for (std::size_t begin = 0; begin < all.count; begin += kBlock) {
+    SampleArrays block = all;
+    block.count = std::min(kBlock, all.count - begin);
+    block.t_s += begin;
+    block.gyro += 3 * begin;
+    block.accel_m_s2 += 3 * begin;
+    sums.Add(internal::SumGravity(RecordingFromArrays(name, block, read)));
+  }
+  return sums;
+}
+
 // `run` is what the JSON records of the input: the file the arrays came from (or the
 // call) and how it was read, for `shankcal apply` and `--options-from`.
 PyCalibration CalibrateArrays(const std::string& name, const DoubleArray& t_s, const DoubleArray& gyro,
@@ -359,6 +395,12 @@ PyCalibration CalibrateArrays(const std::string& name, const DoubleArray& t_s, c
     grid_options.threads = options.threads;
     const RecordingGrid gridded = GridRecording(name, recording, options.windows, grid_options);
     result = shankcal::Calibrate(recording, gridded.segmentation, gridded.grid, options);
+    if (accel && result->offset_observable) {
+      // Gravity for the leg frame's y sign, as the CLI reads it from slices of its file.
+      result->leg_frame = internal::DecideLegFrame(
+          {result->leg_frame.swing_skewness, result->leg_frame.walking_blocks},
+          GravityInBlocks(name, t_s, gyro, *accel, read), result->leg_frame.tilt_rad);
+    }
   }
   if (!result->offset_observable) {
     throw UnobservableError(name + ": " + result->unobservable_reason);

@@ -18,7 +18,7 @@ import argparse, os, re, subprocess, sys
 PUBLIC_HEADERS = {
     "angles.h": "core", "recording.h": "core", "windows.h": "core", "stl.h": "core",
     "uniform_bspline.h": "core", "errors.h": "core", "calibration_model.h": "core",
-    "calibration_options.h": "core", "calibration_result.h": "core", "grid_result.h": "core",
+    "calibration_options.h": "core", "leg_frame.h": "core", "calibration_result.h": "core", "grid_result.h": "core",
     "axis_mapping.h": "io", "csv_reader.h": "io", "calibration_file.h": "io",
     "result_io.h": "io", "output_files.h": "io", "apply.h": "io", "recording_arrays.h": "io",
     "file_digest.h": "io",

@@ -1,12 +1,16 @@
 // Applying a calibration: every sample rotated from the sensor frame into the leg frame
 // by the offset at its time, with the gyro bias removed.
 //
-// The leg frame L: x forward, y along the shank, z the flexion axis. The sensor sits
-// rotated by theta about the shared y axis (stl.h: w_sensor = SensorFromLeg(theta) w_leg),
-// so
+// The leg frame L (leg_frame.h): x forward, y up the shank, z = x cross y, to the
+// subject's right, for either leg. The sensor sits rotated by theta about its y axis
+// (stl.h: w_sensor = SensorFromLeg(theta) w_leg), up to the half turn and the tilt that
+// the calibration's leg_frame records, so
 //
-//   w_leg(t) = SensorFromLeg(theta(t))^T (g(t) - b(t)),
-//   a_leg(t) = SensorFromLeg(theta(t))^T a(t)          (the accelerometer has no bias model).
+//   w_leg(t) = turn R_y(theta(t))^T R_x(tilt) (g(t) - b(t)),
+//   a_leg(t) = turn R_y(theta(t))^T R_x(tilt) a(t)     (the accelerometer has no bias model).
+//
+// A calibration without a leg_frame (a file from before it was written) has no turn and
+// no tilt: w_leg = R_y(theta(t))^T (g - b), as before.
 #pragma once
 
 #include <cstddef>

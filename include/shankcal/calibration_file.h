@@ -20,6 +20,9 @@ struct CalibrationFile : Calibration {
   // not say), and which recording it was (sha256 empty when not recorded).
   CsvReadOptions read;
   RecordingIdentity recording;
+  // Whether the file records a leg_frame; one from before it was written does not, and
+  // is applied with no turn and no tilt (w_leg = R_y(theta)^T (g - b)), as it always was.
+  bool leg_frame_recorded = false;
 };
 
 // Reads OUT.json. Throws InputError naming the file and the field (for example

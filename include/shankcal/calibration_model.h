@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "shankcal/leg_frame.h"
 #include "shankcal/uniform_bspline.h"
 
 namespace shankcal {
@@ -54,6 +55,11 @@ struct Calibration {
   UniformCubicBSpline<3> bias_spline_rad_s;                       // kSpline only
   Eigen::Vector3d bias_constant_rad_s = Eigen::Vector3d::Zero();  // kConstant only
 
+  // Which way the leg frame points (leg_frame.h): the half turn that the swing and
+  // gravity decide, and the tilt applied. A file without it (written before it was) reads
+  // as no turn and no tilt: w_leg = R_y(theta)^T (g - b), as such files always meant.
+  LegFrame leg_frame;
+
   // The segment whose span holds t (a time exactly at a step belongs to the later one);
   // the first or last outside them all; nullptr without segments.
   const OffsetSegment* SegmentAt(double t_s) const;
@@ -63,6 +69,8 @@ struct Calibration {
   double OffsetSigmaDeg(double t_s) const;
   // b(t), rad/s, held at the bias spline's ends.
   Eigen::Vector3d BiasRadS(double t_s) const;
+  // The rotation from the sensor frame into the leg frame at t (leg_frame.h).
+  Eigen::Matrix3d LegFromSensor(double t_s) const;
   // The span the offset was estimated over: first segment's begin to last one's end.
   double t_begin_s() const { return offset.empty() ? 0.0 : offset.front().t_begin_s; }
   double t_end_s() const { return offset.empty() ? 0.0 : offset.back().t_end_s; }

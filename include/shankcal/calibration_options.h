@@ -64,6 +64,12 @@ struct CalibrationOptions {
   double min_step_deg = 2.5;
   int step_window_count = 60;
 
+  // Estimate one recording-wide tilt of the band about the sensor's x (leg_frame.h)
+  // jointly with the offset, as a parameter of the Ceres problem; the leg frame (apply)
+  // then uses the full axis u(theta, tilt). Off, the tilt is only reported, as a
+  // diagnostic at the calibrated offset (CalibrationResult::tilt). Default: false.
+  bool estimate_tilt = false;
+
   // Fewest informative windows for the offset to count as observable. Default: 20.
   int min_informative_windows = 20;
 

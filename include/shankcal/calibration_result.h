@@ -54,6 +54,21 @@ struct SolverReport {
   double bout_sigma_deg = 0.0;        // a walking bout's own offset about theta(t), 1-sigma
 };
 
+// The band's tilt about the sensor's x (leg_frame.h), always reported: a flexion axis
+// with a y part shows a band that sits tilted.
+struct TiltReport {
+  bool estimated = false;  // jointly with the offset (--estimate-tilt), and applied
+  // The recording-wide tilt, deg: the joint estimate when estimated, else the one that
+  // minimises the used windows' weighted bounds at the calibrated offset and bias.
+  double tilt_deg = 0.0;
+  // Each used window's own best tilt at the calibrated offset, over the windows whose
+  // offset is within 60 degrees of the lateral side (|theta| <= 60: a tilt about x moves
+  // an axis along x little): median and median absolute deviation, deg, and the count.
+  double window_median_deg = 0.0;
+  double window_mad_deg = 0.0;
+  std::size_t windows = 0;
+};
+
 // A calibration with what the fit saw on the way: per-window estimates, counts, the
 // grid cross-check and the solver's report.
 struct CalibrationResult : Calibration {
@@ -72,6 +87,7 @@ struct CalibrationResult : Calibration {
 
   CrossCheck cross_check;
   SolverReport solver;
+  TiltReport tilt;
 };
 
 // Where the bias came from, in words, for messages: "from 12 rest windows", "from the

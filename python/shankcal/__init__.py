@@ -166,12 +166,13 @@ def calibrate(t_s, gyro_rad_s=None, accel_m_s2=None, *, sampling_rate_hz=None, g
         bias_model ("spline" or "constant"), bias_knot_spacing_s (s, 3600),
         bias_random_walk_deg_s_sqrt_h (deg/s per sqrt(h), 0.05), bias_prior_deg_s
         (deg/s, 1), smoothing_deg_s (deg/s, 1), outlier_threshold (4.685), detect_steps
-        (True), min_step_deg (deg, 2.5), window_s (s, 1), ..., threads (2; the result is
+        (True), min_step_deg (deg, 2.5), estimate_tilt (False: the band's tilt about the
+        sensor's x jointly with the offset, used by apply), window_s (s, 1), ..., threads (2; the result is
         the same for any count) and verbose (False: Ceres' log on stdout).
 
     The GIL is released while it runs. t_s and gyro_rad_s are read in place when float64
-    and C-contiguous and copied once into the library's recording; accel_m_s2 is not
-    copied.
+    and C-contiguous and copied once into the library's recording; accel_m_s2 is read
+    for gravity (the leg frame's up) in blocks, never copied whole.
 
     Returns a Calibration. Raises TypeError for an unknown keyword, UsageError for a bad
     value, InputError for bad data (times running backwards, NaN, deg/s given as rad/s,
@@ -306,9 +307,21 @@ class Calibration:
         it was read. Raises OutputError when it cannot be written."""
         self._native.to_json(os.fspath(path))
 
+    @property
+    def leg_frame(self) -> dict:
+        """Which way the leg frame points (README, "OUT.json" leg_frame): ``turn`` (the
+        half turn after R_y(theta)^T: "none", "half turn about y", "half turn about z (the
+        flexion axis)" or "half turn about x"), ``tilt_deg`` (the tilt applied, deg),
+        ``forward_resolved`` and ``swing_skewness`` (the swing about the flexion axis),
+        ``up_resolved``, ``gravity_from`` ("still", "walking" or "none") and
+        ``gravity_alignment``; ``recorded`` False for a file from before it was written
+        (applied with no turn and no tilt)."""
+        return dict(self._summary["leg_frame"])
+
     def apply(self, t_s, gyro_rad_s) -> np.ndarray:
-        """The gyro in the leg frame (x forward, y along the shank, z the flexion axis),
-        rad/s, (n, 3): w_leg = R_y(theta(t))^T (g - b(t)), as ``shankcal apply``.
+        """The gyro in the leg frame (x forward, y up the shank, z to the subject's right),
+        rad/s, (n, 3): w_leg = turn R_y(theta(t))^T R_x(tilt) (g - b(t)), with the turn and
+        tilt of ``leg_frame``, as ``shankcal apply``.
         t_s: times, s, (n,); gyro_rad_s: sensor-frame rate, rad/s, (n, 3)."""
         return self._native.apply(_float_array(t_s), gyro_rad_s)
 

@@ -313,6 +313,38 @@ def test_apply_is_the_cli_apply(tmp_path, day, cal):
     np.testing.assert_allclose(leg, cli_leg, rtol=0, atol=5.001e-11)  # LEG.csv: 10 decimals
 
 
+def test_a_left_leg_gets_the_cli_leg_frame_and_apply_uses_it(tmp_path, day, cal):
+    # The right leg's lateral sensor mirrored into the left leg's (face to the left, y up):
+    # gyro (gx, -gy, -gz), accelerometer (-ax, ay, az); its z points to the subject's left.
+    gyro = day["gyro_rad_s"] * np.array([1.0, -1.0, -1.0])
+    accel = day["accel_m_s2"] * np.array([-1.0, 1.0, 1.0])
+    csv = tmp_path / "left.csv"
+    pd.DataFrame({"t": day["t_s"], "gx": gyro[:, 0], "gy": gyro[:, 1], "gz": gyro[:, 2],
+                  "ax": accel[:, 0], "ay": accel[:, 1], "az": accel[:, 2]}).to_csv(
+        csv, index=False, float_format="%.17g")
+    run_cli("calibrate", csv, "--out", tmp_path / "cli.json", "--quiet")
+    cli_frame = json.loads((tmp_path / "cli.json").read_text())["leg_frame"]
+    left = shankcal.calibrate(day["t_s"], gyro, accel)
+    assert cal.leg_frame["turn"] == "none"
+    assert left.leg_frame["turn"] == cli_frame["turn_name"] == "half turn about y"
+    assert left.leg_frame["forward_resolved"] and left.leg_frame["up_resolved"]
+    assert left.leg_frame["gravity_from"] == cli_frame["up"]["from"]
+    assert abs(left.leg_frame["swing_skewness"] - cli_frame["forward"]["swing_skewness"]) < 1e-9
+    # The leg frame of the left leg is the right one's mirror image: the flexion rate the
+    # same, axial rotation and ab/adduction reversed.
+    leg = left.apply(day["t_s"], gyro)
+    right = cal.apply(day["t_s"], day["gyro_rad_s"])
+    difference = leg - right * np.array([-1.0, -1.0, 1.0])
+    assert np.sqrt(np.mean(difference ** 2)) < 0.01 * np.sqrt(np.mean(right ** 2))
+    # The CLI's apply of the same file gives the same leg frame.
+    left.to_json(tmp_path / "left.json")
+    assert shankcal.load_calibration(tmp_path / "left.json").leg_frame["turn"] == "half turn about y"
+    run_cli("apply", csv, "--calibration", tmp_path / "left.json", "--out", tmp_path / "leg.csv",
+            "--quiet", "--force")
+    cli_leg = read_numbers(tmp_path / "leg.csv")[["gx", "gy", "gz"]].to_numpy()
+    np.testing.assert_allclose(leg, cli_leg, rtol=0, atol=1e-9)
+
+
 def test_vectorised_evaluation_keeps_the_shape(cal):
     t = np.array([[100.0, 200.0], [300.0, 400.0]])
     assert cal.offset_deg(t).shape == (2, 2)

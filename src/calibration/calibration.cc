@@ -33,8 +33,10 @@
 #include "calibration/bias_estimate.h"
 #include "calibration/offset_objective.h"
 #include "calibration/piecewise_solve.h"
+#include "calibration/tilt_estimate.h"
 #include "calibration/problems/window_moments.h"
 #include "core/parallel_for.h"
+#include "estimators/axis_detection.h"
 #include "estimators/cross_check.h"
 #include "estimators/step_detection.h"
 #include "estimators/window_classification.h"
@@ -96,7 +98,7 @@ std::vector<internal::DetectedStep> ProposeSteps(const Recording& recording,
       const double fit_rad = solve.layout().ThetaAt(links[i]);
       const double own_rad = problems::OwnOptimumRad(
           recording, window, grid[links[i].window].grid_deg * kDegToRad,
-          solve.layout().BiasAt(links[i]), epsilon_rad_s);
+          solve.layout().BiasAt(links[i]), epsilon_rad_s, 4, solve.layout().tilt_rad);
       evidence[i] = {window.t_start_s, window.t_end_s,
                      fit_rad + WrapHalfTurnRad(own_rad - fit_rad), fit_rad};
     }
@@ -154,7 +156,7 @@ double OffsetObjective(const Recording& recording, const Segmentation& segmentat
     if (e.objective_weight <= 0.0) continue;
     const auto moments = problems::ReweightedMoments(
         recording, segmentation.windows[w], result.OffsetDeg(e.t_center_s) * kDegToRad,
-        result.BiasRadS(e.t_center_s), epsilon_rad_s);
+        result.BiasRadS(e.t_center_s), epsilon_rad_s, result.leg_frame.tilt_rad);
     data += 0.5 * e.objective_weight * moments.smoothed_stl_rad;
   }
   const double sigma_step_rad = options.offset_random_walk_deg_sqrt_h *
@@ -280,6 +282,19 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   for (OffsetSegment& segment : result.offset) {
     for (auto& knot : segment.spline_rad.mutable_knots()) knot[0] += shift_rad;
   }
+  // Each piece on its predecessor's half-turn branch, so that one leg frame serves them
+  // all: a piece started from its own windows near +-90 degrees may have begun on the
+  // other one (the steps are half-turn differences either way).
+  for (std::size_t p = 1; p < result.offset.size(); ++p) {
+    const internal::DetectedStep& detected = steps[p - 1];
+    const double raw_rad = result.offset[p].spline_rad.EvaluateClamped(
+                               SecondsToNs(detected.pause_end_s))[0] -
+                           result.offset[p - 1].spline_rad.EvaluateClamped(
+                               SecondsToNs(detected.pause_begin_s))[0];
+    const double branch_rad = std::round((WrapHalfTurnRad(raw_rad) - raw_rad) / kPi) * kPi;
+    if (branch_rad == 0.0) continue;
+    for (auto& knot : result.offset[p].spline_rad.mutable_knots()) knot[0] += branch_rad;
+  }
   // Each step: the refit's jump between the pieces' data edges next to the pause. Its sigma:
   // the larger of the pieces' covariance there and the detection's (from the medians and
   // the windows' own scatter next to the pause); the covariance alone at a short piece's
@@ -322,6 +337,15 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   result.bias_mean_rad_s = windows.empty() ? Eigen::Vector3d::Zero().eval()
                                            : (bias_sum / static_cast<double>(windows.size())).eval();
   result.cross_check = ComputeCrossCheck(result.windows);
+  // The tilt: estimated with the offset, or reported at it.
+  const double joint_tilt_rad = solve->layout().tilt_rad;
+  result.tilt = internal::EstimateTiltAtOffset(recording, segmentation, result, options,
+                                               options.estimate_tilt ? &joint_tilt_rad : nullptr);
+  const double applied_tilt_rad = options.estimate_tilt ? joint_tilt_rad : 0.0;
+  // Which way is forward, and up (with the accelerometer, when the recording has it).
+  result.leg_frame = internal::DecideLegFrame(
+      internal::SwingAboutFlexionAxis(recording, result, applied_tilt_rad),
+      internal::SumGravity(recording), applied_tilt_rad);
   return result;
 }
 

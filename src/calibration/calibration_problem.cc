@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "calibration/problems/tilted_window_stl_cost.h"
 #include "shankcal/angles.h"
 
 namespace shankcal::internal {
@@ -17,29 +18,45 @@ CalibrationProblem::CalibrationProblem(ParameterLayout& layout, const Calibratio
   auto& bias = layout.bias;
 
   // Consecutive windows on the same offset knots and bias blocks share one residual block.
+  // With the tilt estimated, every window's cost also takes the one tilt block
+  // (problems/tilted_window_stl_cost.h).
   auto blocks_of = [&](const WindowLink& link) {
     std::vector<double*> blocks;
     auto& knots = layout.pieces[link.piece].spline.mutable_knots();
     for (int k = 0; k < 4; ++k) blocks.push_back(knots[link.theta.first_knot + k].data());
+    if (layout.estimate_tilt) blocks.push_back(&layout.tilt_rad);
     for (int knot : link.bias_knots) blocks.push_back(bias.Block(knot));
     return blocks;
   };
-  std::vector<std::unique_ptr<problems::WindowStlCost>> group;
-  std::vector<double*> group_blocks;
-  auto flush = [&]() {
-    if (group.empty()) return;
-    problem_->AddResidualBlock(new problems::WindowGroupStlCost(std::move(group)), nullptr,
-                               group_blocks);
-    group.clear();
+  const auto add_windows = [&](auto make_cost) {
+    using Cost = typename decltype(make_cost(links[0], window_models_[0]))::element_type;
+    std::vector<std::unique_ptr<Cost>> group;
+    std::vector<double*> group_blocks;
+    auto flush = [&]() {
+      if (group.empty()) return;
+      problem_->AddResidualBlock(new problems::WindowGroupStlCost<Cost>(std::move(group)),
+                                 nullptr, group_blocks);
+      group.clear();
+    };
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      const std::vector<double*> blocks = blocks_of(links[i]);
+      if (blocks != group_blocks) flush();
+      group_blocks = blocks;
+      group.push_back(make_cost(links[i], window_models_[i]));
+    }
+    flush();
   };
-  for (std::size_t i = 0; i < links.size(); ++i) {
-    const std::vector<double*> blocks = blocks_of(links[i]);
-    if (blocks != group_blocks) flush();
-    group_blocks = blocks;
-    group.push_back(std::make_unique<problems::WindowStlCost>(&window_models_[i], links[i].theta.weights,
-                                                              links[i].bias_weights));
+  if (layout.estimate_tilt) {
+    add_windows([](const WindowLink& link, const problems::WindowStlModel& model) {
+      return std::make_unique<problems::TiltedWindowStlCost>(&model, link.theta.weights,
+                                                             link.bias_weights);
+    });
+  } else {
+    add_windows([](const WindowLink& link, const problems::WindowStlModel& model) {
+      return std::make_unique<problems::WindowStlCost>(&model, link.theta.weights,
+                                                       link.bias_weights);
+    });
   }
-  flush();
 
   // The bias is estimated before (bias_estimate.h) and held here.
   for (int j = 0; j < bias.BlockCount(); ++j) {

@@ -16,6 +16,7 @@
 #include <ceres/numeric_diff_options.h>
 
 #include "calibration/problems/priors.h"
+#include "calibration/problems/tilted_window_stl_cost.h"
 #include "calibration/problems/window_stl_cost.h"
 #include "shankcal/angles.h"
 #include "shankcal/uniform_bspline.h"
@@ -234,6 +235,63 @@ TEST(WindowGroupStlCost, StacksItsMembersAndPassesTheGradientChecker) {
   ASSERT_TRUE(second.Evaluate(parameters.data(), alone, nullptr));
   for (int r = 0; r < problems::WindowStlCost::kResiduals; ++r) {
     EXPECT_EQ(stacked[problems::WindowStlCost::kResiduals + r], alone[r]);
+  }
+}
+
+// The tilted window term (--estimate-tilt): its Jacobians, including the tilt's, against
+// finite differences, with a constant bias and a bias spline.
+TEST(TiltedWindowStlCostJacobian, PassesTheGradientChecker) {
+  constexpr std::uint64_t kSeed = 0x7117ed;
+  std::mt19937_64 rng(kSeed);
+  const std::vector<double> spline_weights =
+      ToVector(UniformCubicBSpline<1>::BlendingWeights(0.37));
+  for (int trial = 0; trial < 4; ++trial) {
+    const problems::WindowStlModel model = RandomWindowModel(rng);
+    const problems::TiltedWindowStlCost cost(
+        &model, UniformCubicBSpline<1>::BlendingWeights(0.81),
+        trial % 2 == 0 ? std::vector<double>{1.0} : spline_weights);
+    ASSERT_EQ(cost.num_residuals(), problems::TiltedWindowStlCost::kResiduals);
+    ASSERT_EQ(cost.parameter_block_sizes()[4], 1);  // the tilt
+    ExpectJacobiansMatch(cost, kSeed + static_cast<std::uint64_t>(trial), kPi);
+  }
+}
+
+// Its squared norm is the whole bound tr(P_u C(b)) about u(theta, tilt); at tilt 0 that is
+// WindowStlCost's plus the part it leaves out (ConstantCost).
+TEST(TiltedWindowStlCost, IsTheWholeBoundAndWindowStlCostAtTiltZero) {
+  constexpr std::uint64_t kSeed = 0x7117;
+  std::mt19937_64 rng(kSeed);
+  for (int trial = 0; trial < 4; ++trial) {
+    const problems::WindowStlModel model = RandomWindowModel(rng);
+    const Eigen::Vector4d weights = UniformCubicBSpline<1>::BlendingWeights(0.4);
+    const problems::TiltedWindowStlCost tilted(&model, weights, {1.0});
+    const problems::WindowStlCost plain(&model, weights, {1.0});
+    const double knots[4] = {0.3, 0.35, 0.4, 0.45};
+    const Eigen::Vector3d bias(0.01, -0.02, 0.03);
+    for (const double tilt : {0.0, 0.14, -0.3}) {
+      const double* parameters[6] = {&knots[0], &knots[1], &knots[2], &knots[3], &tilt,
+                                     bias.data()};
+      double r[problems::TiltedWindowStlCost::kResiduals];
+      ASSERT_TRUE(tilted.Evaluate(parameters, r, nullptr));
+      double norm2 = 0.0;
+      for (double v : r) norm2 += v * v;
+      double theta = 0.0;
+      for (int i = 0; i < 4; ++i) theta += weights[i] * knots[i];
+      const Eigen::Vector3d u = TiltedFlexionAxis(theta, tilt);
+      const Eigen::Vector3d offset = bias - model.mean_rate_rad_s;
+      const Eigen::Matrix3d c = model.scatter_root * model.scatter_root.transpose() +
+                                model.m0 * offset * offset.transpose();
+      const Eigen::Matrix3d p = Eigen::Matrix3d::Identity() - u * u.transpose();
+      EXPECT_NEAR(norm2, model.weight * (p * c).trace(), 1e-9 * (1.0 + norm2));
+      if (tilt != 0.0) continue;
+      const double* plain_parameters[5] = {&knots[0], &knots[1], &knots[2], &knots[3],
+                                           bias.data()};
+      double q[problems::WindowStlCost::kResiduals];
+      ASSERT_TRUE(plain.Evaluate(plain_parameters, q, nullptr));
+      double plain2 = problems::WindowStlCost::ConstantCost(model);
+      for (double v : q) plain2 += v * v;
+      EXPECT_NEAR(norm2, plain2, 1e-9 * (1.0 + norm2));
+    }
   }
 }
 

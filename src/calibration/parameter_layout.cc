@@ -71,7 +71,8 @@ BiasState MakeBiasState(const Segmentation& segmentation, const CalibrationOptio
 ParameterLayout::ParameterLayout(const Segmentation& segmentation,
                                  const std::vector<std::size_t>& informative,
                                  const std::vector<double>& step_times_s,
-                                 const CalibrationOptions& options) {
+                                 const CalibrationOptions& options)
+    : estimate_tilt(options.estimate_tilt) {
   const auto& windows = segmentation.windows;
   const double t_first = windows[informative.front()].t_center_s();
   const double t_last = windows[informative.back()].t_center_s();
@@ -185,12 +186,14 @@ void ParameterLayout::InitialiseFrom(const ParameterLayout& other, const Segment
   }
   bias.constant = other.bias.constant;
   bias.spline = other.bias.spline;
+  tilt_rad = other.tilt_rad;
 }
 
 void ParameterLayout::CopyFrom(const ParameterLayout& other) {
   for (std::size_t p = 0; p < pieces.size(); ++p) pieces[p].spline = other.pieces[p].spline;
   bias.constant = other.bias.constant;
   bias.spline = other.bias.spline;
+  tilt_rad = other.tilt_rad;
 }
 
 std::vector<double> ParameterLayout::Flatten() const {
@@ -202,6 +205,7 @@ std::vector<double> ParameterLayout::Flatten() const {
     const double* block = bias.Block(j);
     values.insert(values.end(), block, block + 3);
   }
+  if (estimate_tilt) values.push_back(tilt_rad);
   return values;
 }
 
@@ -214,6 +218,7 @@ void ParameterLayout::Assign(const std::vector<double>& values) {
     double* block = bias.Block(j);
     for (int d = 0; d < 3; ++d) block[d] = values[i++];
   }
+  if (estimate_tilt) tilt_rad = values[i++];
 }
 
 }  // namespace shankcal::internal

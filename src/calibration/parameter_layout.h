@@ -88,7 +88,7 @@ class ParameterLayout {
   // The same pieces: take the knots as they are.
   void CopyFrom(const ParameterLayout& other);
 
-  // Offset knots, then bias knots, flattened (rad, rad/s).
+  // Offset knots, then bias knots, then the tilt when estimated, flattened (rad, rad/s).
   std::vector<double> Flatten() const;
   void Assign(const std::vector<double>& values);
 
@@ -102,6 +102,11 @@ class ParameterLayout {
   std::vector<Piece> pieces;
   BiasState bias;
   std::vector<WindowLink> links;  // parallel to the informative windows
+  // The band's tilt about the sensor's x (shankcal/leg_frame.h), rad: a parameter block of
+  // its own, shared by every window, when estimated (CalibrationOptions::estimate_tilt);
+  // else held at 0. The warm starts carry it over.
+  bool estimate_tilt = false;
+  double tilt_rad = 0.0;
 };
 
 }  // namespace shankcal::internal

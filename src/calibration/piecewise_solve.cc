@@ -37,7 +37,7 @@ double PiecewiseSolve::Objective() {
       const WindowLink& link = links[i];
       const auto m = problems::ReweightedMoments(inputs_.recording, windows[link.window],
                                                  layout_->ThetaAt(link), layout_->BiasAt(link),
-                                                 epsilon_rad_s);
+                                                 epsilon_rad_s, layout_->tilt_rad);
       data[i] = 0.5 * problem_->window_models()[i].weight * m.smoothed_stl_rad;
     }
   });

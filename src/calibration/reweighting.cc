@@ -37,8 +37,8 @@ void Reweighter::Reweight(const ParameterLayout& layout, CalibrationProblem& pro
       const double theta = layout.ThetaAt(link);
       const Eigen::Vector3d b = layout.BiasAt(link);
       moments[i] = problems::ReweightedMoments(recording_, windows[link.window], theta, b,
-                                               epsilon_rad_s_);
-      const problems::WindowAxisFit fit = problems::FitWindowAxis(moments[i], b);
+                                               epsilon_rad_s_, layout.tilt_rad);
+      const problems::WindowAxisFit fit = problems::FitWindowAxis(moments[i], b, layout.tilt_rad);
       deviation[i] = WrapHalfTurnRad(fit.theta_rad - theta);
       out.theta_star_rad[i] = theta + deviation[i];
       out.curvature[i] = std::max(fit.curvature, 1e-12);

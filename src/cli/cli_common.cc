@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "estimators/axis_detection.h"
+#include "io/recording_slices.h"
 #include "shankcal/errors.h"
 
 namespace shankcal::cli {
@@ -100,12 +101,15 @@ CsvReadOptions InputOptions::ReadOptionsOver(const CsvReadOptions& recorded, int
 }
 
 Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadReport* report,
-                    bool quiet, Warnings& warnings, AxesFound* found) {
+                    bool quiet, Warnings& warnings, InputFound* found, bool warn_half_turn) {
+  InputFound local;
+  InputFound& out = found != nullptr ? *found : local;
   if (!input.AutoAxes()) {
     Recording recording = ReadRecordingCsv(input.path, read, report);
     // The offset is a half-turn angle: --axes with x and z both negated gives the same
-    // offset and a leg frame turned by 180 degrees. The swing tells which way is forward.
-    const double skewness = internal::SwingSkewnessAboutZ(recording);
+    // offset and a leg frame turned by 180 degrees. The swing tells which way is forward
+    // (calibrate records it in OUT.json's leg_frame; grid can only warn).
+    const double skewness = warn_half_turn ? internal::SwingSkewnessAboutZ(recording) : 0.0;
     if (skewness < -0.3) {
       char what[320];
       std::snprintf(what, sizeof what,
@@ -113,6 +117,27 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
                     "points to the subject's left, so the leg frame is turned by 180 degrees "
                     "about y; negate the x and z entries of --axes, or use --axes auto",
                     skewness);
+      warnings.Warn(what);
+    }
+    // Gravity, from slices of the file: the recording keeps no accelerometer.
+    out.gravity = recording.has_accel() ? internal::SumGravity(recording) : internal::GravitySums{};
+    if (!recording.has_accel()) {
+      internal::ForEachRecordingSlice(input.path, read, [&](const Recording& slice) {
+        out.gravity.Add(internal::SumGravity(slice));
+        return slice.has_accel();  // a file without an accelerometer: one slice tells
+      });
+    }
+    std::string from;
+    const Eigen::Vector3d up = out.gravity.Direction(&from);
+    if (from != "none" && std::abs(up.y()) < 0.8) {
+      char what[360];
+      std::snprintf(what, sizeof what,
+                    "gravity (%s) lies %.0f degrees off the sensor's y (the mean specific "
+                    "force's direction is %.2f, %.2f, %.2f with --axes %s): y should be the "
+                    "axis that reads +9.8 m/s^2 while standing; check --axes, or use --axes auto",
+                    from == "still" ? "while still" : "the mean while walking",
+                    std::acos(std::min(1.0, std::abs(up.y()))) * kRadToDeg, up.x(), up.y(),
+                    up.z(), read.axes.ToString().c_str());
       warnings.Warn(what);
     }
     return recording;
@@ -125,6 +150,7 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
   read.axes = AxisMapping::Parse(detection.spec);
   for (auto& w : recording.gyro_rad_s) w = detection.sensor_from_file * w;
   for (auto& a : recording.accel_m_s2) a = detection.sensor_from_file * a;
+  out.gravity = internal::SumGravity(recording);
   if (!read.keep_accel) recording.accel_m_s2.clear();
   if (!quiet) {
     std::printf("axes auto: --axes=%s (leg axis from %s, alignment %.2f; flexion axis %.2f "
@@ -136,10 +162,8 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
                 detection.leg_alignment, detection.flexion_alignment, detection.swing_skewness);
   }
   if (!detection.unresolved.empty()) warnings.Warn("--axes auto: " + detection.unresolved);
-  if (found != nullptr) {
-    *found = {true, detection.leg_alignment, detection.flexion_alignment,
+  out.axes = {true, detection.leg_alignment, detection.flexion_alignment,
               detection.swing_skewness, detection.leg_from, detection.unresolved};
-  }
   return recording;
 }
 

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "estimators/axis_detection.h"
 #include "exit_codes.h"
 #include "shankcal/angles.h"
 #include "shankcal/csv_reader.h"
@@ -59,12 +60,25 @@ struct InputOptions {
 
 class Warnings;
 
+// What ReadInput found besides the samples.
+struct InputFound {
+  AxesFound axes;  // --axes auto
+  // The specific force over the still and the walking seconds, in the sensor frame: from
+  // the recording read (--axes auto), else from slices of the file (ForEachRecordingSlice:
+  // the recording does not keep its accelerometer). has_accel false without one.
+  internal::GravitySums gravity;
+};
+
 // Reads input.path with `read`. With --axes auto it reads the file's own axes (and its
 // accelerometer), finds the mapping (estimators/axis_detection.h), turns the samples into
 // the sensor frame, sets read.axes to the mapping found (so OUT.json records it), prints
-// it unless `quiet`, and warns of what it could not tell; `found` receives what it found.
+// it unless `quiet`, and warns of what it could not tell. With --axes given, it warns when
+// gravity (while still, else the mean while walking) lies off +-y (the mapping's y is not the leg axis) and, when
+// `warn_half_turn` (grid, which has no leg frame), when the swing runs about -z.
+// `found` receives what it found.
 Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadReport* report,
-                    bool quiet, Warnings& warnings, AxesFound* found = nullptr);
+                    bool quiet, Warnings& warnings, InputFound* found = nullptr,
+                    bool warn_half_turn = true);
 
 // The run's warnings: each is printed to stderr at once ("shankcal: warning: ..."),
 // whatever --quiet says, and counted, so that --strict can end the run with

@@ -31,7 +31,7 @@ struct ApplyCommand {
         ->required();
     app.add_option("--out", out_path,
                    "Leg-frame CSV to write: t,gx,gy,gz[,ax,ay,az] in rad/s and m/s^2, x forward, "
-                   "y along the shank, z the flexion axis")
+                   "y up the shank, z to the subject's right (the calibration's leg_frame)")
         ->required();
     app.add_option("--threads", threads, "Threads that read the recording")
         ->capture_default_str()
@@ -130,7 +130,14 @@ struct ApplyCommand {
           "nearest offset\n",
           outside);
     }
-    std::printf("wrote %s (leg frame: x forward, y along the shank, z flexion axis; rad/s%s)\n",
+    const LegFrame& frame = calibration.leg_frame;
+    std::printf("leg frame: %s, tilt %.2f deg%s\n", frame.TurnName().c_str(),
+                frame.tilt_rad * kRadToDeg,
+                !calibration.leg_frame_recorded ? " (the calibration records none: as --axes)"
+                : !frame.forward_resolved       ? " (forward not resolved: as --axes)"
+                                                : "");
+    std::printf("wrote %s (leg frame: x forward, y up the shank, z to the subject's right; "
+                "rad/s%s)\n",
                 out_path.c_str(), recording.has_accel() ? ", m/s^2" : "");
   }
 };

@@ -66,6 +66,9 @@ struct CalibrateCommand {
     app.add_option("--min-step", options.min_step_deg, "Smallest re-seat step to detect, deg")
         ->capture_default_str();
     app.add_flag("!--no-steps", options.detect_steps, "Do not detect re-seat steps");
+    app.add_flag("--estimate-tilt", options.estimate_tilt,
+                 "Estimate the band's tilt about the sensor's x jointly with the offset; the "
+                 "leg frame (apply) then uses it (without: reported only)");
     app.add_option("--threads", options.threads, "Worker threads")->capture_default_str();
     app.add_flag("--verbose", options.verbose, "Print Ceres' iterations");
     app.add_flag("--quiet", quiet, "Print nothing but errors and warnings");
@@ -100,6 +103,7 @@ struct CalibrateCommand {
     if (Given("--outlier-threshold")) merged.outlier_threshold = given.outlier_threshold;
     if (Given("--min-step")) merged.min_step_deg = given.min_step_deg;
     if (Given("--no-steps")) merged.detect_steps = given.detect_steps;
+    if (Given("--estimate-tilt")) merged.estimate_tilt = given.estimate_tilt;
     merged.threads = given.threads;
     merged.verbose = given.verbose;
     options = merged;
@@ -141,9 +145,10 @@ struct CalibrateCommand {
         std::async(std::launch::async, [path = input.path] { return Sha256OfFile(path); });
     CsvReadReport read_report;
     Warnings warnings;
-    AxesFound axes_found;
+    InputFound found;
+    // No half-turn warning: the leg frame below resolves it.
     const Recording recording =
-        ReadInput(input, read_options, &read_report, quiet, warnings, &axes_found);
+        ReadInput(input, read_options, &read_report, quiet, warnings, &found, false);
     GridOptions grid_options;
     grid_options.threads = options.threads;
     progress.Step(1, 4, "grid search");
@@ -152,11 +157,17 @@ struct CalibrateCommand {
     const Segmentation& segmentation = gridded.segmentation;
     const std::vector<GridWindowResult>& grid = gridded.grid;
     progress.Step(2, 4, "solving");
-    const CalibrationResult result = Calibrate(recording, segmentation, grid, options);
+    CalibrationResult result = Calibrate(recording, segmentation, grid, options);
+    if (result.offset_observable && !recording.has_accel()) {
+      // The recording keeps no accelerometer; gravity came from the file's slices.
+      result.leg_frame = internal::DecideLegFrame(
+          {result.leg_frame.swing_skewness, result.leg_frame.walking_blocks}, found.gravity,
+          result.leg_frame.tilt_rad);
+    }
 
     progress.Step(3, 4, "writing outputs");
     RunInfo run{input.path, read_options, command_line,
-                RecordingIdentity::Of(recording, sha256.get()), read_report, axes_found};
+                RecordingIdentity::Of(recording, sha256.get()), read_report, found.axes};
     WriteCalibrationJson(out_path, result, options, run);
     if (!offset_csv_path.empty()) WriteOffsetCsv(offset_csv_path, result);
     const double report_s = WriteReportIfAsked(recording, segmentation, grid, result, run);
@@ -167,12 +178,28 @@ struct CalibrateCommand {
                    result.unobservable_reason.c_str());
       return static_cast<int>(ExitCode::kUnobservable);
     }
+    WarnOfLegFrame(result.leg_frame, warnings);
     if (!quiet) PrintSummary(result);
     if (!quiet) PrintDroppedRows(read_report);
     if (!quiet && !report_path.empty()) {
       std::printf("wrote %s (report, %.2f s)\n", report_path.c_str(), report_s);
     }
     return warnings.ExitStatus(strict);
+  }
+
+  // The forward direction, when the swing cannot tell it (leg_frame.h): the leg frame
+  // takes --axes' word for it.
+  void WarnOfLegFrame(const LegFrame& frame, Warnings& warnings) const {
+    if (!frame.forward_resolved) {
+      char what[300];
+      std::snprintf(what, sizeof what,
+                    "the forward direction is not clear from the swing (skewness %.2f about the "
+                    "flexion axis over %d walking seconds; at least 10 with |skewness| >= 0.3 "
+                    "needed): the leg frame takes z of --axes to point to the subject's right",
+                    frame.swing_skewness, frame.walking_blocks);
+      warnings.Warn(what);
+    }
+    // Gravity off y is warned of as the input is read (ReadInput).
   }
 
   // Returns the seconds the report took (0 when not asked for).
@@ -205,6 +232,20 @@ struct CalibrateCommand {
     std::printf("\nbias: (%.4f, %.4f, %.4f) +- (%.4f, %.4f, %.4f) deg/s, %s\n", bias_deg_s.x(),
                 bias_deg_s.y(), bias_deg_s.z(), sigma_deg_s.x(), sigma_deg_s.y(), sigma_deg_s.z(),
                 BiasSourceText(result).c_str());
+    const LegFrame& frame = result.leg_frame;
+    const std::string up = frame.gravity_from == "none"
+                               ? "--axes (no accelerometer)"
+                               : "gravity " + frame.gravity_from +
+                                     (frame.up_resolved ? "" : ", not clear: assumed");
+    std::printf("leg frame: %s (forward from the swing: skewness %+.2f%s; up from %s)\n",
+                frame.TurnName().c_str(), frame.swing_skewness,
+                frame.forward_resolved ? "" : ", not clear: assumed", up.c_str());
+    std::printf("tilt about the sensor's x: %+.2f deg (%s; the windows' own: median %+.2f, "
+                "MAD %.2f deg, %zu windows)\n",
+                result.tilt.tilt_deg,
+                result.tilt.estimated ? "estimated with the offset, applied"
+                                      : "at the offset, not applied: --estimate-tilt",
+                result.tilt.window_median_deg, result.tilt.window_mad_deg, result.tilt.windows);
     std::printf("grid cross-check: %.1f%% of informative windows within 5 deg, median "
                 "difference %+.2f deg\n",
                 100.0 * result.cross_check.within_5deg_fraction,

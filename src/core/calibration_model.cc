@@ -48,4 +48,8 @@ Eigen::Vector3d Calibration::BiasRadS(double t_s) const {
   return bias_spline_rad_s.EvaluateClamped(SecondsToNs(t_s));
 }
 
+Eigen::Matrix3d Calibration::LegFromSensor(double t_s) const {
+  return leg_frame.LegFromSensor(OffsetDeg(t_s) * kDegToRad);
+}
+
 }  // namespace shankcal

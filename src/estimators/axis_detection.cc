@@ -47,6 +47,18 @@ std::string AxisName(const Eigen::Vector3d& v) {
   return std::string(v[axis] < 0.0 ? "-" : "") + "xyz"[axis];
 }
 
+// Calls block(begin, end) for each 1 s block of samples [begin, end) of `r`.
+template <typename Block>
+void ForEachBlock(const Recording& r, const Block& block) {
+  std::size_t begin = 0;
+  for (std::size_t k = 1; k <= r.size(); ++k) {
+    if (k == r.size() || r.t_s[k] - r.t_s[begin] >= kBlockS) {
+      block(begin, k);
+      begin = k;
+    }
+  }
+}
+
 // Sums the still and the walking 1 s blocks of `r`.
 void SumBlocks(const Recording& r, Sums& still, Sums& walking) {
   const bool has_accel = r.has_accel();
@@ -83,13 +95,7 @@ void SumBlocks(const Recording& r, Sums& still, Sums& walking) {
       sums.rate3 += w.cwiseAbs2().cwiseProduct(w);
     }
   };
-  std::size_t begin = 0;
-  for (std::size_t k = 1; k <= r.size(); ++k) {
-    if (k == r.size() || r.t_s[k] - r.t_s[begin] >= kBlockS) {
-      add_block(begin, k);
-      begin = k;
-    }
-  }
+  ForEachBlock(r, add_block);
 }
 
 }  // namespace
@@ -191,6 +197,91 @@ double SwingSkewnessAboutZ(const Recording& sensor_frame) {
   if (walking.blocks < kMinWalkingBlocks) return 0.0;
   const double m2 = walking.rate2.z() / walking.count;
   return m2 > 0.0 ? walking.rate3.z() / walking.count / std::pow(m2, 1.5) : 0.0;
+}
+
+void GravitySums::Add(const GravitySums& other) {
+  still += other.still;
+  walking += other.walking;
+  still_samples += other.still_samples;
+  walking_samples += other.walking_samples;
+  still_blocks += other.still_blocks;
+  walking_blocks += other.walking_blocks;
+  has_accel = has_accel || other.has_accel;
+}
+
+Eigen::Vector3d GravitySums::Direction(std::string* from) const {
+  const auto direction = [](const Eigen::Vector3d& sum) -> Eigen::Vector3d {
+    return sum.norm() > 0.0 ? sum.normalized() : Eigen::Vector3d::Zero();
+  };
+  if (has_accel && still_blocks >= kMinStillBlocks) {
+    if (from != nullptr) *from = "still";
+    return direction(still);
+  }
+  if (has_accel && walking_blocks > 0) {
+    if (from != nullptr) *from = "walking";
+    return direction(walking);
+  }
+  if (from != nullptr) *from = "none";
+  return Eigen::Vector3d::Zero();
+}
+
+GravitySums SumGravity(const Recording& sensor_frame) {
+  GravitySums out;
+  if (!sensor_frame.has_accel()) return out;
+  Sums still, walking;
+  SumBlocks(sensor_frame, still, walking);
+  out.has_accel = true;
+  out.still = still.accel;
+  out.walking = walking.accel;
+  out.still_samples = still.count;
+  out.walking_samples = walking.count;
+  out.still_blocks = still.blocks;
+  out.walking_blocks = walking.blocks;
+  return out;
+}
+
+SwingEvidence SwingAboutFlexionAxis(const Recording& r, const Calibration& calibration,
+                                    double tilt_rad) {
+  double count = 0.0, m2 = 0.0, m3 = 0.0;
+  SwingEvidence out;
+  ForEachBlock(r, [&](std::size_t begin, std::size_t end) {
+    const double n = static_cast<double>(end - begin);
+    if (n < 2.0) return;
+    double rate2_sum = 0.0;
+    for (std::size_t k = begin; k < end; ++k) rate2_sum += r.gyro_rad_s[k].squaredNorm();
+    if (!(std::sqrt(rate2_sum / n) > kWalkingRmsRateDegS * kDegToRad)) return;
+    // The offset and the bias change slowly: one value per block.
+    const double t_s = 0.5 * (r.t_s[begin] + r.t_s[end - 1]);
+    const Eigen::Vector3d u =
+        TiltedFlexionAxis(calibration.OffsetDeg(t_s) * kDegToRad, tilt_rad);
+    const Eigen::Vector3d bias = calibration.BiasRadS(t_s);
+    for (std::size_t k = begin; k < end; ++k) {
+      const double rate = (r.gyro_rad_s[k] - bias).dot(u);
+      m2 += rate * rate;
+      m3 += rate * rate * rate;
+    }
+    count += n;
+    ++out.walking_blocks;
+  });
+  if (count > 0.0 && m2 > 0.0) out.skewness = (m3 / count) / std::pow(m2 / count, 1.5);
+  return out;
+}
+
+LegFrame DecideLegFrame(const SwingEvidence& swing, const GravitySums& gravity, double tilt_rad) {
+  LegFrame frame;
+  frame.tilt_rad = tilt_rad;
+  frame.swing_skewness = swing.skewness;
+  frame.walking_blocks = swing.walking_blocks;
+  frame.forward_resolved =
+      swing.walking_blocks >= kMinWalkingBlocks && std::abs(swing.skewness) >= kMinSwingSkewness;
+  if (frame.forward_resolved && swing.skewness < 0.0) frame.z_sign = -1;
+  const Eigen::Vector3d up = gravity.Direction(&frame.gravity_from);
+  // The leg frame's y before the turn, in sensor coordinates: R_x(-tilt) e_y.
+  const Eigen::Vector3d leg_y(0.0, std::cos(tilt_rad), -std::sin(tilt_rad));
+  frame.gravity_alignment = up.dot(leg_y);
+  frame.up_resolved = std::abs(frame.gravity_alignment) >= kMinLegAlignment;
+  if (frame.up_resolved && frame.gravity_alignment < 0.0) frame.y_sign = -1;
+  return frame;
 }
 
 }  // namespace shankcal::internal

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "shankcal/calibration_model.h"
+#include "shankcal/leg_frame.h"
 #include "shankcal/recording.h"
 
 namespace shankcal::internal {
@@ -47,5 +49,39 @@ AxisDetection DetectAxes(const Recording& file_frame);
 // -0.3, S.z points to the subject's left, and the leg frame comes out turned by 180
 // degrees about y. 0 with fewer than 10 walking blocks.
 double SwingSkewnessAboutZ(const Recording& sensor_frame);
+
+// The specific force summed over the still and the walking 1 s blocks (as DetectAxes
+// classifies them), so that several recordings (slices of one file) add up.
+struct GravitySums {
+  Eigen::Vector3d still = Eigen::Vector3d::Zero(), walking = Eigen::Vector3d::Zero();
+  double still_samples = 0.0, walking_samples = 0.0;
+  int still_blocks = 0, walking_blocks = 0;
+  bool has_accel = false;
+
+  void Add(const GravitySums& other);
+  // The mean specific force's direction (up when still): over the still blocks when there
+  // are 3 or more, else over the walking ones (the shank's mean over a stride is about
+  // vertical); zero without either. `from`: "still", "walking" or "none".
+  Eigen::Vector3d Direction(std::string* from) const;
+};
+
+// Zero sums for a recording without an accelerometer.
+GravitySums SumGravity(const Recording& sensor_frame);
+
+// The forward swing's evidence about the calibrated flexion axis u(theta(t), tilt): the
+// third standardised moment of the bias-free rate about it over the walking 1 s blocks.
+struct SwingEvidence {
+  double skewness = 0.0;
+  int walking_blocks = 0;
+};
+SwingEvidence SwingAboutFlexionAxis(const Recording& sensor_frame, const Calibration& calibration,
+                                    double tilt_rad);
+
+// The leg frame's half turn (leg_frame.h) from the swing (z_sign, when at least 10 walking
+// blocks have |skewness| >= 0.3) and gravity (y_sign, when the mean specific force is
+// within 37 degrees of the leg frame's y before the turn, R_x(-tilt) e_y in sensor
+// coordinates); each sign that the data cannot tell stays +1, as --axes said, and is
+// marked unresolved. `tilt_rad` is the tilt applied.
+LegFrame DecideLegFrame(const SwingEvidence& swing, const GravitySums& gravity, double tilt_rad);
 
 }  // namespace shankcal::internal

@@ -4,7 +4,6 @@
 #include "shankcal/angles.h"
 #include "shankcal/errors.h"
 #include "shankcal/output_files.h"
-#include "shankcal/stl.h"
 
 namespace shankcal {
 
@@ -27,8 +26,7 @@ Recording ApplyCalibration(const Recording& sensor_recording, const CalibrationF
     const double t_s = sensor_recording.t_s[k];
     if (t_s < calibration.t_begin_s()) ++counts.samples_before_span;
     if (t_s > calibration.t_end_s()) ++counts.samples_after_span;
-    const Eigen::Matrix3d leg_from_sensor =
-        SensorFromLeg(calibration.OffsetDeg(t_s) * kDegToRad).transpose();
+    const Eigen::Matrix3d leg_from_sensor = calibration.LegFromSensor(t_s);
     leg.gyro_rad_s[k] =
         leg_from_sensor * (sensor_recording.gyro_rad_s[k] - calibration.BiasRadS(t_s));
     if (sensor_recording.has_accel()) {

@@ -146,6 +146,59 @@ void ReadBias(const CalibrationReader& reader, const Json& root, CalibrationFile
                         file.bias_spline_rad_s.knot_count());
 }
 
+// "leg_frame": optional (files from before it was written have none: no turn, no tilt).
+// Its turn must be one of the four half turns (diag of +-1, a proper rotation).
+void ReadLegFrame(const CalibrationReader& reader, const Json& root, CalibrationFile& file) {
+  const auto it = root.find("leg_frame");
+  if (it == root.end()) return;
+  const Json& frame = *it;
+  file.leg_frame_recorded = true;
+  const Json& turn = reader.Member(frame, "leg_frame", "turn");
+  if (!turn.is_array() || turn.size() != 3) {
+    reader.Fail("leg_frame.turn", "must be a 3x3 matrix (three rows of three numbers)");
+  }
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i) {
+    m.row(i) = reader.Vector3(turn[i], "leg_frame.turn[" + std::to_string(i) + "]").transpose();
+  }
+  const Eigen::Vector3d signs = m.diagonal();
+  const bool is_half_turn = (m - Eigen::Matrix3d(signs.asDiagonal())).cwiseAbs().maxCoeff() == 0.0 &&
+                            signs.cwiseAbs() == Eigen::Vector3d::Ones() &&
+                            signs.x() * signs.y() * signs.z() == 1.0;
+  if (!is_half_turn) {
+    reader.Fail("leg_frame.turn", "must be diag(x, y, z) with each +-1 and x y z = 1 (no turn or "
+                                  "a half turn about one axis)");
+  }
+  file.leg_frame.y_sign = signs.y() > 0.0 ? 1 : -1;
+  file.leg_frame.z_sign = signs.z() > 0.0 ? 1 : -1;
+  const double tilt_deg = reader.Number(reader.Member(frame, "leg_frame", "tilt_deg"),
+                                        "leg_frame.tilt_deg");
+  if (!(std::abs(tilt_deg) < 90.0)) reader.Fail("leg_frame.tilt_deg", "must lie in (-90, 90)");
+  file.leg_frame.tilt_rad = tilt_deg * kDegToRad;
+  // The evidence, for the record; optional.
+  const auto evidence = [&](const char* part, const char* key) -> const Json* {
+    const auto p = frame.find(part);
+    if (p == frame.end() || !p->is_object()) return nullptr;
+    const auto k = p->find(key);
+    return k == p->end() ? nullptr : &*k;
+  };
+  if (const Json* v = evidence("forward", "resolved"); v != nullptr && v->is_boolean()) {
+    file.leg_frame.forward_resolved = v->get<bool>();
+  }
+  if (const Json* v = evidence("forward", "swing_skewness")) {
+    file.leg_frame.swing_skewness = reader.Number(*v, "leg_frame.forward.swing_skewness");
+  }
+  if (const Json* v = evidence("up", "resolved"); v != nullptr && v->is_boolean()) {
+    file.leg_frame.up_resolved = v->get<bool>();
+  }
+  if (const Json* v = evidence("up", "gravity_alignment")) {
+    file.leg_frame.gravity_alignment = reader.Number(*v, "leg_frame.up.gravity_alignment");
+  }
+  if (const Json* v = evidence("up", "from")) {
+    file.leg_frame.gravity_from = reader.String(*v, "leg_frame.up.from");
+  }
+}
+
 }  // namespace
 
 CalibrationFile ParseCalibrationJson(std::string_view text, const std::string& name) {
@@ -174,6 +227,7 @@ CalibrationFile ParseCalibrationJson(std::string_view text, const std::string& n
   ReadOffset(reader, root, file);
   ReadSteps(reader, root, file);
   ReadBias(reader, root, file);
+  ReadLegFrame(reader, root, file);
   return file;
 }
 

@@ -105,6 +105,7 @@ const std::vector<RecordedOption>& RecordedOptions() {
                     SHANKCAL_FIELD(max_reweightings)),
       BoolOption("compute_covariance", "CalibrationOptions::compute_covariance",
                  SHANKCAL_FIELD(compute_covariance)),
+      BoolOption("estimate_tilt", "--estimate-tilt", SHANKCAL_FIELD(estimate_tilt)),
   };
   return options;
 }

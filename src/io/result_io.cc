@@ -16,6 +16,29 @@ namespace {
 
 nlohmann::json VectorJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+nlohmann::json MatrixJson(const Eigen::Matrix3d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back(VectorJson(m.row(i).transpose()));
+  return rows;
+}
+
+// "leg_frame" (README, "OUT.json"): the turn and tilt that apply uses, and the evidence.
+nlohmann::json LegFrameJson(const LegFrame& frame) {
+  return {{"model", "leg_from_sensor(t) = turn R_y(offset(t))^T R_x(tilt)"},
+          {"turn", MatrixJson(frame.Turn())},
+          {"turn_name", frame.TurnName()},
+          {"tilt_deg", frame.tilt_rad * kRadToDeg},
+          {"leg_from_sensor_at_zero_offset", MatrixJson(frame.LegFromSensor(0.0))},
+          {"forward",
+           {{"resolved", frame.forward_resolved},
+            {"swing_skewness", frame.swing_skewness},
+            {"walking_blocks", frame.walking_blocks}}},
+          {"up",
+           {{"resolved", frame.up_resolved},
+            {"from", frame.gravity_from},
+            {"gravity_alignment", frame.gravity_alignment}}}};
+}
+
 }  // namespace
 
 void WriteRecordingCsv(const std::string& path, const Recording& recording) {
@@ -83,7 +106,8 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
       {"step_window_count", options.step_window_count},
       {"min_informative_windows", options.min_informative_windows},
       {"max_reweightings", options.max_reweightings},
-      {"compute_covariance", options.compute_covariance}};
+      {"compute_covariance", options.compute_covariance},
+      {"estimate_tilt", options.estimate_tilt}};
   out["offset_observable"] = result.offset_observable;
   out["windows"] = {{"total", result.windows.size()},
                     {"rest", result.rest_windows},
@@ -140,6 +164,12 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
                      {"pause_end_s", step.pause_end_s}});
   }
   out["steps"] = steps;
+  out["leg_frame"] = LegFrameJson(result.leg_frame);
+  out["tilt"] = {{"estimated", result.tilt.estimated},
+                 {"tilt_deg", result.tilt.tilt_deg},
+                 {"window_median_deg", result.tilt.window_median_deg},
+                 {"window_mad_deg", result.tilt.window_mad_deg},
+                 {"windows", result.tilt.windows}};
   json spans = json::array();
   for (const auto& span : result.cross_check.disagreeing_spans) {
     spans.push_back({{"t_begin_s", span.t_begin_s},

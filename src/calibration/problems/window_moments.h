@@ -17,7 +17,9 @@
 //   C(b) = sum_k c_k dt_k (g_k - b)(g_k - b)^T = C0 + m0 (b - m)(b - m)^T,
 //   m0 = sum c_k dt_k,  m = sum c_k dt_k g_k / m0,  C0 = sum c_k dt_k (g_k - m)(g_k - m)^T.
 //
-// The moments (m0, m, C0) are all a window contributes.
+// The moments (m0, m, C0) are all a window contributes. They are in the sensor frame; only
+// the weights c_k depend on the axis, which a tilt (--estimate-tilt) moves out of the x-z
+// plane: u = u(theta, tilt) (shankcal/leg_frame.h), tilt 0 unless said.
 #pragma once
 
 #include <algorithm>
@@ -25,8 +27,10 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include "shankcal/angles.h"
+#include "shankcal/leg_frame.h"
 #include "shankcal/recording.h"
 #include "shankcal/stl.h"
 #include "shankcal/windows.h"
@@ -40,11 +44,12 @@ struct WindowMoments {
   double smoothed_stl_rad = 0.0;                    // S at (theta0, b0)
 };
 
-// One pass over the window's samples at the current estimate (theta0, b0).
+// One pass over the window's samples at the current estimate (theta0, b0, tilt).
 inline WindowMoments ReweightedMoments(const Recording& recording, const Window& window,
                                        double theta_rad, const Eigen::Vector3d& bias_rad_s,
-                                       double epsilon_rad_s) {
-  const Eigen::Vector3d u = FlexionAxis(theta_rad);
+                                       double epsilon_rad_s, double tilt_rad = 0.0) {
+  const Eigen::Vector3d u =
+      tilt_rad == 0.0 ? FlexionAxis(theta_rad) : TiltedFlexionAxis(theta_rad, tilt_rad);
   const double eps2 = epsilon_rad_s * epsilon_rad_s;
   double m0 = 0.0;
   Eigen::Vector3d first = Eigen::Vector3d::Zero();
@@ -83,14 +88,21 @@ inline Eigen::Matrix3d SymmetricSquareRoot(const Eigen::Matrix3d& c0) {
 
 // The window's own optimum of the quadratic bound at bias b. With
 // f(theta) = u^T C(b) u = mean + A cos(2 theta - phi), the bound tr(C) - f has its minimum
-// at theta* = phi / 2 with curvature 4 A.
+// at theta* = phi / 2 with curvature 4 A. With a tilt, u = T u0(theta), so the same holds
+// for T^T C T (T = R_x(-tilt)).
 struct WindowAxisFit {
   double theta_rad = 0.0;
   double curvature = 0.0;  // d^2 bound / d theta^2 at theta*
 };
-inline WindowAxisFit FitWindowAxis(const WindowMoments& moments, const Eigen::Vector3d& bias) {
+inline WindowAxisFit FitWindowAxis(const WindowMoments& moments, const Eigen::Vector3d& bias,
+                                   double tilt_rad = 0.0) {
   const Eigen::Vector3d offset = bias - moments.mean_rate_rad_s;
-  const Eigen::Matrix3d c = moments.scatter + moments.m0 * offset * offset.transpose();
+  Eigen::Matrix3d c = moments.scatter + moments.m0 * offset * offset.transpose();
+  if (tilt_rad != 0.0) {
+    const Eigen::Matrix3d t =
+        Eigen::AngleAxisd(-tilt_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    c = (t.transpose() * c * t).eval();
+  }
   const double half_difference = 0.5 * (c(2, 2) - c(0, 0));
   const double cross = c(0, 2);
   WindowAxisFit fit;
@@ -106,12 +118,13 @@ inline WindowAxisFit FitWindowAxis(const WindowMoments& moments, const Eigen::Ve
 // found where it is.
 inline double OwnOptimumRad(const Recording& recording, const Window& window,
                             double theta_start_rad, const Eigen::Vector3d& bias_rad_s,
-                            double epsilon_rad_s, int iterations = 4) {
+                            double epsilon_rad_s, int iterations = 4, double tilt_rad = 0.0) {
   double theta_rad = theta_start_rad;
   for (int k = 0; k < iterations; ++k) {
     const double fit_rad =
-        FitWindowAxis(ReweightedMoments(recording, window, theta_rad, bias_rad_s, epsilon_rad_s),
-                      bias_rad_s)
+        FitWindowAxis(ReweightedMoments(recording, window, theta_rad, bias_rad_s, epsilon_rad_s,
+                                        tilt_rad),
+                      bias_rad_s, tilt_rad)
             .theta_rad;
     // The axis is a half-turn quantity: stay on the branch next to the start.
     theta_rad += WrapHalfTurnRad(fit_rad - theta_rad);

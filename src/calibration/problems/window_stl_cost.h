@@ -111,15 +111,17 @@ class WindowStlCost : public ceres::CostFunction {
 namespace shankcal::problems {
 
 // The windows that touch the same offset knots and the same bias blocks, as one residual
-// block of 5 residuals per window: the same sum of squares as one block per window, but
-// Ceres' per-block costs (ordering, Jacobian layout, the J^T J pattern) are paid once per
-// knot span instead of once per second of walking.
+// block of Member::kResiduals (5; 8 with the tilt, tilted_window_stl_cost.h) residuals per
+// window: the same sum of squares as one block per window, but Ceres' per-block costs
+// (ordering, Jacobian layout, the J^T J pattern) are paid once per knot span instead of
+// once per second of walking.
+template <typename Member = WindowStlCost>
 class WindowGroupStlCost : public ceres::CostFunction {
  public:
   // All members must share the parameter blocks of the first one.
-  explicit WindowGroupStlCost(std::vector<std::unique_ptr<WindowStlCost>> members)
+  explicit WindowGroupStlCost(std::vector<std::unique_ptr<Member>> members)
       : members_(std::move(members)) {
-    set_num_residuals(WindowStlCost::kResiduals * static_cast<int>(members_.size()));
+    set_num_residuals(Member::kResiduals * static_cast<int>(members_.size()));
     *mutable_parameter_block_sizes() = members_.front()->parameter_block_sizes();
   }
 
@@ -128,7 +130,7 @@ class WindowGroupStlCost : public ceres::CostFunction {
     const std::vector<int32_t>& sizes = parameter_block_sizes();
     std::vector<double*> member_jacobians(sizes.size(), nullptr);
     for (std::size_t m = 0; m < members_.size(); ++m) {
-      const std::size_t row = m * WindowStlCost::kResiduals;
+      const std::size_t row = m * Member::kResiduals;
       if (jacobians != nullptr) {
         for (std::size_t j = 0; j < sizes.size(); ++j) {
           member_jacobians[j] =
@@ -144,7 +146,7 @@ class WindowGroupStlCost : public ceres::CostFunction {
   }
 
  private:
-  std::vector<std::unique_ptr<WindowStlCost>> members_;
+  std::vector<std::unique_ptr<Member>> members_;
 };
 
 }  // namespace shankcal::problems
