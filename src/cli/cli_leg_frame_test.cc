@@ -214,5 +214,57 @@ TEST(CliLegFrame, GravityOffTheGivenYIsWarnedOf) {
   }
 }
 
+// --estimate-tilt: the walk with its sensor tilted by 8 degrees about x (file = R_x(-8 deg) S)
+// gives the tilt, records the option, repeats with --options-from, and apply writes the
+// untilted walk's leg frame; without it the tilt is reported and not applied.
+TEST(CliLegFrame, EstimateTiltFindsTheTiltAndApplyUsesIt) {
+  TempDir dir;
+  SimulateWalk(dir / "walk.csv");
+  const double c = std::cos(8.0 * M_PI / 180.0), s = std::sin(8.0 * M_PI / 180.0);
+  WriteCase(dir / "walk.csv", dir / "tilted.csv", {{{1, 0, 0}, {0, c, s}, {0, -s, c}}}, false);
+  CalibrateAndApply(dir, dir / "walk.csv", dir / "reference_leg.csv");
+
+  const RunResult plain = RunCli({"calibrate", dir / "tilted.csv", "--out", dir / "plain.json"});
+  ASSERT_EQ(plain.exit_code, kOk) << Describe(plain);
+  EXPECT_TRUE(Contains(plain.out, "not applied: --estimate-tilt")) << plain.out;
+  const json reported = json::parse(ReadFile(dir / "plain.json"));
+  EXPECT_FALSE(reported["tilt"]["estimated"].get<bool>());
+  EXPECT_NEAR(reported["tilt"]["tilt_deg"].get<double>(), 8.0, 1.0);
+  EXPECT_EQ(reported["leg_frame"]["tilt_deg"].get<double>(), 0.0);
+  EXPECT_FALSE(reported["options"]["estimate_tilt"].get<bool>());
+
+  const RunResult joint = RunCli({"calibrate", dir / "tilted.csv", "--estimate-tilt", "--out",
+                                  dir / "joint.json", "--offset-csv", dir / "joint.csv",
+                                  "--strict"});
+  ASSERT_EQ(joint.exit_code, kOk) << Describe(joint);
+  const json estimated = json::parse(ReadFile(dir / "joint.json"));
+  EXPECT_TRUE(estimated["options"]["estimate_tilt"].get<bool>());
+  EXPECT_TRUE(estimated["tilt"]["estimated"].get<bool>());
+  EXPECT_NEAR(estimated["tilt"]["tilt_deg"].get<double>(), 8.0, 0.5);
+  EXPECT_EQ(estimated["leg_frame"]["tilt_deg"], estimated["tilt"]["tilt_deg"]);
+  const RunResult again = RunCli({"calibrate", dir / "tilted.csv", "--options-from",
+                                  dir / "joint.json", "--out", dir / "again.json",
+                                  "--offset-csv", dir / "again.csv", "--quiet"});
+  ASSERT_EQ(again.exit_code, kOk) << Describe(again);
+  EXPECT_EQ(ReadFile(dir / "again.csv"), ReadFile(dir / "joint.csv"));
+
+  // The leg frame with the tilt taken out is the untilted walk's; without it, it is not.
+  const auto apply = [&](const std::string& calibration, const std::string& out) {
+    const RunResult r = RunCli({"apply", dir / "tilted.csv", "--calibration", calibration,
+                                "--out", out, "--quiet"});
+    EXPECT_EQ(r.exit_code, kOk) << Describe(r);
+    return RelativeDifference(LegGyro(out), LegGyro(dir / "reference_leg.csv"), {1, 1, 1});
+  };
+  const double with_tilt = apply(dir / "joint.json", dir / "joint_leg.csv");
+  const double without = apply(dir / "plain.json", dir / "plain_leg.csv");
+  EXPECT_LT(with_tilt, 0.02);
+  EXPECT_GT(without, 2.0 * with_tilt);
+
+  const RunResult bad = RunCli({"calibrate", dir / "tilted.csv", "--estimate-tilt=maybe",
+                                "--out", dir / "bad.json"});
+  EXPECT_EQ(bad.exit_code, kUsage) << Describe(bad);
+  EXPECT_FALSE(fs::exists(dir / "bad.json"));
+}
+
 }  // namespace
 }  // namespace shankcal::cli_test

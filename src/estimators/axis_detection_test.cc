@@ -130,5 +130,73 @@ TEST(DetectAxes, RefusesWhenGravityLiesBetweenTheFileAxes) {
   EXPECT_THROW(DetectAxes(tilted), UsageError);
 }
 
+// The leg frame's signs on synthetic truth: the shank recording's sensor turned by each
+// half turn (file = R S) is calibrated at offset 0 and no bias; the decision must undo it.
+TEST(DecideLegFrame, UndoesEachHalfTurnFromTheSwingAndGravity) {
+  const Recording sensor = ShankInSensorFrame(60.0, true, testing::SeedFromTestName());
+  Calibration calibration;  // no segments: theta 0, bias 0
+  calibration.offset_observable = true;
+  struct Case {
+    Eigen::Vector3d turn;
+    const char* name;
+  };
+  for (const Case& c : {Case{{1, 1, 1}, "none"}, Case{{-1, 1, -1}, "half turn about y"},
+                        Case{{-1, -1, 1}, "half turn about z (the flexion axis)"},
+                        Case{{1, -1, -1}, "half turn about x"}}) {
+    SCOPED_TRACE(c.name);
+    Recording turned = sensor;
+    for (auto& w : turned.gyro_rad_s) w = c.turn.asDiagonal() * w;
+    for (auto& a : turned.accel_m_s2) a = c.turn.asDiagonal() * a;
+    const LegFrame frame = DecideLegFrame(SwingAboutFlexionAxis(turned, calibration, 0.0),
+                                          SumGravity(turned), 0.0);
+    EXPECT_TRUE(frame.forward_resolved);
+    EXPECT_TRUE(frame.up_resolved);
+    EXPECT_EQ(frame.gravity_from, "still");
+    EXPECT_EQ(frame.TurnName(), c.name);
+    // The turn undoes the one applied (each is its own inverse).
+    EXPECT_EQ(frame.Turn(), Eigen::Matrix3d(c.turn.asDiagonal()));
+    EXPECT_GT(std::abs(frame.swing_skewness), 0.3);
+  }
+}
+
+TEST(DecideLegFrame, KeepsTheAxesWordForWhatTheDataCannotTell) {
+  // No accelerometer: y as given. Too little walking: z as given.
+  const Recording gyro_only = ShankInSensorFrame(60.0, false, testing::SeedFromTestName());
+  Calibration calibration;
+  Recording flipped = gyro_only;
+  for (auto& w : flipped.gyro_rad_s) w = Eigen::Vector3d(-w.x(), -w.y(), w.z());
+  const LegFrame no_gravity =
+      DecideLegFrame(SwingAboutFlexionAxis(flipped, calibration, 0.0), SumGravity(flipped), 0.0);
+  EXPECT_FALSE(no_gravity.up_resolved);
+  EXPECT_EQ(no_gravity.gravity_from, "none");
+  EXPECT_EQ(no_gravity.y_sign, 1);
+  const LegFrame short_walk = DecideLegFrame({-1.0, 5}, GravitySums{}, 0.0);
+  EXPECT_FALSE(short_walk.forward_resolved);
+  EXPECT_EQ(short_walk.z_sign, 1);
+  const LegFrame flat_swing = DecideLegFrame({-0.2, 500}, GravitySums{}, 0.0);
+  EXPECT_FALSE(flat_swing.forward_resolved);
+  EXPECT_EQ(flat_swing.TurnName(), "none");
+}
+
+// Gravity sums of slices add up to the whole's.
+TEST(SumGravity, SlicesAddUpToTheWhole) {
+  const Recording whole = ShankInSensorFrame(30.0, true, testing::SeedFromTestName());
+  GravitySums parts;
+  for (std::size_t begin = 0; begin < whole.size(); begin += 1000) {
+    Recording slice;
+    for (std::size_t k = begin; k < std::min(whole.size(), begin + 1000); ++k) {
+      slice.t_s.push_back(whole.t_s[k]);
+      slice.gyro_rad_s.push_back(whole.gyro_rad_s[k]);
+      slice.accel_m_s2.push_back(whole.accel_m_s2[k]);
+    }
+    parts.Add(SumGravity(slice));
+  }
+  const GravitySums all = SumGravity(whole);
+  std::string from_parts, from_all;
+  EXPECT_LT((parts.Direction(&from_parts) - all.Direction(&from_all)).norm(), 1e-3);
+  EXPECT_EQ(from_parts, from_all);
+  EXPECT_NEAR(all.Direction(nullptr).y(), 1.0, 1e-3);
+}
+
 }  // namespace
 }  // namespace shankcal::internal
