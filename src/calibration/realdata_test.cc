@@ -155,5 +155,51 @@ TEST(RealData, NcsuStairsUpDoNotMoveTheSpline) {
   }
 }
 
+// The leg frame (issue 12, item 5) on every shared shin recording with walking, with the
+// mappings of README's "Bring your own device": forward from the swing, up from gravity
+// while still, both resolved; RealWorld's mapping has z to the left (a half turn about y),
+// the others none, HuGaDB's left shins included (its boards sit on the front of each shin
+// with the same axes). The tilt comes out within 20 degrees.
+TEST(RealData, TheLegFrameOfEveryShinRecording) {
+  struct Case {
+    const char* file;
+    const char* axes;
+    const char* turn;
+  };
+  const std::vector<Case> cases = {
+      {"ncsu_terrain_s001_01_shin_40hz.csv", "-z,y,x", "none"},
+      {"ncsu_terrain_s002_04_shin_40hz.csv", "-z,y,x", "none"},
+      {"ncsu_terrain_s003_02_shin_40hz.csv", "-z,y,x", "none"},
+      {"ncsu_terrain_s004_01_shin_40hz.csv", "-z,y,x", "none"},
+      {"ncsu_terrain_s004_02_shin_40hz.csv", "-z,y,x", "none"},
+      {"ncsu_terrain_s005_02_shin_40hz.csv", "-z,y,x", "none"},
+      {"ncsu_terrain_s005_03_shin_40hz.csv", "-z,y,x", "none"},
+      {"hugadb_session01_LS.csv", "z,-x,-y", "none"},
+      {"hugadb_session01_RS.csv", "z,-x,-y", "none"},
+      {"hugadb_various_01_10_LS.csv", "z,-x,-y", "none"},
+      {"hugadb_various_01_10_RS.csv", "z,-x,-y", "none"},
+      {"hugadb_various_01_11_LS.csv", "z,-x,-y", "none"},
+      {"hugadb_various_01_11_RS.csv", "z,-x,-y", "none"},
+      {"hugadb_various_02_00_LS.csv", "z,-x,-y", "none"},
+      {"hugadb_various_02_00_RS.csv", "z,-x,-y", "none"},
+      {"realworld_s1_shin_walking_50hz.csv", "-z,y,x", "half turn about y"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file);
+    const std::string path = RealDataPath(c.file);
+    SKIP_IF_ABSENT(path);
+    CsvReadOptions read;
+    read.axes = AxisMapping::Parse(c.axes);
+    const CalibrationResult result = Calibrate(ReadRecordingCsv(path, read), {});
+    ASSERT_TRUE(result.offset_observable);
+    EXPECT_EQ(result.leg_frame.TurnName(), c.turn);
+    EXPECT_TRUE(result.leg_frame.forward_resolved);
+    EXPECT_GT(std::abs(result.leg_frame.swing_skewness), 0.7);
+    EXPECT_TRUE(result.leg_frame.up_resolved);
+    EXPECT_EQ(result.leg_frame.gravity_from, "still");
+    EXPECT_LT(std::abs(result.tilt.tilt_deg), 20.0);
+  }
+}
+
 }  // namespace
 }  // namespace shankcal
