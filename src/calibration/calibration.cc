@@ -19,6 +19,15 @@
 // residual gives rho_w: stairs and sharp turns, whose swing axis is not the level one, are
 // rejected (rho = 0) instead of dragging the spline. Scaling by s0^2 makes the data term a
 // log-likelihood in theta, so the random-walk prior in deg/sqrt(h) means what it says.
+//
+// Tilt. With --estimate-tilt the flexion axis is u(theta, tilt) (shankcal/leg_frame.h),
+// one tilt for the recording, a parameter block that every window's bound shares
+// (problems/tilted_window_stl_cost.h); without it, the tilt is 0 in the solve and only
+// reported at the solution (tilt_estimate.h).
+//
+// Leg frame. After the solve, the swing about u(theta(t), tilt) and gravity along the
+// sensor's y (when the recording holds an accelerometer) decide the half turn that theta
+// cannot tell (estimators/axis_detection.h, DecideLegFrame).
 #include "shankcal/calibration.h"
 
 #include <algorithm>
