@@ -23,6 +23,7 @@ const std::vector<problems::WindowMoments>& MomentsAtCurrent(const Recording& re
                                                              const CalibrationOptions& options,
                                                              WindowMomentsAt& cache) {
   std::vector<double> parameters = layout.Flatten();
+  parameters.push_back(layout.tilt_rad);  // a fixed tilt too (Flatten has it only when estimated)
   if (parameters == cache.parameters && cache.moments.size() == layout.links.size()) {
     return cache.moments;
   }
@@ -35,7 +36,7 @@ const std::vector<problems::WindowMoments>& MomentsAtCurrent(const Recording& re
       const WindowLink& link = links[i];
       cache.moments[i] = problems::ReweightedMoments(recording, windows[link.window],
                                                      layout.ThetaAt(link), layout.BiasAt(link),
-                                                     epsilon_rad_s);
+                                                     epsilon_rad_s, layout.tilt_rad);
     }
   });
   cache.parameters = std::move(parameters);
@@ -60,7 +61,8 @@ void Reweighter::Reweight(const ParameterLayout& layout,
     for (std::size_t i = begin; i < end; ++i) {
       const WindowLink& link = links[i];
       const double theta = layout.ThetaAt(link);
-      const problems::WindowAxisFit fit = problems::FitWindowAxis(moments[i], layout.BiasAt(link));
+      const problems::WindowAxisFit fit = problems::FitWindowAxis(moments[i], layout.BiasAt(link),
+                                                                  layout.tilt_rad);
       deviation[i] = WrapHalfTurnRad(fit.theta_rad - theta);
       out.theta_star_rad[i] = theta + deviation[i];
       out.curvature[i] = std::max(fit.curvature, 1e-12);
