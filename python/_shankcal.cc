@@ -164,7 +164,8 @@ py::dict Grid(const std::string& name, const DoubleArray& t_s, const DoubleArray
   GridOptions grid_options;  // checked by GridRecording, before any work
   grid_options.step_deg = step_deg;
   grid_options.threads = threads;
-  const CsvReadOptions read = ReadOptions(gyro_unit, axes, threads);
+  CsvReadOptions read = ReadOptions(gyro_unit, axes, threads);
+  read.float32_gyro = true;  // the rates as the CLI's grid holds them
   std::vector<GridWindowResult> grid;
   {
     py::gil_scoped_release release;
@@ -351,6 +352,7 @@ PyCalibration CalibrateArrays(const std::string& name, const DoubleArray& t_s, c
   const CalibrationOptions options = OptionsFrom(keywords);
   CsvReadOptions read = ReadOptions(gyro_unit, axes, options.threads);
   read.keep_accel = false;  // the calibration uses the gyro only, as the CLI's does
+  read.float32_gyro = true;  // and the rates in float32, as the CLI's holds them
   std::optional<CalibrationResult> result;
   {
     py::gil_scoped_release release;

@@ -55,7 +55,8 @@ struct CsvColumnChoice {
 // How to read a device's file: everything that decides which numbers a recording holds.
 // OUT.json records these fields under "input" (time_unit, rate_hz, ...), so that a later
 // run (`calibrate --options-from`, `apply`) reads the file the same way; threads and
-// keep_accel cannot change a sample and are not recorded.
+// keep_accel cannot change a sample and are not recorded, nor is float32_gyro, which
+// each command sets for itself.
 struct CsvReadOptions {
   // Unit of the gx,gy,gz columns (--gyro-unit). Default: rad/s (DESIGN.md).
   GyroUnit gyro_unit = GyroUnit::kRadPerSecond;
@@ -87,6 +88,12 @@ struct CsvReadOptions {
   // either way; `grid` and `calibrate` use the gyro only and drop them (about 120 MB of
   // memory on a 14 h day).
   bool keep_accel = true;
+  // Whether the rates are kept in float32 (Recording::gyro_f32_rad_s, read with
+  // Recording::Gyro) rather than double: half the memory of the gyro (a 7-day recording
+  // at 100 Hz: 1.45 GB -> 0.73 GB), at a relative rounding of at most 6e-8 per rate.
+  // `grid` and `calibrate` read so; `apply` and the Python module keep every digit.
+  // Default: false.
+  bool float32_gyro = false;
 
   // Throws UsageError naming the flag (--rate) for a value the reader cannot use.
   void Validate() const;

@@ -20,8 +20,15 @@ struct Recording {
   // time, read exactly, so that epoch times keep every digit (0 for files without a
   // time column, and for recordings not read from a file).
   std::int64_t t_origin_ns = 0;
-  // Angular rate in the sensor frame, rad/s, one per sample.
+  // Angular rate in the sensor frame, rad/s, one per sample. Empty when the recording
+  // holds its rates in float32 instead (gyro_f32_rad_s): read them with Gyro(k).
   std::vector<Eigen::Vector3d> gyro_rad_s;
+  // The same rates stored as float32, 12 bytes a sample instead of 24 (the CSV reader's
+  // CsvReadOptions::float32_gyro, which `grid` and `calibrate` use: a week at 100 Hz is
+  // 60 million samples). Each is the double rate rounded once (relative error below
+  // 6e-8, far below any gyro's noise); all arithmetic on it stays in double. Empty when
+  // gyro_rad_s holds the rates.
+  std::vector<Eigen::Vector3f> gyro_f32_rad_s;
   // Specific force in the sensor frame, m/s^2. Empty when the file had no accelerometer.
   std::vector<Eigen::Vector3d> accel_m_s2;
   // Where the samples came from (a path, or a scenario name), for messages and reports.
@@ -29,6 +36,10 @@ struct Recording {
 
   std::size_t size() const { return t_s.size(); }
   bool has_accel() const { return !accel_m_s2.empty(); }
+  // Sample k's angular rate, rad/s, from whichever of the two holds the rates.
+  Eigen::Vector3d Gyro(std::size_t k) const {
+    return gyro_f32_rad_s.empty() ? gyro_rad_s[k] : gyro_f32_rad_s[k].cast<double>();
+  }
 };
 
 // Which recording a result was made from, as OUT.json's "input" records it, so that a

@@ -20,8 +20,9 @@ struct SampleArrays {
   const double* accel_m_s2 = nullptr;
 };
 
-// The recording in the sensor frame, gyro in rad/s; the accelerometer is checked either
-// way and kept when options.keep_accel (threads is not used). Throws InputError naming
+// The recording in the sensor frame, gyro in rad/s (in float32 when options.float32_gyro,
+// rounded once as the CSV reader rounds); the accelerometer is checked either way and kept
+// when options.keep_accel (threads is not used). Throws InputError naming
 // `name` and the sample ("t_s[57] = 0.98 goes back from t_s[56] = 0.99") for a value that
 // is not finite, a time that does not increase, or a gyro rate that no body-worn gyro
 // measures (deg/s given as rad/s).

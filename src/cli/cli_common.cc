@@ -120,12 +120,18 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
   CsvReadOptions file_axes = read;
   file_axes.axes = AxisMapping();
   file_axes.keep_accel = true;  // gravity tells the leg axis
+  file_axes.float32_gyro = false;  // rotated first, then rounded once as the reader does
   Recording recording = ReadRecordingCsv(input.path, file_axes, report);
   const internal::AxisDetection detection = internal::DetectAxes(recording);
   read.axes = AxisMapping::Parse(detection.spec);
   for (auto& w : recording.gyro_rad_s) w = detection.sensor_from_file * w;
   for (auto& a : recording.accel_m_s2) a = detection.sensor_from_file * a;
-  if (!read.keep_accel) recording.accel_m_s2.clear();
+  if (!read.keep_accel) recording.accel_m_s2 = {};
+  if (read.float32_gyro) {
+    recording.gyro_f32_rad_s.reserve(recording.gyro_rad_s.size());
+    for (const auto& w : recording.gyro_rad_s) recording.gyro_f32_rad_s.push_back(w.cast<float>());
+    recording.gyro_rad_s = {};
+  }
   if (!quiet) {
     std::printf("axes auto: --axes=%s (leg axis from %s, alignment %.2f; flexion axis %.2f "
                 "of the walking rate; swing skewness %.2f)\n",

@@ -133,6 +133,7 @@ struct CalibrateCommand {
                                       ? input.ReadOptions(options.threads)
                                       : input.ReadOptionsOver(recorded_read, options.threads);
     read_options.keep_accel = false;  // the calibration reads the gyro only
+    read_options.float32_gyro = true;  // half the memory (csv_reader.h)
     // --verbose prints Ceres' log on stdout, which a progress line would garble.
     Progress progress(quiet || options.verbose);
     progress.Step(0, 4, "reading " + input.path);

@@ -58,6 +58,7 @@ struct GridCommand {
     progress.Step(0, 3, "reading " + input.path);
     CsvReadOptions read_options = input.ReadOptions(threads);
     read_options.keep_accel = false;  // the grid reads the gyro only
+    read_options.float32_gyro = true;  // half the memory (csv_reader.h)
     CsvReadReport read_report;
     Warnings warnings;
     const Recording recording = ReadInput(input, read_options, &read_report, false, warnings);

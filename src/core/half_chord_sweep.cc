@@ -125,7 +125,7 @@ void HalfChordSweep::Assign(const Recording &recording, const Window &window,
   series_exact_ = true;
   for (std::size_t i = 0; i < step_count_; ++i) {
     const std::size_t k = window.first_step + i;
-    const StepHalfChord step = MakeStepHalfChord(recording.gyro_rad_s[k] - bias_rad_s,
+    const StepHalfChord step = MakeStepHalfChord(recording.Gyro(k) - bias_rad_s,
                                                  recording.t_s[k + 1] - recording.t_s[k]);
     vx_[i] = step.vx;
     vz_[i] = step.vz;

@@ -66,7 +66,7 @@ double WindowStlRad(const Recording& recording, const Window& window, double the
   double stl_rad = 0.0;
   for (std::size_t k = window.first_step; k < window.end_step; ++k) {
     const double dt_s = recording.t_s[k + 1] - recording.t_s[k];
-    stl_rad += StepArcRad(u, recording.gyro_rad_s[k] - bias_rad_s, dt_s);
+    stl_rad += StepArcRad(u, recording.Gyro(k) - bias_rad_s, dt_s);
   }
   return stl_rad;
 }
@@ -102,7 +102,7 @@ double WindowStlByAttitudeTrackingRad(const Recording& recording, const Window& 
   double stl_rad = 0.0;
   for (std::size_t k = window.first_step; k < window.end_step; ++k) {
     const double dt_s = recording.t_s[k + 1] - recording.t_s[k];
-    world_from_sensor = world_from_sensor * ExpSO3((recording.gyro_rad_s[k] - bias_rad_s) * dt_s);
+    world_from_sensor = world_from_sensor * ExpSO3((recording.Gyro(k) - bias_rad_s) * dt_s);
     Reorthonormalize(world_from_sensor);
     const Eigen::Vector3d current = corrected_z(world_from_sensor);
     stl_rad += AngleBetween(previous, current);

@@ -57,8 +57,8 @@ void SumBlocks(const Recording& r, Sums& still, Sums& walking) {
     double rate_sum = 0.0, rate2_sum = 0.0;
     Eigen::Vector3d accel_sum = Eigen::Vector3d::Zero(), accel2_sum = Eigen::Vector3d::Zero();
     for (std::size_t k = begin; k < end; ++k) {
-      rate_sum += r.gyro_rad_s[k].norm();
-      rate2_sum += r.gyro_rad_s[k].squaredNorm();
+      rate_sum += r.Gyro(k).norm();
+      rate2_sum += r.Gyro(k).squaredNorm();
       if (has_accel) {
         accel_sum += r.accel_m_s2[k];
         accel2_sum += r.accel_m_s2[k].cwiseAbs2();
@@ -77,7 +77,7 @@ void SumBlocks(const Recording& r, Sums& still, Sums& walking) {
     sums.accel += accel_sum;
     if (!is_walking) return;
     for (std::size_t k = begin; k < end; ++k) {
-      const Eigen::Vector3d& w = r.gyro_rad_s[k];
+      const Eigen::Vector3d w = r.Gyro(k);
       sums.rate_outer += w * w.transpose();
       sums.rate2 += w.cwiseAbs2();
       sums.rate3 += w.cwiseAbs2().cwiseProduct(w);

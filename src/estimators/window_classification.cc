@@ -22,14 +22,14 @@ WindowFeature ComputeWindowFeature(const Recording& recording, const Window& win
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (std::size_t k = window.first_step; k < window.end_step; ++k) {
     const double dt_s = recording.t_s[k + 1] - recording.t_s[k];
-    sum += dt_s * recording.gyro_rad_s[k];
+    sum += dt_s * recording.Gyro(k);
     duration_s += dt_s;
   }
   feature.mean_rate_rad_s = sum / duration_s;
   double deviation2 = 0.0;
   for (std::size_t k = window.first_step; k < window.end_step; ++k) {
     const double dt_s = recording.t_s[k + 1] - recording.t_s[k];
-    deviation2 += dt_s * (recording.gyro_rad_s[k] - feature.mean_rate_rad_s).squaredNorm();
+    deviation2 += dt_s * (recording.Gyro(k) - feature.mean_rate_rad_s).squaredNorm();
   }
   feature.spread_rad_s = std::sqrt(deviation2 / duration_s);
   return feature;
@@ -40,13 +40,13 @@ std::vector<bool> FindSaturatedWindows(const Recording& recording, const Segment
   std::vector<bool> clipped(n, false);
   for (int axis = 0; axis < 3; ++axis) {
     double rail = 0.0;
-    for (const auto& g : recording.gyro_rad_s) rail = std::max(rail, std::abs(g[axis]));
+    for (std::size_t k = 0; k < n; ++k) rail = std::max(rail, std::abs(recording.Gyro(k)[axis]));
     if (rail < kMinRailRadS) continue;
     std::size_t run_start = 0;
     for (std::size_t k = 1; k <= n; ++k) {
-      const bool continues = k < n && recording.gyro_rad_s[k][axis] == recording.gyro_rad_s[run_start][axis];
+      const bool continues = k < n && recording.Gyro(k)[axis] == recording.Gyro(run_start)[axis];
       if (continues) continue;
-      const bool at_rail = std::abs(recording.gyro_rad_s[run_start][axis]) >= 0.99 * rail;
+      const bool at_rail = std::abs(recording.Gyro(run_start)[axis]) >= 0.99 * rail;
       if (at_rail && k - run_start >= static_cast<std::size_t>(kClipRunSamples)) {
         for (std::size_t j = run_start; j < k; ++j) clipped[j] = true;
       }

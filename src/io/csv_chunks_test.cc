@@ -108,6 +108,33 @@ TEST(CsvReaderChunkTest, DroppedRowsInEveryChunkCloseUpTheSameForAnyThreadCount)
   }
 }
 
+TEST(CsvReaderChunkTest, AFloat32GyroIsTheDoubleReadRoundedOnceForAnyThreadCount) {
+  // grid and calibrate read the rates into float32 (CsvReadOptions::float32_gyro): the
+  // same rows, times and order as the double read, each rate that read rounded to float,
+  // also where dropped rows move a chunk's rows down.
+  std::string text = LargeFile();
+  const std::size_t lines[] = {2, 1000, 133334, kLargeRows + 1};
+  for (const std::size_t line : lines) text.replace(LineOffset(text, line) + kTWidth, 7, "    nan");
+  CsvReadOptions options = WithThreads(1);
+  options.nonfinite = NonFinitePolicy::kDrop;
+  const Recording exact = ParseRecordingCsv(text, "large.csv", options);
+  for (int threads : {1, 2, 3}) {
+    options.threads = threads;
+    options.float32_gyro = true;
+    const Recording compact = ParseRecordingCsv(text, "large.csv", options);
+    EXPECT_TRUE(compact.gyro_rad_s.empty());
+    ASSERT_EQ(compact.gyro_f32_rad_s.size(), exact.size()) << threads << " threads";
+    EXPECT_EQ(compact.t_s, exact.t_s) << threads << " threads";
+    EXPECT_EQ(compact.accel_m_s2, exact.accel_m_s2) << threads << " threads";
+    for (std::size_t k = 0; k < exact.size(); ++k) {
+      ASSERT_EQ(compact.gyro_f32_rad_s[k], exact.gyro_rad_s[k].cast<float>()) << k;
+      ASSERT_EQ(compact.Gyro(k), exact.gyro_rad_s[k].cast<float>().cast<double>()) << k;
+      ASSERT_LE((compact.Gyro(k) - exact.Gyro(k)).cwiseAbs().maxCoeff(),
+                6e-8 * exact.gyro_rad_s[k].cwiseAbs().maxCoeff()) << k;
+    }
+  }
+}
+
 TEST(CsvReaderChunkTest, ALargeFileReadFromDiskEqualsTheTextInMemory) {
   // From disk the chunks are mapped a stretch at a time and handed back once parsed.
   const std::string& text = LargeFile();

@@ -65,6 +65,7 @@ void MoveRowsDown(Recording& recording, std::size_t from, std::size_t count, std
   };
   move(recording.t_s);
   move(recording.gyro_rad_s);
+  move(recording.gyro_f32_rad_s);
   move(recording.accel_m_s2);
 }
 
@@ -99,10 +100,16 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   Recording recording;
   recording.source = name;
   ResizeLarge(recording.t_s, row_capacity);
-  ResizeLarge(recording.gyro_rad_s, row_capacity);
+  if (options.float32_gyro) {
+    ResizeLarge(recording.gyro_f32_rad_s, row_capacity);
+  } else {
+    ResizeLarge(recording.gyro_rad_s, row_capacity);
+  }
   const bool keep_accel = columns.has_accel && options.keep_accel;
   if (keep_accel) ResizeLarge(recording.accel_m_s2, row_capacity);
-  const RowDestination out{recording.t_s.data(), recording.gyro_rad_s.data(),
+  const RowDestination out{recording.t_s.data(),
+                           options.float32_gyro ? nullptr : recording.gyro_rad_s.data(),
+                           options.float32_gyro ? recording.gyro_f32_rad_s.data() : nullptr,
                            keep_accel ? recording.accel_m_s2.data() : nullptr};
 
   recording.t_origin_ns = FindTimeOrigin(text, data_begin, columns, options);
@@ -161,7 +168,11 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   CheckGyroPlausible(name, options.gyro_unit, largest);
   recording.t_s.resize(row_count);
   if (options.rate_hz == 0.0) CheckSampleIntervalPlausible(name, options.time_unit, recording.t_s);
-  recording.gyro_rad_s.resize(row_count);
+  if (options.float32_gyro) {
+    recording.gyro_f32_rad_s.resize(row_count);
+  } else {
+    recording.gyro_rad_s.resize(row_count);
+  }
   if (keep_accel) recording.accel_m_s2.resize(row_count);
   return recording;
 }

@@ -27,11 +27,12 @@ namespace shankcal::internal::csv {
 // The refusal spells the bound out as "+-4e9 s": change both together.
 inline constexpr double kMaxAbsTimeS = 4e9;
 
-// Where a chunk of rows goes: row r is t_s[r], gyro_rad_s[r] and, with accelerometer
-// columns, accel_m_s2[r].
+// Where a chunk of rows goes: row r is t_s[r], gyro_rad_s[r] (or, for a float32 gyro,
+// gyro_f32_rad_s[r]) and, with accelerometer columns, accel_m_s2[r].
 struct RowDestination {
   double* t_s;
-  Eigen::Vector3d* gyro_rad_s;
+  Eigen::Vector3d* gyro_rad_s;      // null for a float32 gyro
+  Eigen::Vector3f* gyro_f32_rad_s;  // null for a double gyro
   Eigen::Vector3d* accel_m_s2;  // null without accelerometer columns
 };
 

@@ -107,9 +107,19 @@ Recording RecordingFromArrays(const std::string& name, const SampleArrays& sampl
     internal::csv::TimeValueToNs(samples.t_s[k], internal::csv::NsDigits(TimeUnit::kSeconds), &t_ns);
     internal::csv::SecondsFromOrigin(t_ns, 0, &recording.t_s[k]);
   }
-  recording.gyro_rad_s.resize(samples.count);
+  if (options.float32_gyro) {
+    recording.gyro_f32_rad_s.resize(samples.count);
+  } else {
+    recording.gyro_rad_s.resize(samples.count);
+  }
   for (std::size_t k = 0; k < samples.count; ++k) {
-    recording.gyro_rad_s[k] = gyro_rad_s_from_file * Eigen::Vector3d::Map(samples.gyro + 3 * k);
+    const Eigen::Vector3d gyro_rad_s =
+        gyro_rad_s_from_file * Eigen::Vector3d::Map(samples.gyro + 3 * k);
+    if (options.float32_gyro) {
+      recording.gyro_f32_rad_s[k] = gyro_rad_s.cast<float>();
+    } else {
+      recording.gyro_rad_s[k] = gyro_rad_s;
+    }
   }
   if (samples.accel_m_s2 != nullptr && options.keep_accel) {
     recording.accel_m_s2.resize(samples.count);

@@ -72,6 +72,23 @@ TEST(RecordingFromArrays, GivesTheCsvReadersRecordingForTheSameNumbers) {
   }
 }
 
+TEST(RecordingFromArrays, AFloat32GyroIsTheCsvReadersFloat32Gyro) {
+  // The Python module's grid and calibrate hold the rates as the CLI's do.
+  const Arrays a = Swing(300);
+  CsvReadOptions options;
+  options.axes = AxisMapping::Parse("-z,y,x");
+  options.gyro_unit = GyroUnit::kDegPerSecond;
+  options.float32_gyro = true;
+  const Recording from_file = ParseRecordingCsv(a.Csv(), "rec.csv", options);
+  const Recording from_arrays = RecordingFromArrays("arrays", a.View(), options);
+  EXPECT_TRUE(from_arrays.gyro_rad_s.empty());
+  EXPECT_EQ(from_arrays.t_s, from_file.t_s);
+  ASSERT_EQ(from_arrays.gyro_f32_rad_s.size(), from_file.size());
+  for (std::size_t k = 0; k < from_file.size(); ++k) {
+    ASSERT_EQ(from_arrays.gyro_f32_rad_s[k], from_file.gyro_f32_rad_s[k]) << k;
+  }
+}
+
 TEST(RecordingFromArrays, DropsTheAccelerometerWhenNotKeptAndHasNoneWithoutIt) {
   const Arrays a = Swing(10);
   CsvReadOptions options;

@@ -25,7 +25,7 @@ void WriteRecordingCsv(const std::string& path, const Recording& recording) {
   for (std::size_t k = 0; k < recording.size(); ++k) {
     row.clear();
     AppendFixed(row, recording.t_s[k], 5);
-    AppendVector(row, recording.gyro_rad_s[k], 7);
+    AppendVector(row, recording.Gyro(k), 7);
     if (recording.has_accel()) AppendVector(row, recording.accel_m_s2[k], 5);
     row.push_back('\n');
     file.Write(row);

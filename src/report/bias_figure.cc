@@ -27,7 +27,7 @@ std::vector<std::vector<std::pair<double, double>>> RestMeansDegS(const ReportDa
     const Window& window = d.segmentation.windows[w];
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (std::size_t k = window.first_step; k < window.end_step; ++k)
-      sum += d.recording.gyro_rad_s[k];
+      sum += d.recording.Gyro(k);
     const Eigen::Vector3d mean_deg_s =
         sum / static_cast<double>(std::max<std::size_t>(1, window.step_count())) * kRadToDeg;
     const int bin = static_cast<int>(

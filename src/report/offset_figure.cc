@@ -160,9 +160,9 @@ Envelope RateEnvelope(const ReportData& d, int columns) {
           auto k = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t0) - t.begin());
           double lo = 1e300, hi = -1e300;
           for (; k < t.size() && t[k] < t1; ++k) {
-            double rate_rad_s = d.recording.gyro_rad_s[k].z();
+            double rate_rad_s = d.recording.Gyro(k).z();
             if (observable) {
-              rate_rad_s = (d.recording.gyro_rad_s[k] - d.result.BiasRadS(t[k]))
+              rate_rad_s = (d.recording.Gyro(k) - d.result.BiasRadS(t[k]))
                                .dot(FlexionAxis(d.result.OffsetDeg(t[k]) * kDegToRad));
             }
             lo = std::min(lo, rate_rad_s * kRadToDeg);

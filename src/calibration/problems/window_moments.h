@@ -51,15 +51,15 @@ inline WindowMoments ReweightedMoments(const Recording& recording, const Window&
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
   double stl = 0.0;
   // Moments about the window's first rate keep the scatter free of cancellation.
-  const Eigen::Vector3d pivot = recording.gyro_rad_s[window.first_step];
+  const Eigen::Vector3d pivot = recording.Gyro(window.first_step);
   for (std::size_t k = window.first_step; k < window.end_step; ++k) {
     const double dt_s = recording.t_s[k + 1] - recording.t_s[k];
-    const Eigen::Vector3d rate = recording.gyro_rad_s[k] - bias_rad_s;
+    const Eigen::Vector3d rate = recording.Gyro(k) - bias_rad_s;
     const double x0 = rate.squaredNorm() - std::pow(rate.dot(u), 2);
     const double root = std::sqrt(std::max(0.0, x0) + eps2);
     stl += dt_s * (root - epsilon_rad_s);
     const double weight = dt_s / (2.0 * root);
-    const Eigen::Vector3d centred = recording.gyro_rad_s[k] - pivot;
+    const Eigen::Vector3d centred = recording.Gyro(k) - pivot;
     m0 += weight;
     first += weight * centred;
     second.noalias() += weight * centred * centred.transpose();
