@@ -94,6 +94,7 @@ ParameterLayout::ParameterLayout(const Segmentation& segmentation,
 
   bias = MakeBiasState(segmentation, options);
 
+  links.reserve(informative.size());  // grown by doubling, a week's links held 1.5x their size
   for (std::size_t w : informative) {
     WindowLink link;
     link.window = w;

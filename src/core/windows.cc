@@ -71,6 +71,12 @@ Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOpti
     is_open = false;
   };
 
+  // At most one window per grid cell (and one more per gap that splits a cell), and never
+  // more than the steps: reserved, rather than grown by doubling (a week's 604800 windows
+  // held 34 MB for their 19).
+  const double cells = std::floor((t_s.back() - t0_s) / options.length_s) + 2.0;
+  result.windows.reserve(
+      static_cast<std::size_t>(std::min(cells, static_cast<double>(t_s.size() - 1))));
   const std::size_t step_count = t_s.size() - 1;
   for (std::size_t k = 0; k < step_count; ++k) {
     const double dt_s = t_s[k + 1] - t_s[k];
@@ -91,6 +97,9 @@ Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOpti
     open.end_step = k + 1;
   }
   close();
+  if (result.windows.capacity() > result.windows.size() + result.windows.size() / 8) {
+    result.windows.shrink_to_fit();  // sparse recordings: cells without samples
+  }
   return result;
 }
 
