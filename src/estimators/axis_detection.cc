@@ -69,8 +69,8 @@ void SumBlocks(const Recording& r, Sums& still, Sums& walking) {
     double rate_sum = 0.0, rate2_sum = 0.0;
     Eigen::Vector3d accel_sum = Eigen::Vector3d::Zero(), accel2_sum = Eigen::Vector3d::Zero();
     for (std::size_t k = begin; k < end; ++k) {
-      rate_sum += r.gyro_rad_s[k].norm();
-      rate2_sum += r.gyro_rad_s[k].squaredNorm();
+      rate_sum += r.Gyro(k).norm();
+      rate2_sum += r.Gyro(k).squaredNorm();
       if (has_accel) {
         accel_sum += r.accel_m_s2[k];
         accel2_sum += r.accel_m_s2[k].cwiseAbs2();
@@ -89,7 +89,7 @@ void SumBlocks(const Recording& r, Sums& still, Sums& walking) {
     sums.accel += accel_sum;
     if (!is_walking) return;
     for (std::size_t k = begin; k < end; ++k) {
-      const Eigen::Vector3d& w = r.gyro_rad_s[k];
+      const Eigen::Vector3d w = r.Gyro(k);
       sums.rate_outer += w * w.transpose();
       sums.rate2 += w.cwiseAbs2();
       sums.rate3 += w.cwiseAbs2().cwiseProduct(w);
@@ -248,7 +248,7 @@ SwingEvidence SwingAboutFlexionAxis(const Recording& r, const Calibration& calib
     const double n = static_cast<double>(end - begin);
     if (n < 2.0) return;
     double rate2_sum = 0.0;
-    for (std::size_t k = begin; k < end; ++k) rate2_sum += r.gyro_rad_s[k].squaredNorm();
+    for (std::size_t k = begin; k < end; ++k) rate2_sum += r.Gyro(k).squaredNorm();
     if (!(std::sqrt(rate2_sum / n) > kWalkingRmsRateDegS * kDegToRad)) return;
     // The offset and the bias change slowly: one value per block.
     const double t_s = 0.5 * (r.t_s[begin] + r.t_s[end - 1]);
@@ -256,7 +256,7 @@ SwingEvidence SwingAboutFlexionAxis(const Recording& r, const Calibration& calib
         TiltedFlexionAxis(calibration.OffsetDeg(t_s) * kDegToRad, tilt_rad);
     const Eigen::Vector3d bias = calibration.BiasRadS(t_s);
     for (std::size_t k = begin; k < end; ++k) {
-      const double rate = (r.gyro_rad_s[k] - bias).dot(u);
+      const double rate = (r.Gyro(k) - bias).dot(u);
       m2 += rate * rate;
       m3 += rate * rate * rate;
     }

@@ -28,7 +28,7 @@ Recording ApplyCalibration(const Recording& sensor_recording, const CalibrationF
     if (t_s > calibration.t_end_s()) ++counts.samples_after_span;
     const Eigen::Matrix3d leg_from_sensor = calibration.LegFromSensor(t_s);
     leg.gyro_rad_s[k] =
-        leg_from_sensor * (sensor_recording.gyro_rad_s[k] - calibration.BiasRadS(t_s));
+        leg_from_sensor * (sensor_recording.Gyro(k) - calibration.BiasRadS(t_s));
     if (sensor_recording.has_accel()) {
       leg.accel_m_s2[k] = leg_from_sensor * sensor_recording.accel_m_s2[k];
     }
