@@ -11,6 +11,7 @@
 #include "shankcal/grid_search.h"
 #include "shankcal/simulator.h"
 #include "shankcal/stl.h"
+#include "testing/simulated_days.h"
 
 namespace shankcal {
 namespace {
@@ -68,14 +69,7 @@ Eigen::Vector3d MeanTruthBias(const SimulationTruth& truth) {
 
 // Half an hour of daily life with a 5-degree drift, simulated once for several tests.
 const Simulation& HalfHourDay() {
-  static const Simulation simulation = [] {
-    GaitScenario scenario;
-    scenario.name = "half hour";
-    scenario.hours = 0.5;
-    scenario.offset_initial_deg = 9.0;
-    scenario.offset_drift_deg_per_h = 10.0;
-    return SimulateGait(scenario, 20261213);
-  }();
+  static const Simulation simulation = shankcal::testing::SimulateHalfHourDay(20261213);
   return simulation;
 }
 

@@ -10,6 +10,7 @@
 #include "shankcal/angles.h"
 #include "shankcal/calibration.h"
 #include "shankcal/simulator.h"
+#include "testing/simulated_days.h"
 
 namespace shankcal {
 namespace {
@@ -18,14 +19,7 @@ constexpr double kTiltDeg = 8.0;
 
 // Half an hour of daily life with a 5-degree drift (as calibration_test.cc's).
 const Simulation& HalfHourDay() {
-  static const Simulation simulation = [] {
-    GaitScenario scenario;
-    scenario.name = "half hour";
-    scenario.hours = 0.5;
-    scenario.offset_initial_deg = 9.0;
-    scenario.offset_drift_deg_per_h = 10.0;
-    return SimulateGait(scenario, 20261216);
-  }();
+  static const Simulation simulation = shankcal::testing::SimulateHalfHourDay(20261216);
   return simulation;
 }
 
