@@ -23,8 +23,7 @@ using Trig = std::array<double, 4>;
 
 Trig Coefficients(const problems::WindowMoments& moments, const Eigen::Vector3d& bias,
                   double theta_rad) {
-  const Eigen::Vector3d offset = bias - moments.mean_rate_rad_s;
-  const Eigen::Matrix3d c = moments.scatter + moments.m0 * offset * offset.transpose();
+  const Eigen::Matrix3d c = problems::BoundMatrix(moments, bias);
   const double s = std::sin(theta_rad), k = std::cos(theta_rad);
   return {2.0 * s * k * c(0, 1), 2.0 * s * k * c(0, 2), k * k * c(1, 2),
           0.5 * k * k * (c(2, 2) - c(1, 1))};

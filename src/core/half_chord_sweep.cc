@@ -167,23 +167,27 @@ SumFunction ChooseSeriesSum() { return SumArcsScalar; }
 
 #endif
 
-// Two angles by the single-angle path, one after the other.
+// Two angles by the single-angle path `sum`, one after the other.
+void SumPairWith(SumFunction sum, const double *vx, const double *vz, const double *v_norm2,
+                 std::size_t padded_count, const double sin_theta[2], const double cos_theta[2],
+                 double sum_rad[2]) {
+  for (int a = 0; a < 2; ++a) {
+    sum_rad[a] = sum(vx, vz, v_norm2, padded_count, sin_theta[a], cos_theta[a]);
+  }
+}
+
 template <SumFunction sum>
 void SumPairBySingles(const double *vx, const double *vz, const double *v_norm2,
                       std::size_t padded_count, const double sin_theta[2],
                       const double cos_theta[2], double sum_rad[2]) {
-  for (int a = 0; a < 2; ++a) {
-    sum_rad[a] = sum(vx, vz, v_norm2, padded_count, sin_theta[a], cos_theta[a]);
-  }
+  SumPairWith(sum, vx, vz, v_norm2, padded_count, sin_theta, cos_theta, sum_rad);
 }
 
 void SumSeriesPairBySingles(const double *vx, const double *vz, const double *v_norm2,
                             std::size_t padded_count, const double sin_theta[2],
                             const double cos_theta[2], double sum_rad[2]) {
   static const SumFunction series_sum = ChooseSeriesSum();
-  for (int a = 0; a < 2; ++a) {
-    sum_rad[a] = series_sum(vx, vz, v_norm2, padded_count, sin_theta[a], cos_theta[a]);
-  }
+  SumPairWith(series_sum, vx, vz, v_norm2, padded_count, sin_theta, cos_theta, sum_rad);
 }
 
 PairSumFunction ChooseSeriesPairSum() {

@@ -59,12 +59,13 @@ inline WindowMoments ReweightedMoments(const Recording& recording, const Window&
   const Eigen::Vector3d pivot = recording.Gyro(window.first_step);
   for (std::size_t k = window.first_step; k < window.end_step; ++k) {
     const double dt_s = recording.t_s[k + 1] - recording.t_s[k];
-    const Eigen::Vector3d rate = recording.Gyro(k) - bias_rad_s;
+    const Eigen::Vector3d gyro_rad_s = recording.Gyro(k);  // once: it may be a float32 cast
+    const Eigen::Vector3d rate = gyro_rad_s - bias_rad_s;
     const double x0 = rate.squaredNorm() - std::pow(rate.dot(u), 2);
     const double root = std::sqrt(std::max(0.0, x0) + eps2);
     stl += dt_s * (root - epsilon_rad_s);
     const double weight = dt_s / (2.0 * root);
-    const Eigen::Vector3d centred = recording.Gyro(k) - pivot;
+    const Eigen::Vector3d centred = gyro_rad_s - pivot;
     m0 += weight;
     first += weight * centred;
     second.noalias() += weight * centred * centred.transpose();
@@ -94,10 +95,15 @@ struct WindowAxisFit {
   double theta_rad = 0.0;
   double curvature = 0.0;  // d^2 bound / d theta^2 at theta*
 };
+// C(b) = C0 + m0 (b - m)(b - m)^T, the bound's matrix at bias b.
+inline Eigen::Matrix3d BoundMatrix(const WindowMoments& moments, const Eigen::Vector3d& bias) {
+  const Eigen::Vector3d offset = bias - moments.mean_rate_rad_s;
+  return moments.scatter + moments.m0 * offset * offset.transpose();
+}
+
 inline WindowAxisFit FitWindowAxis(const WindowMoments& moments, const Eigen::Vector3d& bias,
                                    double tilt_rad = 0.0) {
-  const Eigen::Vector3d offset = bias - moments.mean_rate_rad_s;
-  Eigen::Matrix3d c = moments.scatter + moments.m0 * offset * offset.transpose();
+  Eigen::Matrix3d c = BoundMatrix(moments, bias);
   if (tilt_rad != 0.0) {
     const Eigen::Matrix3d t =
         Eigen::AngleAxisd(-tilt_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
