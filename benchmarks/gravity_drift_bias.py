@@ -1,0 +1,196 @@
+"""Can the accelerometer measure the gyro bias in motion on a shank? A measurement, not a
+part of shankcal: it decided that `calibrate` does not take the bias from gravity in motion.
+
+usage: gravity_drift_bias.py SHANKCAL [--realdata DIR] [--span 8] [--only NAME ...]
+
+The idea (issue 11, item 1; VQF's motion bias estimation works on the same principle):
+integrate the gyro, minus a bias b, into an orientation chain, and use gravity as the
+reference that the chain must keep. Over a span of T seconds the mean specific force is
+gravity plus (v_end - v_start) / T, so each T-second span's mean, expressed in the frame of
+its middle sample, gives the gravity direction there to about |dv| / (g T). Two consecutive
+spans i and j must then agree: g_i = R_ij(b) g_j, where R_ij is the chain's rotation from
+j's middle sample to i's. To first order in db, R_ij(b + db) g_j = R_ij g_j +
+R_ij [g_j]x A_ij db with A_ij = sum_k R_jk dt_k (the standard preintegration Jacobian), so
+the pairs give a linear least-squares problem in b, solved with Huber weights on the
+pairs' misfits, relinearised three times. It informs the bias across gravity (the
+sensor's x and z on a shank); along the shank (y) it is weak.
+
+Measured (8 s spans, at 5d2220a): on both simulated gaits (straight_walk.json, gait models
+a and b), which have no gyro error beyond bias and white noise, it recovers x to 0.06 and
+0.13 deg/s and z to 0.01 and 0.02, with pair misfits of 0.45-0.53 deg. On the real shin
+recordings, with the rest cut out (the real-data benchmark's part 2), it misses the
+recording's own still-window mean on x by 0.3-1.7 deg/s on NCSU and 1.9-4.1 on HuGaDB (z:
+0.02-0.32 and 1.0-2.7), at |error / sigma| up to 7.5 and 18.6, with pair misfits of
+2.3-4.3 deg; with 16 s spans the misfits grow (s001_01 3.5 -> 4.9 deg), where a velocity
+error would halve: the real chain drifts by more than any constant bias explains (gyro
+scale and g-sensitivity, the integration of 40 Hz swings; trapezoidal rates with a coning
+term changed nothing). RealWorld's irregular timing leaves no span pairs. That is worse
+than the zero-mean prior's error on these recordings (z: 0.01-0.29 deg/s on NCSU), so
+shankcal does not use it. Prints one line per recording. Needs numpy.
+"""
+import argparse
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import realdata_benchmark as rb  # noqa: E402  (the recordings' axes and still windows)
+
+
+def quat_mul(q, r):
+    w1, x1, y1, z1 = q
+    w2, x2, y2, z2 = r
+    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+
+
+def quat_exp(v):
+    angle = np.linalg.norm(v)
+    if angle < 1e-12:
+        return np.array([1.0, 0.5 * v[0], 0.5 * v[1], 0.5 * v[2]])
+    s = math.sin(angle / 2) / angle
+    return np.array([math.cos(angle / 2), s * v[0], s * v[1], s * v[2]])
+
+
+def quat_to_matrix(q):
+    w, x, y, z = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def skew(v):
+    return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+
+
+def integrate(t, gyro_rad_s, bias_rad_s):
+    """chain_from_sample[k] (the chain frame from sample k's), the running sum of
+    chain_from_sample * dt, and the chain each sample is in (a new one after a gap)."""
+    n = len(t)
+    dt = np.diff(t)
+    gap_s = 3 * np.median(dt)
+    chain_from_sample = np.zeros((n, 3, 3))
+    running = np.zeros((n, 3, 3))
+    chain = np.zeros(n, int)
+    q, s, c = np.array([1.0, 0, 0, 0]), np.zeros((3, 3)), 0
+    for k in range(n):
+        chain_from_sample[k], running[k], chain[k] = quat_to_matrix(q), s, c
+        if k + 1 == n:
+            break
+        if dt[k] > gap_s:
+            c, q, s = c + 1, np.array([1.0, 0, 0, 0]), np.zeros((3, 3))
+            continue
+        q = quat_mul(q, quat_exp((gyro_rad_s[k] - bias_rad_s) * dt[k]))
+        q /= np.linalg.norm(q)
+        s = s + quat_to_matrix(q) * dt[k]
+    return chain_from_sample, running, chain
+
+
+def estimate(t, gyro_rad_s, accel_m_s2, gravity_m_s2, span_s, iterations=3, huber=2.5):
+    """The bias (rad/s), its model 1-sigma, the number of span pairs and their misfit
+    scale (rad)."""
+    bias = np.zeros(3)
+    n = len(t)
+    for _ in range(iterations):
+        chain_from_sample, running, chain = integrate(t, gyro_rad_s, bias)
+        spans = []  # (first, last, middle sample, gravity in the middle sample's frame)
+        k = 0
+        while k < n:
+            j = k
+            while j + 1 < n and chain[j + 1] == chain[k] and t[j + 1] - t[k] < span_s:
+                j += 1
+            if t[j] - t[k] >= 0.9 * span_s:
+                m = (k + j) // 2
+                mean_chain = np.einsum("nij,nj->ni", chain_from_sample[k:j + 1],
+                                       accel_m_s2[k:j + 1]).mean(0)
+                spans.append((k, j, m, chain_from_sample[m].T @ mean_chain))
+            k = j + 1
+        misfit, jacobian = [], []
+        for (_, last_i, i, gi), (first_j, _, j, gj) in zip(spans[:-1], spans[1:]):
+            if first_j != last_i + 1 or chain[i] != chain[j]:
+                continue
+            if max(abs(np.linalg.norm(gi) - gravity_m_s2),
+                   abs(np.linalg.norm(gj) - gravity_m_s2)) > 0.1 * gravity_m_s2:
+                continue  # a span that is not near 1 g on average: not walking or standing
+            gi, gj = gi / np.linalg.norm(gi), gj / np.linalg.norm(gj)
+            r_ij = chain_from_sample[i].T @ chain_from_sample[j]
+            a_ij = chain_from_sample[j].T @ (running[j] - running[i])
+            misfit.append(gi - r_ij @ gj)
+            jacobian.append(r_ij @ skew(gj) @ a_ij)
+        if len(misfit) < 2:
+            return None
+        r, jac = np.array(misfit), np.array(jacobian)
+        weights = np.ones(len(r))
+        for _ in range(10):
+            information = np.einsum("n,nji,njk->ik", weights, jac, jac) + 1e-9 * np.eye(3)
+            step = np.linalg.solve(information, np.einsum("n,nji,nj->i", weights, jac, r))
+            norm = np.linalg.norm(r - np.einsum("nij,j->ni", jac, step), axis=1)
+            scale = np.median(norm) / 1.1774  # the median of a 2-D Rayleigh variable
+            weights = np.minimum(1.0, huber * scale / np.maximum(norm, 1e-12))
+        bias = bias + step
+    sigma = np.sqrt(np.diag(np.linalg.inv(information))) * scale
+    return bias, sigma, len(r), scale
+
+
+def report(name, reference_rad_s, result):
+    if result is None:
+        print(f"{name:42s} fewer than 2 span pairs (dropouts or irregular timing)")
+        return
+    bias, sigma, pairs, scale = result
+    error = np.degrees(bias - reference_rad_s)
+    z = np.abs(error / np.degrees(sigma))
+    print(f"{name:42s} reference {np.degrees(reference_rad_s).round(2)} error (deg/s) "
+          f"{error.round(2)} sigma {np.degrees(sigma).round(2)} |z| x,z {z[0]:.1f},{z[2]:.1f} "
+          f"pairs {pairs} misfit {math.degrees(scale):.2f} deg", flush=True)
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("shankcal")
+    here = os.path.dirname(os.path.abspath(__file__))
+    parser.add_argument("--realdata", default=os.path.join(here, "..", "..", "shared", "realdata"))
+    parser.add_argument("--span", type=float, default=8.0, help="span length, s")
+    parser.add_argument("--only", nargs="*")
+    args = parser.parse_args(argv)
+
+    with tempfile.TemporaryDirectory() as tmp:
+        for model in ("a", "b"):
+            rec_path, truth_path = os.path.join(tmp, "rec.csv"), os.path.join(tmp, "truth.csv")
+            subprocess.run([args.shankcal, "simulate", "--scenario",
+                            os.path.join(here, "..", "datasets", "straight_walk.json"),
+                            "--gait-model", model, "--out", rec_path, "--truth", truth_path],
+                           check=True, capture_output=True)
+            d = np.genfromtxt(rec_path, delimiter=",", names=True)
+            truth = np.genfromtxt(truth_path, delimiter=",", names=True)
+            reference = np.array([truth["bx"].mean(), truth["by"].mean(), truth["bz"].mean()])
+            result = estimate(d["t"], np.stack([d["gx"], d["gy"], d["gz"]], 1),
+                              np.stack([d["ax"], d["ay"], d["az"]], 1), 9.81, args.span)
+            report(f"simulated straight walk, gait model {model}", reference, result)
+
+    for path in sorted(os.listdir(args.realdata)):
+        kind = next((k for k in rb.RECORDING_KINDS if path.startswith(k[0])), None)
+        if kind is None or not path.endswith(".csv") or path.endswith(".labels.csv"):
+            continue
+        if args.only and not any(word in path for word in args.only):
+            continue
+        rec = rb.load_recording(os.path.join(args.realdata, path), kind[2], kind[1])
+        if rec.a is None:
+            continue
+        still_ids, cells, reference = rb.still_cells(rec)
+        if reference is None:
+            print(f"{rec.name:42s} no still windows to compare with")
+            continue
+        # As the real-data benchmark's part 2: the still windows and 1 s either side cut out.
+        near = np.isin(cells, np.concatenate([still_ids - 1, still_ids, still_ids + 1]))
+        gravity = float(np.median(np.linalg.norm(rec.a[np.isin(cells, still_ids)], axis=1)))
+        keep = ~near
+        report(rec.name, reference,
+               estimate(rec.t[keep], rec.g[keep], rec.a[keep], gravity, args.span))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
