@@ -19,7 +19,7 @@ Measured (8 s spans, at 5d2220a): on both simulated gaits (straight_walk.json, g
 a and b), which have no gyro error beyond bias and white noise, it recovers x to 0.06 and
 0.13 deg/s and z to 0.01 and 0.02, with pair misfits of 0.45-0.53 deg. On the real shin
 recordings, with the rest cut out (the real-data benchmark's part 2), it misses the
-recording's own still-window mean on x by 0.3-1.7 deg/s on NCSU and 1.9-4.1 on HuGaDB (z:
+recording's own still-window mean on x by 0.3-1.7 deg/s on NCSU and 0.5-4.1 on HuGaDB (z:
 0.02-0.32 and 1.0-2.7), at a largest |error / sigma| of 3.3-7.5 and 3.3-18.6, with pair misfits of
 2.3-4.3 deg; with 16 s spans the misfits grow (s001_01 3.5 -> 4.9 deg), where a velocity
 error would halve: the real chain drifts by more than any constant bias explains (gyro
