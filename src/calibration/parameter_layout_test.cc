@@ -11,8 +11,8 @@ namespace shankcal::internal {
 namespace {
 
 // One-second windows over [0, duration_s), all informative.
-struct Fixture {
-  explicit Fixture(double duration_s) {
+struct OneSecondWindows {
+  explicit OneSecondWindows(double duration_s) {
     for (double t = 0.0; t + 1.0 <= duration_s; t += 1.0) {
       Window w;
       w.t_start_s = t;
@@ -26,7 +26,7 @@ struct Fixture {
 };
 
 TEST(ParameterLayout, BreaksTheOffsetIntoPiecesAtTheStepTimes) {
-  const Fixture f(1200.0);
+  const OneSecondWindows f(1200.0);
   CalibrationOptions options;
   const ParameterLayout layout(f.segmentation, f.informative, {400.0, 800.0}, options);
   ASSERT_EQ(layout.pieces.size(), 3u);
@@ -47,7 +47,7 @@ TEST(ParameterLayout, BreaksTheOffsetIntoPiecesAtTheStepTimes) {
 }
 
 TEST(ParameterLayout, FlattenAndAssignRoundTripEveryKnot) {
-  const Fixture f(7300.0);
+  const OneSecondWindows f(7300.0);
   CalibrationOptions options;
   ParameterLayout layout(f.segmentation, f.informative, {3000.0}, options);
   std::vector<double> values = layout.Flatten();
@@ -60,7 +60,7 @@ TEST(ParameterLayout, FlattenAndAssignRoundTripEveryKnot) {
 }
 
 TEST(ParameterLayout, AStepIsTheJumpBetweenThePiecesAtItsTime) {
-  const Fixture f(1200.0);
+  const OneSecondWindows f(1200.0);
   CalibrationOptions options;
   options.bias_model = BiasModel::kConstant;
   ParameterLayout layout(f.segmentation, f.informative, {600.0}, options);
@@ -76,7 +76,7 @@ TEST(ParameterLayout, AStepIsTheJumpBetweenThePiecesAtItsTime) {
 }
 
 TEST(ParameterLayout, PiecesAtANewStepStartFromTheirTrustedGridWindowsNotTheSmearedFit) {
-  const Fixture f(1200.0);
+  const OneSecondWindows f(1200.0);
   CalibrationOptions options;
   options.bias_model = BiasModel::kConstant;
   // The grid sees 10 degrees before t = 600 and 15 after, except for windows 700-720, 70

@@ -17,8 +17,9 @@ namespace {
 
 constexpr double kTiltDeg = 8.0;
 
-// Half an hour of daily life with a 5-degree drift (as calibration_test.cc's).
-const Simulation& HalfHourDay() {
+// Half an hour of daily life with a 5-degree drift (as calibration_test.cc's, another seed;
+// not also named HalfHourDay: scripts/sanitize.sh's unity build compiles both files as one).
+const Simulation& TiltTestDay() {
   static const Simulation simulation = shankcal::testing::SimulateHalfHourDay(20261216);
   return simulation;
 }
@@ -55,7 +56,7 @@ CalibrationOptions Options(bool estimate_tilt) {
 }
 
 TEST(Tilt, AnEightDegreeTiltIsFoundWithinHalfADegreeAndCostsTheOffsetAtMostATenth) {
-  const Simulation& simulation = HalfHourDay();
+  const Simulation& simulation = TiltTestDay();
   const CalibrationResult plain = Calibrate(simulation.recording, Options(false));
   const CalibrationResult joint = Calibrate(Tilted(simulation.recording, kTiltDeg), Options(true));
   ASSERT_TRUE(plain.offset_observable);
@@ -73,7 +74,7 @@ TEST(Tilt, AnEightDegreeTiltIsFoundWithinHalfADegreeAndCostsTheOffsetAtMostATent
 }
 
 TEST(Tilt, WithoutEstimatingItTheDiagnosticStillShowsIt) {
-  const Simulation& simulation = HalfHourDay();
+  const Simulation& simulation = TiltTestDay();
   const CalibrationResult result = Calibrate(Tilted(simulation.recording, kTiltDeg), Options(false));
   ASSERT_TRUE(result.offset_observable);
   EXPECT_FALSE(result.tilt.estimated);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "io/csv_test_support.h"
 #include "shankcal/csv_reader.h"
 #include "shankcal/errors.h"
 
@@ -25,9 +26,7 @@ bool StartsWith(const std::string& text, const std::string& prefix) {
   return text.rfind(prefix, 0) == 0;
 }
 
-bool Contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
-}
+using csv_test::Contains;
 
 TEST(AxisMappingTest, DefaultIsIdentity) {
   EXPECT_EQ(AxisMapping().sensor_from_file(), Eigen::Matrix3d::Identity());

@@ -17,6 +17,7 @@
 #include "shankcal/simulator.h"
 #include "shankcal/stl.h"
 #include "shankcal/windows.h"
+#include "testing/test_files.h"
 #include "testing/test_seed.h"
 
 namespace shankcal {
@@ -24,9 +25,7 @@ namespace {
 
 using testing::SeedFromTestName;
 
-std::string DatasetPath(const std::string& file) {
-  return std::string(SHANKCAL_SOURCE_DIR) + "/datasets/" + file;
-}
+using testing::DatasetPath;
 
 // A level walk of model B between two short rests, noise-free and bias-free unless the
 // test says otherwise.

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "shankcal/errors.h"
+#include "testing/test_files.h"
 #include "testing/test_seed.h"
 
 namespace shankcal {
@@ -23,9 +24,7 @@ namespace {
 
 using testing::SeedFromTestName;
 
-std::string DatasetPath(const std::string& file) {
-  return std::string(SHANKCAL_SOURCE_DIR) + "/datasets/" + file;
-}
+using testing::DatasetPath;
 
 GaitScenario Dataset(const std::string& file) { return LoadScenario(DatasetPath(file)); }
 

@@ -1,4 +1,4 @@
-// Files for tests: a fresh directory per test, and whole-file reads.
+// Files for tests: a fresh directory per test, whole-file reads, the bundled scenarios.
 #pragma once
 
 #include <unistd.h>
@@ -41,6 +41,11 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// datasets/FILE in the source tree (SHANKCAL_SOURCE_DIR, set for the test programs).
+inline std::string DatasetPath(const std::string& file) {
+  return std::string(SHANKCAL_SOURCE_DIR) + "/datasets/" + file;
 }
 
 }  // namespace shankcal::testing
