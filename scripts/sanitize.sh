@@ -19,10 +19,27 @@ jobs=$(nproc 2>/dev/null || echo 2)
 # then linked from the -O0 copies, and the suite took 3x as long to run as it saved in
 # compiling. No Python module: an instrumented extension does not load into Debian's
 # uninstrumented python3.
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
+#
+# A unity build (CMAKE_UNITY_BUILD: each target's files compiled in batches of 8 as one
+# translation unit) takes about half the CPU time of one file at a time (about 450 s
+# against 892 s on 2 cores): the instrumented code of the headers (Eigen, Ceres,
+# GoogleTest, nlohmann-json) is compiled once per batch instead of once per file. The
+# checks are the same: the sanitizers instrument each function alike. The price: the files
+# of one target must not give two different things one name in an anonymous namespace, or
+# this build alone fails to compile; give one of them a name of its own. Ninja, where this
+# build directory is new and ninja is installed (scripts/setup.sh installs it): unlike make
+# it compiles a target's files while the libraries it links are still being built, which
+# keeps both cores busy. Build wall time on 2 cores: make 590 s, Ninja 500 s, Ninja and
+# unity 278 s.
+generator=()
+if [ ! -f build-asan/CMakeCache.txt ] && command -v ninja >/dev/null; then
+  generator=(-G Ninja)
+fi
+cmake -S . -B build-asan "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="$flags" \
+  -DCMAKE_UNITY_BUILD=ON \
   -DSHANKCAL_BUILD_PYTHON=OFF "$@" >/dev/null
 cmake --build build-asan -j"$jobs"
 

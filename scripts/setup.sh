@@ -9,6 +9,7 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config libceres-dev libeigen3-dev libsuitesparse-dev
           libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev python3
           clang libclang-rt-dev   # clang and its libFuzzer runtime: scripts/fuzz.sh
+          ninja-build             # scripts/sanitize.sh and fuzz.sh build with it
           python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pandas
           python3-pytest          # the Python module and its tests (README, "Python")
           snakemake)              # the cohort workflow, workflow/Snakefile
