@@ -66,6 +66,12 @@ target_link_libraries(fuzz_cli PUBLIC fuzz_lib_plain CLI11::CLI11)
 target_compile_options(fuzz_cli PRIVATE ${SANITIZE} -fsanitize=fuzzer-no-link)
 target_compile_definitions(fuzz_cli PRIVATE SHANKCAL_VERSION="fuzz")
 
+# The plain library and the instrumented CLI as unity builds (batches of 8 files, one
+# translation unit each), as scripts/sanitize.sh says why. Not fuzz_core: the CSV fuzzer
+# links it alone, and a batch holding grid_search.cc beside the reader would then need the
+# sweep that grid_search.cc calls, which only fuzz_lib_plain has.
+set_target_properties(fuzz_lib_plain fuzz_cli PROPERTIES UNITY_BUILD ON)
+
 foreach(target csv_reader_fuzzer cli_options_fuzzer)
   add_executable(${target} ${target}.cc)
   target_compile_options(${target} PRIVATE ${SANITIZE} -fsanitize=fuzzer)

@@ -19,7 +19,12 @@ if [ -z "$clangxx" ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER="$clangxx" >/dev/null
+# Ninja where build-fuzz/ is new and ninja is installed, as in scripts/sanitize.sh.
+generator=()
+if [ ! -f build-fuzz/CMakeCache.txt ] && command -v ninja >/dev/null; then
+  generator=(-G Ninja)
+fi
+cmake -S fuzz -B build-fuzz "${generator[@]}" -DCMAKE_CXX_COMPILER="$clangxx" >/dev/null
 cmake --build build-fuzz -j"$jobs" --target "${targets[@]/%/_fuzzer}" >/dev/null
 
 status=0
