@@ -28,14 +28,16 @@ set(SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined
 # Eigen must allocate the way the uninstrumented Ceres does (scripts/sanitize.sh says why).
 add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 
-# What the fuzzers run, instrumented: the CSV reader, the axis mapping, and the window and
-# grid options' validation.
+# What the fuzzers run, instrumented: the CSV reader, the axis mapping, and the window,
+# grid and calibration options' validation (the option fuzzer calls
+# CalibrationOptions::Validate on every parsed command line).
 set(CORE_SOURCES ${SHANKCAL_ROOT}/src/io/csv_reader.cc ${SHANKCAL_ROOT}/src/io/csv_file.cc
   ${SHANKCAL_ROOT}/src/io/csv_encoding.cc ${SHANKCAL_ROOT}/src/io/csv_columns.cc
   ${SHANKCAL_ROOT}/src/io/csv_rows.cc ${SHANKCAL_ROOT}/src/io/csv_chunks.cc
   ${SHANKCAL_ROOT}/src/io/csv_text.cc ${SHANKCAL_ROOT}/src/io/csv_time.cc
   ${SHANKCAL_ROOT}/src/io/axis_mapping.cc
-  ${SHANKCAL_ROOT}/src/core/windows.cc ${SHANKCAL_ROOT}/src/estimators/grid_search.cc)
+  ${SHANKCAL_ROOT}/src/core/windows.cc ${SHANKCAL_ROOT}/src/core/calibration_options.cc
+  ${SHANKCAL_ROOT}/src/estimators/grid_search.cc)
 add_library(fuzz_core STATIC ${CORE_SOURCES})
 target_include_directories(fuzz_core PUBLIC ${SHANKCAL_ROOT}/include ${SHANKCAL_ROOT}/src)
 target_link_libraries(fuzz_core PUBLIC Eigen3::Eigen Threads::Threads)
