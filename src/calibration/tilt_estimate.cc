@@ -84,15 +84,22 @@ TiltReport EstimateTiltAtOffset(const Recording& recording, const Segmentation& 
       }
     });
   };
-  double tilt_rad = joint_tilt_rad != nullptr ? *joint_tilt_rad : 0.0;
-  for (int round = 0; round < (joint_tilt_rad != nullptr ? 1 : kRounds); ++round) {
+  double tilt_rad = 0.0;
+  if (joint_tilt_rad != nullptr) {
+    // Estimated with the offset: only the windows' own tilts at it.
+    tilt_rad = *joint_tilt_rad;
     refresh(tilt_rad);
-    if (joint_tilt_rad != nullptr) break;
-    Trig total = {0, 0, 0, 0};
-    for (std::size_t i = 0; i < used.size(); ++i) {  // in index order: any thread count
-      for (int d = 0; d < 4; ++d) total[d] += result.windows[used[i]].objective_weight * window_trig[i][d];
+  } else {
+    for (int round = 0; round < kRounds; ++round) {
+      refresh(tilt_rad);
+      Trig total = {0, 0, 0, 0};
+      for (std::size_t i = 0; i < used.size(); ++i) {  // in index order: any thread count
+        for (int d = 0; d < 4; ++d) {
+          total[d] += result.windows[used[i]].objective_weight * window_trig[i][d];
+        }
+      }
+      tilt_rad = Maximise(total, 0.1 * kDegToRad);
     }
-    tilt_rad = Maximise(total, 0.1 * kDegToRad);
   }
   report.tilt_deg = tilt_rad * kRadToDeg;
   std::vector<double> own_deg;

@@ -47,6 +47,12 @@ std::string AxisName(const Eigen::Vector3d& v) {
   return std::string(v[axis] < 0.0 ? "-" : "") + "xyz"[axis];
 }
 
+// A 1 s block of n samples whose squared rates sum to rate2_sum is walking: its RMS rate
+// is above kWalkingRmsRateDegS.
+bool IsWalkingBlock(double rate2_sum, double n) {
+  return std::sqrt(rate2_sum / n) > kWalkingRmsRateDegS * kDegToRad;
+}
+
 // Calls block(begin, end) for each 1 s block of samples [begin, end) of `r`.
 template <typename Block>
 void ForEachBlock(const Recording& r, const Block& block) {
@@ -69,8 +75,9 @@ void SumBlocks(const Recording& r, Sums& still, Sums& walking) {
     double rate_sum = 0.0, rate2_sum = 0.0;
     Eigen::Vector3d accel_sum = Eigen::Vector3d::Zero(), accel2_sum = Eigen::Vector3d::Zero();
     for (std::size_t k = begin; k < end; ++k) {
-      rate_sum += r.Gyro(k).norm();
-      rate2_sum += r.Gyro(k).squaredNorm();
+      const Eigen::Vector3d w = r.Gyro(k);  // once: it may be a float32 cast
+      rate_sum += w.norm();
+      rate2_sum += w.squaredNorm();
       if (has_accel) {
         accel_sum += r.accel_m_s2[k];
         accel2_sum += r.accel_m_s2[k].cwiseAbs2();
@@ -81,7 +88,7 @@ void SumBlocks(const Recording& r, Sums& still, Sums& walking) {
                   : 0.0;
     const bool is_still = rate_sum / n < kStillMeanRateDegS * kDegToRad &&
                           (!has_accel || accel_std < kStillAccelStdMS2);
-    const bool is_walking = std::sqrt(rate2_sum / n) > kWalkingRmsRateDegS * kDegToRad;
+    const bool is_walking = IsWalkingBlock(rate2_sum, n);
     if (!is_still && !is_walking) return;
     Sums& sums = is_still ? still : walking;
     ++sums.blocks;
@@ -249,7 +256,7 @@ SwingEvidence SwingAboutFlexionAxis(const Recording& r, const Calibration& calib
     if (n < 2.0) return;
     double rate2_sum = 0.0;
     for (std::size_t k = begin; k < end; ++k) rate2_sum += r.Gyro(k).squaredNorm();
-    if (!(std::sqrt(rate2_sum / n) > kWalkingRmsRateDegS * kDegToRad)) return;
+    if (!IsWalkingBlock(rate2_sum, n)) return;
     // The offset and the bias change slowly: one value per block.
     const double t_s = 0.5 * (r.t_s[begin] + r.t_s[end - 1]);
     const Eigen::Vector3d u =

@@ -52,13 +52,9 @@ class TiltedWindowStlCost : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    double theta = 0.0;
-    for (int i = 0; i < 4; ++i) theta += theta_weights_[i] * parameters[i][0];
+    const double theta = KnotWeightedTheta(parameters, theta_weights_);
     const double tilt = parameters[4][0];
-    Eigen::Vector3d bias = Eigen::Vector3d::Zero();
-    for (std::size_t j = 0; j < bias_weights_.size(); ++j) {
-      bias += bias_weights_[j] * Eigen::Map<const Eigen::Vector3d>(parameters[5 + j]);
-    }
+    const Eigen::Vector3d bias = KnotWeightedBias(parameters, 5, bias_weights_);
     const double scale = std::sqrt(model_->weight);
     const double root_m0 = std::sqrt(model_->m0);
     const double ct = std::cos(tilt), st = std::sin(tilt);

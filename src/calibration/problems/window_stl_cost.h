@@ -37,6 +37,24 @@ struct WindowStlModel {
   Eigen::Vector3d mean_rate_rad_s = Eigen::Vector3d::Zero();
 };
 
+// The knot-weighted sums above, from a window cost's parameter blocks: theta from the
+// four offset knots parameters[0..3], b from the bias blocks starting at
+// parameters[first_bias_block] (WindowStlCost and TiltedWindowStlCost).
+inline double KnotWeightedTheta(double const* const* parameters, const Eigen::Vector4d& weights) {
+  double theta = 0.0;
+  for (int i = 0; i < 4; ++i) theta += weights[i] * parameters[i][0];
+  return theta;
+}
+inline Eigen::Vector3d KnotWeightedBias(double const* const* parameters,
+                                        std::size_t first_bias_block,
+                                        const std::vector<double>& weights) {
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();
+  for (std::size_t j = 0; j < weights.size(); ++j) {
+    bias += weights[j] * Eigen::Map<const Eigen::Vector3d>(parameters[first_bias_block + j]);
+  }
+  return bias;
+}
+
 class WindowStlCost : public ceres::CostFunction {
  public:
   static constexpr int kResiduals = 5;
@@ -60,12 +78,8 @@ class WindowStlCost : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    double theta = 0.0;
-    for (int i = 0; i < 4; ++i) theta += theta_weights_[i] * parameters[i][0];
-    Eigen::Vector3d bias = Eigen::Vector3d::Zero();
-    for (std::size_t j = 0; j < bias_weights_.size(); ++j) {
-      bias += bias_weights_[j] * Eigen::Map<const Eigen::Vector3d>(parameters[4 + j]);
-    }
+    const double theta = KnotWeightedTheta(parameters, theta_weights_);
+    const Eigen::Vector3d bias = KnotWeightedBias(parameters, 4, bias_weights_);
     const double scale = std::sqrt(model_->weight);
     const double root_m0 = std::sqrt(model_->m0);
     const Eigen::Vector3d u = FlexionAxis(theta);
