@@ -76,11 +76,6 @@ class TiltedWindowStlCost : public ceres::CostFunction {
     Eigen::Matrix<double, kResiduals, 1> d_theta = Eigen::Matrix<double, kResiduals, 1>::Zero();
     d_theta.segment<3>(0) = -scale * (l0.transpose() * u);
     d_theta[6] = -scale * root_m0 * u.dot(offset);
-    for (int i = 0; i < 4; ++i) {
-      if (jacobians[i] == nullptr) continue;
-      Eigen::Map<Eigen::Matrix<double, kResiduals, 1>> jacobian(jacobians[i]);
-      jacobian = theta_weights_[i] * d_theta;
-    }
     // d r / d tilt.
     if (jacobians[4] != nullptr) {
       const Eigen::Vector3d d_e1 = -Eigen::Vector3d::UnitX().cross(e1);
@@ -95,11 +90,7 @@ class TiltedWindowStlCost : public ceres::CostFunction {
     Eigen::Matrix<double, kResiduals, 3> d_bias = Eigen::Matrix<double, kResiduals, 3>::Zero();
     d_bias.row(6) = scale * root_m0 * e1.transpose();
     d_bias.row(7) = scale * root_m0 * e2.transpose();
-    for (std::size_t j = 0; j < bias_weights_.size(); ++j) {
-      if (jacobians[5 + j] == nullptr) continue;
-      Eigen::Map<Eigen::Matrix<double, kResiduals, 3, Eigen::RowMajor>> jacobian(jacobians[5 + j]);
-      jacobian = bias_weights_[j] * d_bias;
-    }
+    WriteKnotJacobians<kResiduals>(jacobians, d_theta, theta_weights_, 5, d_bias, bias_weights_);
     return true;
   }
 

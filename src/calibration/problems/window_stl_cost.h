@@ -55,6 +55,26 @@ inline Eigen::Vector3d KnotWeightedBias(double const* const* parameters,
   return bias;
 }
 
+// The chain rule through those sums: each offset knot's column is its weight times
+// d r / d theta, each bias block's its weight times d r / d b (null ones skipped).
+template <int kRows>
+void WriteKnotJacobians(double** jacobians, const Eigen::Matrix<double, kRows, 1>& d_theta,
+                        const Eigen::Vector4d& theta_weights, std::size_t first_bias_block,
+                        const Eigen::Matrix<double, kRows, 3>& d_bias,
+                        const std::vector<double>& bias_weights) {
+  for (int i = 0; i < 4; ++i) {
+    if (jacobians[i] == nullptr) continue;
+    Eigen::Map<Eigen::Matrix<double, kRows, 1>> jacobian(jacobians[i]);
+    jacobian = theta_weights[i] * d_theta;
+  }
+  for (std::size_t j = 0; j < bias_weights.size(); ++j) {
+    if (jacobians[first_bias_block + j] == nullptr) continue;
+    Eigen::Map<Eigen::Matrix<double, kRows, 3, Eigen::RowMajor>> jacobian(
+        jacobians[first_bias_block + j]);
+    jacobian = bias_weights[j] * d_bias;
+  }
+}
+
 class WindowStlCost : public ceres::CostFunction {
  public:
   static constexpr int kResiduals = 5;
@@ -97,20 +117,11 @@ class WindowStlCost : public ceres::CostFunction {
     Eigen::Matrix<double, kResiduals, 1> d_theta = Eigen::Matrix<double, kResiduals, 1>::Zero();
     d_theta.segment<3>(0) = -scale * (l0.transpose() * u);
     d_theta[3] = -scale * root_m0 * u.dot(offset);
-    for (int i = 0; i < 4; ++i) {
-      if (jacobians[i] == nullptr) continue;
-      Eigen::Map<Eigen::Matrix<double, kResiduals, 1>> jacobian(jacobians[i]);
-      jacobian = theta_weights_[i] * d_theta;
-    }
     // d r / d b: only the last two rows depend on the bias.
     Eigen::Matrix<double, kResiduals, 3> d_bias = Eigen::Matrix<double, kResiduals, 3>::Zero();
     d_bias.row(3) = scale * root_m0 * e1.transpose();
     d_bias.row(4) = scale * root_m0 * Eigen::RowVector3d::UnitY();
-    for (std::size_t j = 0; j < bias_weights_.size(); ++j) {
-      if (jacobians[4 + j] == nullptr) continue;
-      Eigen::Map<Eigen::Matrix<double, kResiduals, 3, Eigen::RowMajor>> jacobian(jacobians[4 + j]);
-      jacobian = bias_weights_[j] * d_bias;
-    }
+    WriteKnotJacobians<kResiduals>(jacobians, d_theta, theta_weights_, 4, d_bias, bias_weights_);
     return true;
   }
 
