@@ -29,6 +29,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include "calibration/moment_kernels.h"
 #include "shankcal/angles.h"
 #include "shankcal/leg_frame.h"
 #include "shankcal/recording.h"
@@ -37,6 +38,10 @@
 
 namespace shankcal::problems {
 
+// The kernels read the rates as interleaved x, y, z.
+static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "Vector3d must be unpadded");
+static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "Vector3f must be unpadded");
+
 struct WindowMoments {
   double m0 = 0.0;                                  // s^2/rad (sum of c dt)
   Eigen::Vector3d mean_rate_rad_s = Eigen::Vector3d::Zero();  // m
@@ -44,32 +49,40 @@ struct WindowMoments {
   double smoothed_stl_rad = 0.0;                    // S at (theta0, b0)
 };
 
-// One pass over the window's samples at the current estimate (theta0, b0, tilt).
+// One pass over the window's samples at the current estimate (theta0, b0, tilt), in
+// eight lanes (calibration/moment_kernels.h: AVX-512 when the CPU has it, the same
+// digits without).
 inline WindowMoments ReweightedMoments(const Recording& recording, const Window& window,
                                        double theta_rad, const Eigen::Vector3d& bias_rad_s,
                                        double epsilon_rad_s, double tilt_rad = 0.0) {
   const Eigen::Vector3d u =
       tilt_rad == 0.0 ? FlexionAxis(theta_rad) : TiltedFlexionAxis(theta_rad, tilt_rad);
-  const double eps2 = epsilon_rad_s * epsilon_rad_s;
-  double m0 = 0.0;
-  Eigen::Vector3d first = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
-  double stl = 0.0;
   // Moments about the window's first rate keep the scatter free of cancellation.
   const Eigen::Vector3d pivot = recording.Gyro(window.first_step);
-  for (std::size_t k = window.first_step; k < window.end_step; ++k) {
-    const double dt_s = recording.t_s[k + 1] - recording.t_s[k];
-    const Eigen::Vector3d gyro_rad_s = recording.Gyro(k);  // once: it may be a float32 cast
-    const Eigen::Vector3d rate = gyro_rad_s - bias_rad_s;
-    const double x0 = rate.squaredNorm() - std::pow(rate.dot(u), 2);
-    const double root = std::sqrt(std::max(0.0, x0) + eps2);
-    stl += dt_s * (root - epsilon_rad_s);
-    const double weight = dt_s / (2.0 * root);
-    const Eigen::Vector3d centred = gyro_rad_s - pivot;
-    m0 += weight;
-    first += weight * centred;
-    second.noalias() += weight * centred * centred.transpose();
+  internal::MomentInputs inputs;
+  inputs.t_s = recording.t_s.data();
+  if (recording.gyro_f32_rad_s.empty()) {
+    inputs.gyro_f64 = recording.gyro_rad_s.data()->data();
+  } else {
+    inputs.gyro_f32 = recording.gyro_f32_rad_s.data()->data();
   }
+  inputs.first_step = window.first_step;
+  inputs.end_step = window.end_step;
+  for (int i = 0; i < 3; ++i) {
+    inputs.axis[i] = u[i];
+    inputs.bias_rad_s[i] = bias_rad_s[i];
+    inputs.pivot_rad_s[i] = pivot[i];
+  }
+  inputs.epsilon_rad_s = epsilon_rad_s;
+  const internal::MomentSums sums =
+      internal::SumWindowMoments(internal::FastestMomentPath(), inputs);
+  const double m0 = sums.m0;
+  const Eigen::Vector3d first(sums.first[0], sums.first[1], sums.first[2]);
+  Eigen::Matrix3d second;
+  second << sums.second[0], sums.second[1], sums.second[2],  //
+      sums.second[1], sums.second[3], sums.second[4],         //
+      sums.second[2], sums.second[4], sums.second[5];
+  const double stl = sums.smoothed_stl_rad;
   WindowMoments moments;
   moments.m0 = m0;
   moments.smoothed_stl_rad = stl;

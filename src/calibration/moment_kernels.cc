@@ -1,0 +1,239 @@
+// The window moments' sample loop (src/calibration/moment_kernels.h).
+//
+// Every path adds the same terms in the same order: eight lanes, lane l taking the steps
+// first_step + l (mod 8) in turn, then ((0 + 1) + (2 + 3)) + ((4 + 5) + (6 + 7)). Each term
+// comes from the same IEEE operations on each path: the scalar baseline has no fused
+// multiply-add, and the AVX-512 path rounds each product, sum, quotient and root on its
+// own (the _round_ forms, which the compiler may not fuse). So the two agree bit for bit,
+// and a recording calibrates to the same digits on a machine without AVX-512.
+#include "calibration/moment_kernels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define SHANKCAL_MOMENT_AVX512 1
+#endif
+
+namespace shankcal::internal {
+namespace {
+
+constexpr std::size_t kLanes = kMomentLanes;
+// m0, the three first moments, the six second ones, the smoothed STL.
+constexpr int kMomentSumCount = 11;
+
+MomentSums ReduceLanes(const double lane[kMomentSumCount][kLanes]) {
+  double total[kMomentSumCount];
+  for (int s = 0; s < kMomentSumCount; ++s) {
+    const double* v = lane[s];
+    total[s] = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
+  }
+  MomentSums sums;
+  sums.m0 = total[0];
+  for (int i = 0; i < 3; ++i) sums.first[i] = total[1 + i];
+  for (int i = 0; i < 6; ++i) sums.second[i] = total[4 + i];
+  sums.smoothed_stl_rad = total[10];
+  return sums;
+}
+
+// The reference: one step's eleven terms.
+void AddStepTerms(const MomentInputs& in, std::size_t k, double lane_sums[kMomentSumCount][kLanes],
+                  std::size_t l) {
+  double g[3];
+  for (int i = 0; i < 3; ++i) {
+    g[i] = in.gyro_f32 != nullptr ? static_cast<double>(in.gyro_f32[3 * k + i])
+                                  : in.gyro_f64[3 * k + i];
+  }
+  const double dt_s = in.t_s[k + 1] - in.t_s[k];
+  const double rx = g[0] - in.bias_rad_s[0];
+  const double ry = g[1] - in.bias_rad_s[1];
+  const double rz = g[2] - in.bias_rad_s[2];
+  const double norm2 = (rx * rx + ry * ry) + rz * rz;
+  const double along = (rx * in.axis[0] + ry * in.axis[1]) + rz * in.axis[2];
+  const double eps2 = in.epsilon_rad_s * in.epsilon_rad_s;
+  const double root = std::sqrt(std::max(0.0, norm2 - along * along) + eps2);
+  const double weight = dt_s / (2.0 * root);
+  const double cx = g[0] - in.pivot_rad_s[0];
+  const double cy = g[1] - in.pivot_rad_s[1];
+  const double cz = g[2] - in.pivot_rad_s[2];
+  const double wx = weight * cx, wy = weight * cy, wz = weight * cz;
+  const double terms[kMomentSumCount] = {weight,  wx,      wy,      wz,      wx * cx, wx * cy,
+                                         wx * cz, wy * cy, wy * cz, wz * cz, dt_s * (root - in.epsilon_rad_s)};
+  for (int s = 0; s < kMomentSumCount; ++s) lane_sums[s][l] += terms[s];
+}
+
+MomentSums SumScalar(const MomentInputs& in) {
+  double lane[kMomentSumCount][kLanes] = {};
+  for (std::size_t k = in.first_step; k < in.end_step; ++k) {
+    AddStepTerms(in, k, lane, (k - in.first_step) % kLanes);
+  }
+  return ReduceLanes(lane);
+}
+
+#ifdef SHANKCAL_MOMENT_AVX512
+
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd, which its own
+// -Wmaybe-uninitialized then reports.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#define SHANKCAL_MOMENT_RN (_MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)
+
+struct RateLanes {
+  __m512d x, y, z;
+};
+
+// Steps k .. k + count - 1 (count <= 8) of float32 rates, x, y, z into lanes 0 .. count - 1.
+__attribute__((target("avx512f"))) RateLanes LoadRatesF32(const float* rates, std::size_t count) {
+  const unsigned floats = static_cast<unsigned>(3 * count);
+  const __mmask16 low = floats >= 16 ? __mmask16{0xFFFF} : static_cast<__mmask16>((1u << floats) - 1);
+  const __m512 a = _mm512_maskz_loadu_ps(low, rates);
+  const __m512 b = floats > 16 ? _mm512_maskz_loadu_ps(static_cast<__mmask16>((1u << (floats - 16)) - 1),
+                                                       rates + 16)
+                               : _mm512_setzero_ps();
+  // Element 3 i + c of the 24 floats a:b is component c of step i.
+  alignas(64) static const std::int32_t kIndex[3][16] = {
+      {0, 3, 6, 9, 12, 15, 18, 21, 0, 0, 0, 0, 0, 0, 0, 0},
+      {1, 4, 7, 10, 13, 16, 19, 22, 0, 0, 0, 0, 0, 0, 0, 0},
+      {2, 5, 8, 11, 14, 17, 20, 23, 0, 0, 0, 0, 0, 0, 0, 0}};
+  RateLanes lanes;
+  __m512d* out[3] = {&lanes.x, &lanes.y, &lanes.z};
+  for (int c = 0; c < 3; ++c) {
+    const __m512 picked =
+        _mm512_permutex2var_ps(a, _mm512_load_si512(static_cast<const void*>(kIndex[c])), b);
+    *out[c] = _mm512_cvtps_pd(_mm512_castps512_ps256(picked));
+  }
+  return lanes;
+}
+
+// The same for double rates: 24 doubles in three registers a, b, c.
+__attribute__((target("avx512f"))) RateLanes LoadRatesF64(const double* rates, std::size_t count) {
+  const unsigned doubles = static_cast<unsigned>(3 * count);
+  const auto mask_from = [doubles](unsigned begin) {
+    if (doubles <= begin) return __mmask8{0};
+    const unsigned n = std::min(8u, doubles - begin);
+    return n == 8 ? __mmask8{0xFF} : static_cast<__mmask8>((1u << n) - 1);
+  };
+  const __m512d a = _mm512_maskz_loadu_pd(mask_from(0), rates);
+  const __m512d b = doubles > 8 ? _mm512_maskz_loadu_pd(mask_from(8), rates + 8) : _mm512_setzero_pd();
+  const __m512d c = doubles > 16 ? _mm512_maskz_loadu_pd(mask_from(16), rates + 16)
+                                 : _mm512_setzero_pd();
+  // First the six of a:b (indices 0-15), then the last two from c (8 + j).
+  alignas(64) static const std::int64_t kFromAb[3][8] = {
+      {0, 3, 6, 9, 12, 15, 0, 0}, {1, 4, 7, 10, 13, 0, 0, 0}, {2, 5, 8, 11, 14, 0, 0, 0}};
+  alignas(64) static const std::int64_t kWithC[3][8] = {
+      {0, 1, 2, 3, 4, 5, 10, 13}, {0, 1, 2, 3, 4, 8, 11, 14}, {0, 1, 2, 3, 4, 9, 12, 15}};
+  RateLanes lanes;
+  __m512d* out[3] = {&lanes.x, &lanes.y, &lanes.z};
+  for (int k = 0; k < 3; ++k) {
+    const __m512d ab =
+        _mm512_permutex2var_pd(a, _mm512_load_si512(static_cast<const void*>(kFromAb[k])), b);
+    *out[k] = _mm512_permutex2var_pd(ab, _mm512_load_si512(static_cast<const void*>(kWithC[k])), c);
+  }
+  return lanes;
+}
+
+__attribute__((target("avx512f"))) MomentSums SumAvx512(const MomentInputs& in) {
+  const __m512d bias_x = _mm512_set1_pd(in.bias_rad_s[0]);
+  const __m512d bias_y = _mm512_set1_pd(in.bias_rad_s[1]);
+  const __m512d bias_z = _mm512_set1_pd(in.bias_rad_s[2]);
+  const __m512d axis_x = _mm512_set1_pd(in.axis[0]);
+  const __m512d axis_y = _mm512_set1_pd(in.axis[1]);
+  const __m512d axis_z = _mm512_set1_pd(in.axis[2]);
+  const __m512d pivot_x = _mm512_set1_pd(in.pivot_rad_s[0]);
+  const __m512d pivot_y = _mm512_set1_pd(in.pivot_rad_s[1]);
+  const __m512d pivot_z = _mm512_set1_pd(in.pivot_rad_s[2]);
+  const __m512d eps = _mm512_set1_pd(in.epsilon_rad_s);
+  const __m512d eps2 = _mm512_set1_pd(in.epsilon_rad_s * in.epsilon_rad_s);
+  const __m512d two = _mm512_set1_pd(2.0);
+  const __m512d zero = _mm512_setzero_pd();
+  __m512d acc[kMomentSumCount];
+  for (__m512d& a : acc) a = _mm512_setzero_pd();
+#define SHANKCAL_ADD(a, b) _mm512_add_round_pd(a, b, SHANKCAL_MOMENT_RN)
+#define SHANKCAL_SUB(a, b) _mm512_sub_round_pd(a, b, SHANKCAL_MOMENT_RN)
+#define SHANKCAL_MUL(a, b) _mm512_mul_round_pd(a, b, SHANKCAL_MOMENT_RN)
+  for (std::size_t k = in.first_step; k < in.end_step; k += kLanes) {
+    const std::size_t count = std::min(kLanes, in.end_step - k);
+    const __mmask8 active =
+        count == kLanes ? __mmask8{0xFF} : static_cast<__mmask8>((1u << count) - 1);
+    const __m512d t0 = _mm512_maskz_loadu_pd(active, in.t_s + k);
+    const __m512d t1 = _mm512_maskz_loadu_pd(active, in.t_s + k + 1);
+    const RateLanes g = in.gyro_f32 != nullptr ? LoadRatesF32(in.gyro_f32 + 3 * k, count)
+                                               : LoadRatesF64(in.gyro_f64 + 3 * k, count);
+    const __m512d dt = SHANKCAL_SUB(t1, t0);
+    const __m512d rx = SHANKCAL_SUB(g.x, bias_x);
+    const __m512d ry = SHANKCAL_SUB(g.y, bias_y);
+    const __m512d rz = SHANKCAL_SUB(g.z, bias_z);
+    const __m512d norm2 =
+        SHANKCAL_ADD(SHANKCAL_ADD(SHANKCAL_MUL(rx, rx), SHANKCAL_MUL(ry, ry)), SHANKCAL_MUL(rz, rz));
+    const __m512d along = SHANKCAL_ADD(
+        SHANKCAL_ADD(SHANKCAL_MUL(rx, axis_x), SHANKCAL_MUL(ry, axis_y)), SHANKCAL_MUL(rz, axis_z));
+    // max(raw, 0) returns raw only when raw > 0, as std::max(0.0, raw) does.
+    const __m512d raw = SHANKCAL_SUB(norm2, SHANKCAL_MUL(along, along));
+    const __m512d root =
+        _mm512_sqrt_round_pd(SHANKCAL_ADD(_mm512_max_pd(raw, zero), eps2), SHANKCAL_MOMENT_RN);
+    const __m512d weight = _mm512_div_round_pd(dt, SHANKCAL_MUL(two, root), SHANKCAL_MOMENT_RN);
+    const __m512d cx = SHANKCAL_SUB(g.x, pivot_x);
+    const __m512d cy = SHANKCAL_SUB(g.y, pivot_y);
+    const __m512d cz = SHANKCAL_SUB(g.z, pivot_z);
+    const __m512d wx = SHANKCAL_MUL(weight, cx);
+    const __m512d wy = SHANKCAL_MUL(weight, cy);
+    const __m512d wz = SHANKCAL_MUL(weight, cz);
+    const __m512d terms[kMomentSumCount] = {
+        weight,           wx,
+        wy,               wz,
+        SHANKCAL_MUL(wx, cx), SHANKCAL_MUL(wx, cy),
+        SHANKCAL_MUL(wx, cz), SHANKCAL_MUL(wy, cy),
+        SHANKCAL_MUL(wy, cz), SHANKCAL_MUL(wz, cz),
+        SHANKCAL_MUL(dt, SHANKCAL_SUB(root, eps))};
+    // Lanes past the window's end keep their sums (the scalar path never adds to them).
+    for (int s = 0; s < kMomentSumCount; ++s) {
+      acc[s] = _mm512_mask_add_round_pd(acc[s], active, acc[s], terms[s], SHANKCAL_MOMENT_RN);
+    }
+  }
+#undef SHANKCAL_ADD
+#undef SHANKCAL_SUB
+#undef SHANKCAL_MUL
+  double lane[kMomentSumCount][kLanes];
+  for (int s = 0; s < kMomentSumCount; ++s) _mm512_storeu_pd(lane[s], acc[s]);
+  return ReduceLanes(lane);
+}
+
+#pragma GCC diagnostic pop
+
+#endif  // SHANKCAL_MOMENT_AVX512
+
+}  // namespace
+
+bool MomentPathAvailable(MomentPath path) {
+  switch (path) {
+    case MomentPath::kScalar:
+      return true;
+#ifdef SHANKCAL_MOMENT_AVX512
+    case MomentPath::kAvx512:
+      return __builtin_cpu_supports("avx512f");
+#endif
+    default:
+      return false;
+  }
+}
+
+MomentPath FastestMomentPath() {
+  static const MomentPath path =
+      MomentPathAvailable(MomentPath::kAvx512) ? MomentPath::kAvx512 : MomentPath::kScalar;
+  return path;
+}
+
+MomentSums SumWindowMoments(MomentPath path, const MomentInputs& inputs) {
+#ifdef SHANKCAL_MOMENT_AVX512
+  if (path == MomentPath::kAvx512) return SumAvx512(inputs);
+#else
+  (void)path;
+#endif
+  return SumScalar(inputs);
+}
+
+}  // namespace shankcal::internal
