@@ -35,23 +35,43 @@ WindowFeature ComputeWindowFeature(const Recording& recording, const Window& win
   return feature;
 }
 
-std::vector<bool> FindSaturatedWindows(const Recording& recording, const Segmentation& segmentation) {
-  const std::size_t n = recording.size();
-  std::vector<bool> clipped(n, false);
+namespace {
+
+// Marks in `clipped` the samples of every run of kClipRunSamples or more equal rates at
+// the rail (within 1 % of the axis' largest |rate|), on each axis whose rail is at least
+// kMinRailRadS. Reads the rates as stored (float32 or double), one component at a time.
+template <typename Rates>
+void MarkClippedRuns(const Rates& rates, std::vector<bool>& clipped) {
+  const std::size_t n = rates.size();
+  double rail[3] = {0.0, 0.0, 0.0};
+  for (std::size_t k = 0; k < n; ++k) {
+    for (int axis = 0; axis < 3; ++axis) {
+      rail[axis] = std::max(rail[axis], std::abs(static_cast<double>(rates[k][axis])));
+    }
+  }
   for (int axis = 0; axis < 3; ++axis) {
-    double rail = 0.0;
-    for (std::size_t k = 0; k < n; ++k) rail = std::max(rail, std::abs(recording.Gyro(k)[axis]));
-    if (rail < kMinRailRadS) continue;
+    if (rail[axis] < kMinRailRadS) continue;
     std::size_t run_start = 0;
     for (std::size_t k = 1; k <= n; ++k) {
-      const bool continues = k < n && recording.Gyro(k)[axis] == recording.Gyro(run_start)[axis];
-      if (continues) continue;
-      const bool at_rail = std::abs(recording.Gyro(run_start)[axis]) >= 0.99 * rail;
+      if (k < n && rates[k][axis] == rates[run_start][axis]) continue;
+      const bool at_rail =
+          std::abs(static_cast<double>(rates[run_start][axis])) >= 0.99 * rail[axis];
       if (at_rail && k - run_start >= static_cast<std::size_t>(kClipRunSamples)) {
         for (std::size_t j = run_start; j < k; ++j) clipped[j] = true;
       }
       run_start = k;
     }
+  }
+}
+
+}  // namespace
+
+std::vector<bool> FindSaturatedWindows(const Recording& recording, const Segmentation& segmentation) {
+  std::vector<bool> clipped(recording.size(), false);
+  if (recording.gyro_f32_rad_s.empty()) {
+    MarkClippedRuns(recording.gyro_rad_s, clipped);
+  } else {
+    MarkClippedRuns(recording.gyro_f32_rad_s, clipped);
   }
   std::vector<bool> saturated(segmentation.windows.size(), false);
   for (std::size_t w = 0; w < segmentation.windows.size(); ++w) {

@@ -69,6 +69,11 @@ TEST(FindSaturatedWindows, FlagsAWindowWhoseAxisHoldsItsRail) {
                        550 < segmentation.windows[w].end_step;
     EXPECT_EQ(saturated[w], holds) << "window " << w;
   }
+  // The same rates stored as float32 (as `calibrate` reads them) give the same windows.
+  Recording float32 = recording;
+  for (const auto& g : recording.gyro_rad_s) float32.gyro_f32_rad_s.push_back(g.cast<float>());
+  float32.gyro_rad_s.clear();
+  EXPECT_EQ(FindSaturatedWindows(float32, segmentation), saturated);
 }
 
 }  // namespace
