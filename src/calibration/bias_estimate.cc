@@ -73,12 +73,14 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
 
   // The priors: the random walk between bias knots and the zero mean. They do not change
   // between iterations.
-  Eigen::MatrixXd prior_information = Eigen::MatrixXd::Zero(n, n);
+  // Every term is a scalar times the 3x3 identity (the axes are independent and alike),
+  // so the information is kron(S, I3): S is accumulated, knot by knot, and expanded once
+  // per solve, to the same digits as accumulating the 3x3 blocks.
+  Eigen::MatrixXd prior_scalar = Eigen::MatrixXd::Zero(knot_count, knot_count);
   const double prior_rad_s = options.bias_prior_deg_s * kDegToRad;
   for (int a = 0; a < knot_count; ++a) {
     for (int b = 0; b < knot_count; ++b) {
-      prior_information.block<3, 3>(3 * a, 3 * b) +=
-          Eigen::Matrix3d::Identity() * (c[a] * c[b] / (prior_rad_s * prior_rad_s));
+      prior_scalar(a, b) += c[a] * c[b] / (prior_rad_s * prior_rad_s);
     }
   }
   if (bias.model == BiasModel::kSpline) {
@@ -88,16 +90,23 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     for (int j = 0; j + 1 < knot_count; ++j) {
       for (int a : {j, j + 1}) {
         for (int b : {j, j + 1}) {
-          prior_information.block<3, 3>(3 * a, 3 * b) +=
-              Eigen::Matrix3d::Identity() * ((a == b ? 1.0 : -1.0) * step_information);
+          prior_scalar(a, b) += (a == b ? 1.0 : -1.0) * step_information;
         }
       }
     }
   }
-
+  const auto expand = [&](const Eigen::MatrixXd& scalar) {
+    Eigen::MatrixXd full = Eigen::MatrixXd::Zero(n, n);
+    for (int a = 0; a < knot_count; ++a) {
+      for (int b = 0; b < knot_count; ++b) {
+        for (int d = 0; d < 3; ++d) full(3 * a + d, 3 * b + d) = scalar(a, b);
+      }
+    }
+    return full;
+  };
   std::vector<double> robust(rest.size(), 1.0);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
-  Eigen::MatrixXd information = prior_information;
+  Eigen::MatrixXd information = expand(prior_scalar);
   double variance_factor = 1.0;
   auto bias_at = [&](const RestMeasurement& m) {
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
@@ -105,7 +114,7 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     return b;
   };
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
-    information = prior_information;
+    Eigen::MatrixXd scalar = prior_scalar;
     Eigen::VectorXd moment = Eigen::VectorXd::Zero(n);
     for (std::size_t r = 0; r < rest.size(); ++r) {
       const RestMeasurement& m = rest[r];
@@ -113,11 +122,11 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
       for (std::size_t a = 0; a < m.knots.size(); ++a) {
         moment.segment<3>(3 * m.knots[a]) += weight * m.weights[a] * m.mean_rate_rad_s;
         for (std::size_t b = 0; b < m.knots.size(); ++b) {
-          information.block<3, 3>(3 * m.knots[a], 3 * m.knots[b]) +=
-              Eigen::Matrix3d::Identity() * (weight * m.weights[a] * m.weights[b]);
+          scalar(m.knots[a], m.knots[b]) += weight * m.weights[a] * m.weights[b];
         }
       }
     }
+    information = expand(scalar);
     const Eigen::VectorXd previous = x;
     x = information.ldlt().solve(moment);
     ++estimate.iterations;
