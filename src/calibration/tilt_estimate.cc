@@ -102,11 +102,20 @@ TiltReport EstimateTiltAtOffset(const Recording& recording, const Segmentation& 
     }
   }
   report.tilt_deg = tilt_rad * kRadToDeg;
+  // Each window's own tilt (a search per window: in parallel, kept in window order).
+  std::vector<double> window_own_deg(used.size(), 0.0);
+  std::vector<char> in_range(used.size(), 0);
+  ParallelForBlocks(used.size(), options.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const double theta_rad = WrapHalfTurnRad(result.windows[used[i]].offset_deg * kDegToRad);
+      if (std::abs(theta_rad) > kMaxWindowOffsetRad) continue;
+      in_range[i] = 1;
+      window_own_deg[i] = Maximise(window_trig[i], 1.0 * kDegToRad) * kRadToDeg;
+    }
+  });
   std::vector<double> own_deg;
   for (std::size_t i = 0; i < used.size(); ++i) {
-    const double theta_rad = WrapHalfTurnRad(result.windows[used[i]].offset_deg * kDegToRad);
-    if (std::abs(theta_rad) > kMaxWindowOffsetRad) continue;
-    own_deg.push_back(Maximise(window_trig[i], 1.0 * kDegToRad) * kRadToDeg);
+    if (in_range[i]) own_deg.push_back(window_own_deg[i]);
   }
   report.windows = own_deg.size();
   if (!own_deg.empty()) {
