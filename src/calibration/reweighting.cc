@@ -94,8 +94,8 @@ void Reweighter::Reweight(const ParameterLayout& layout,
   // 1672, a knot moving 0.011 degrees back and forth for good). Once the first
   // reweightings have settled the gate, a window it rejects stays rejected.
   if (consistency_gate_ && reweightings_done_ >= gate_start_) {
-    const std::vector<double> local = RollingMedian(deviation, window_t,
-                                                    options_.consistency_half_span_s);
+    const std::vector<double> local = RollingMedian(
+        deviation, window_t, options_.consistency_half_span_s, options_.threads);
     const double limit_rad = options_.consistency_max_deg * kDegToRad;
     const bool sticky = reweightings_done_ >= gate_start_ + kGateSettlingReweightings;
     gated_.resize(count, 0);

@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "core/median.h"
+#include "core/parallel_for.h"
 
 namespace shankcal::internal {
 namespace {
@@ -30,17 +31,26 @@ double VarianceFactorFromMedian(const std::vector<double>& scaled_residual2) {
 }
 
 std::vector<double> RollingMedian(const std::vector<double>& values, const std::vector<double>& t_s,
-                                  double half_span_s) {
+                                  double half_span_s, int threads) {
   std::vector<double> medians(values.size());
-  std::size_t first = 0, last = 0;
-  std::vector<double> local;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    while (t_s[first] < t_s[i] - half_span_s) ++first;
-    while (last < values.size() && t_s[last] <= t_s[i] + half_span_s) ++last;
-    local.assign(values.begin() + static_cast<std::ptrdiff_t>(first),
-                 values.begin() + static_cast<std::ptrdiff_t>(last));
-    medians[i] = Median(local);
-  }
+  // Each median is its own: blocks of i on the threads, each sliding its own span.
+  ParallelForBlocks(values.size(), threads, [&](std::size_t begin, std::size_t end) {
+    if (begin == end) return;
+    const auto t_begin = t_s.begin();
+    std::size_t first = static_cast<std::size_t>(
+        std::lower_bound(t_begin, t_begin + static_cast<std::ptrdiff_t>(values.size()),
+                         t_s[begin] - half_span_s) -
+        t_begin);
+    std::size_t last = first;
+    std::vector<double> local;
+    for (std::size_t i = begin; i < end; ++i) {
+      while (t_s[first] < t_s[i] - half_span_s) ++first;
+      while (last < values.size() && t_s[last] <= t_s[i] + half_span_s) ++last;
+      local.assign(values.begin() + static_cast<std::ptrdiff_t>(first),
+                   values.begin() + static_cast<std::ptrdiff_t>(last));
+      medians[i] = Median(local);
+    }
+  });
   return medians;
 }
 

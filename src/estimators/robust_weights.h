@@ -20,8 +20,8 @@ double HuberWeight(double z, double threshold);
 double VarianceFactorFromMedian(const std::vector<double>& scaled_residual2);
 
 // For each i, the median of the values whose times lie within t_i +- half_span_s (t_s
-// sorted; half_span_s >= 0).
+// sorted; half_span_s >= 0). The same medians for any thread count.
 std::vector<double> RollingMedian(const std::vector<double>& values, const std::vector<double>& t_s,
-                                  double half_span_s);
+                                  double half_span_s, int threads = 1);
 
 }  // namespace shankcal::internal

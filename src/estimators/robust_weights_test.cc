@@ -57,5 +57,17 @@ TEST(RollingMedian, TakesTheMedianWithinTheSpanAroundEachTime) {
   EXPECT_EQ(RollingMedian(values, t, 0.0), values);
 }
 
+TEST(RollingMedian, GivesTheSameMediansOnAnyNumberOfThreads) {
+  std::vector<double> t, values;
+  for (int i = 0; i < 1001; ++i) {
+    t.push_back(0.7 * i + (i % 5 == 0 ? 0.3 : 0.0));  // uneven spacing
+    values.push_back(std::sin(0.37 * i) + 0.01 * (i % 13));
+  }
+  const std::vector<double> one_thread = RollingMedian(values, t, 10.0, 1);
+  for (int threads : {2, 3, 8}) EXPECT_EQ(RollingMedian(values, t, 10.0, threads), one_thread);
+  // Not a constant: the span's median moves with the values.
+  EXPECT_NE(one_thread.front(), one_thread[500]);
+}
+
 }  // namespace
 }  // namespace shankcal::internal
