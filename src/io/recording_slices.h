@@ -20,8 +20,9 @@ struct SliceOptions {
 
 // Reads up to max_slices slices of `path`, spread evenly over its data (the whole file
 // when it holds no more than max_slices * slice_bytes), each as header + whole lines,
-// with `options` (the accelerometer kept; one thread), and calls visit(slice) on each in
-// file order until it returns false. A slice the reader refuses (a blank tail, every row
+// with `options` (the accelerometer kept; each slice parsed on one thread, up to
+// options.threads slices at once), and calls visit(slice) on each in file order, on the
+// calling thread, until it returns false. A slice the reader refuses (a blank tail, every row
 // dropped) is skipped: the full read has already checked the file. Times count from each
 // slice's first row. Returns the number of slices visited; 0 for a file that is not a
 // regular file (a pipe), which cannot be read twice.

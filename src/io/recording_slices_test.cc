@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -64,6 +65,32 @@ TEST(ForEachRecordingSlice, ReadsWholeLinesSpreadOverTheFileWithTheAccelerometer
   EXPECT_EQ(rows, 2000u);  // one slice of 1 MB holds it all
   // The visitor stops it.
   EXPECT_EQ(ForEachRecordingSlice(path, read, [](const Recording&) { return false; }, few), 1u);
+}
+
+TEST(ForEachRecordingSlice, VisitsTheSameSlicesInFileOrderOnAnyNumberOfThreads) {
+  testing::TestDirectory dir;
+  const std::string path = (dir / "rec.csv").string();
+  WriteText(dir / "rec.csv", NumberedCsv());
+  SliceOptions some;
+  some.max_slices = 7;  // an odd count: the last batch of two is one slice
+  some.slice_bytes = 3000;
+  const auto first_rows_with = [&](int threads, std::size_t stop_after) {
+    CsvReadOptions read;
+    read.threads = threads;
+    std::vector<double> first_rows;
+    ForEachRecordingSlice(path, read, [&](const Recording& slice) {
+      first_rows.push_back(slice.accel_m_s2.front().x());
+      return first_rows.size() < stop_after;
+    }, some);
+    return first_rows;
+  };
+  const std::vector<double> one_thread = first_rows_with(1, 100);
+  ASSERT_EQ(one_thread.size(), 7u);
+  for (std::size_t k = 1; k < one_thread.size(); ++k) EXPECT_GT(one_thread[k], one_thread[k - 1]);
+  EXPECT_EQ(first_rows_with(2, 100), one_thread);
+  EXPECT_EQ(first_rows_with(3, 100), one_thread);
+  // The visitor still stops it after the slice it refused, in order.
+  EXPECT_EQ(first_rows_with(2, 3), std::vector<double>(one_thread.begin(), one_thread.begin() + 3));
 }
 
 TEST(ForEachRecordingSlice, ReadsNothingFromWhatIsNotARegularFile) {
