@@ -2,6 +2,7 @@
 #include "estimators/window_classification.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/median.h"
@@ -39,39 +40,54 @@ namespace {
 
 // Marks in `clipped` the samples of every run of kClipRunSamples or more equal rates at
 // the rail (within 1 % of the axis' largest |rate|), on each axis whose rail is at least
-// kMinRailRadS. Reads the rates as stored (float32 or double), one component at a time.
+// kMinRailRadS. Reads the rates as stored (float32 or double): the rails on the threads
+// (a maximum is the same in any order), then the three axes' runs in one pass.
 template <typename Rates>
-void MarkClippedRuns(const Rates& rates, std::vector<bool>& clipped) {
+void MarkClippedRuns(const Rates& rates, int threads, std::vector<bool>& clipped) {
   const std::size_t n = rates.size();
-  double rail[3] = {0.0, 0.0, 0.0};
-  for (std::size_t k = 0; k < n; ++k) {
-    for (int axis = 0; axis < 3; ++axis) {
-      rail[axis] = std::max(rail[axis], std::abs(static_cast<double>(rates[k][axis])));
-    }
-  }
-  for (int axis = 0; axis < 3; ++axis) {
-    if (rail[axis] < kMinRailRadS) continue;
-    std::size_t run_start = 0;
-    for (std::size_t k = 1; k <= n; ++k) {
-      if (k < n && rates[k][axis] == rates[run_start][axis]) continue;
-      const bool at_rail =
-          std::abs(static_cast<double>(rates[run_start][axis])) >= 0.99 * rail[axis];
-      if (at_rail && k - run_start >= static_cast<std::size_t>(kClipRunSamples)) {
-        for (std::size_t j = run_start; j < k; ++j) clipped[j] = true;
+  const std::size_t blocks = static_cast<std::size_t>(std::max(1, threads));
+  std::vector<std::array<double, 3>> block_rail(blocks, {0.0, 0.0, 0.0});
+  ParallelForBlocks(blocks, threads, [&](std::size_t first_block, std::size_t end_block) {
+    for (std::size_t b = first_block; b < end_block; ++b) {
+      for (std::size_t k = b * n / blocks; k < (b + 1) * n / blocks; ++k) {
+        for (int axis = 0; axis < 3; ++axis) {
+          block_rail[b][axis] =
+              std::max(block_rail[b][axis], std::abs(static_cast<double>(rates[k][axis])));
+        }
       }
-      run_start = k;
+    }
+  });
+  double rail[3] = {0.0, 0.0, 0.0};
+  for (const auto& r : block_rail) {
+    for (int axis = 0; axis < 3; ++axis) rail[axis] = std::max(rail[axis], r[axis]);
+  }
+  bool watched[3];
+  for (int axis = 0; axis < 3; ++axis) watched[axis] = rail[axis] >= kMinRailRadS;
+  if (!watched[0] && !watched[1] && !watched[2]) return;
+  std::size_t run_start[3] = {0, 0, 0};
+  for (std::size_t k = 1; k <= n; ++k) {
+    for (int axis = 0; axis < 3; ++axis) {
+      if (!watched[axis]) continue;
+      const std::size_t start = run_start[axis];
+      if (k < n && rates[k][axis] == rates[start][axis]) continue;
+      const bool at_rail = std::abs(static_cast<double>(rates[start][axis])) >= 0.99 * rail[axis];
+      if (at_rail && k - start >= static_cast<std::size_t>(kClipRunSamples)) {
+        for (std::size_t j = start; j < k; ++j) clipped[j] = true;
+      }
+      run_start[axis] = k;
     }
   }
 }
 
 }  // namespace
 
-std::vector<bool> FindSaturatedWindows(const Recording& recording, const Segmentation& segmentation) {
+std::vector<bool> FindSaturatedWindows(const Recording& recording, const Segmentation& segmentation,
+                                       int threads) {
   std::vector<bool> clipped(recording.size(), false);
   if (recording.gyro_f32_rad_s.empty()) {
-    MarkClippedRuns(recording.gyro_rad_s, clipped);
+    MarkClippedRuns(recording.gyro_rad_s, threads, clipped);
   } else {
-    MarkClippedRuns(recording.gyro_f32_rad_s, clipped);
+    MarkClippedRuns(recording.gyro_f32_rad_s, threads, clipped);
   }
   std::vector<bool> saturated(segmentation.windows.size(), false);
   for (std::size_t w = 0; w < segmentation.windows.size(); ++w) {
@@ -95,7 +111,7 @@ WindowClasses ClassifyWindows(const Recording& recording, const Segmentation& se
       classes.features[w] = ComputeWindowFeature(recording, windows[w]);
     }
   });
-  const std::vector<bool> saturated = FindSaturatedWindows(recording, segmentation);
+  const std::vector<bool> saturated = FindSaturatedWindows(recording, segmentation, options.threads);
   std::vector<double> rest_spreads;
   for (std::size_t w = 0; w < windows.size(); ++w) {
     const WindowFeature& f = classes.features[w];

@@ -26,8 +26,9 @@ WindowFeature ComputeWindowFeature(const Recording& recording, const Window& win
 // A clipped gyro repeats its rail value: a window holding a run of at least 3 identical
 // samples within 1 % of an axis's largest magnitude, when that is a plausible rail (at
 // least 4 rad/s, below any body-worn gyro's range, never a quiet sensor's quantisation).
+// The same windows for any thread count.
 std::vector<bool> FindSaturatedWindows(const Recording& recording,
-                                       const Segmentation& segmentation);
+                                       const Segmentation& segmentation, int threads = 1);
 
 struct WindowClasses {
   std::vector<WindowRole> roles;          // one per window

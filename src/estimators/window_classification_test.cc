@@ -74,6 +74,11 @@ TEST(FindSaturatedWindows, FlagsAWindowWhoseAxisHoldsItsRail) {
   for (const auto& g : recording.gyro_rad_s) float32.gyro_f32_rad_s.push_back(g.cast<float>());
   float32.gyro_rad_s.clear();
   EXPECT_EQ(FindSaturatedWindows(float32, segmentation), saturated);
+  // And on the threads.
+  for (int threads : {2, 3}) {
+    EXPECT_EQ(FindSaturatedWindows(recording, segmentation, threads), saturated);
+    EXPECT_EQ(FindSaturatedWindows(float32, segmentation, threads), saturated);
+  }
 }
 
 }  // namespace
