@@ -62,9 +62,9 @@ inline WindowMoments ReweightedMoments(const Recording& recording, const Window&
   internal::MomentInputs inputs;
   inputs.t_s = recording.t_s.data();
   if (recording.gyro_f32_rad_s.empty()) {
-    inputs.gyro_f64 = recording.gyro_rad_s.data()->data();
+    inputs.gyro_f64 = reinterpret_cast<const double*>(recording.gyro_rad_s.data());
   } else {
-    inputs.gyro_f32 = recording.gyro_f32_rad_s.data()->data();
+    inputs.gyro_f32 = reinterpret_cast<const float*>(recording.gyro_f32_rad_s.data());
   }
   inputs.first_step = window.first_step;
   inputs.end_step = window.end_step;
