@@ -38,9 +38,9 @@ MomentSums ReduceLanes(const double lane[kMomentSumCount][kLanes]) {
   return sums;
 }
 
-// The reference: one step's eleven terms.
-void AddStepTerms(const MomentInputs& in, std::size_t k, double lane_sums[kMomentSumCount][kLanes],
-                  std::size_t l) {
+// The reference: adds step k's eleven terms to lane l.
+void AddStepTerms(const MomentInputs& in, std::size_t k,
+                  double lane_sums[kMomentSumCount][kLanes], std::size_t l) {
   double g[3];
   for (int i = 0; i < 3; ++i) {
     g[i] = in.gyro_f32 != nullptr ? static_cast<double>(in.gyro_f32[3 * k + i])
@@ -59,8 +59,12 @@ void AddStepTerms(const MomentInputs& in, std::size_t k, double lane_sums[kMomen
   const double cy = g[1] - in.pivot_rad_s[1];
   const double cz = g[2] - in.pivot_rad_s[2];
   const double wx = weight * cx, wy = weight * cy, wz = weight * cz;
-  const double terms[kMomentSumCount] = {weight,  wx,      wy,      wz,      wx * cx, wx * cy,
-                                         wx * cz, wy * cy, wy * cz, wz * cz, dt_s * (root - in.epsilon_rad_s)};
+  const double terms[kMomentSumCount] = {
+      weight,                              // m0
+      wx,      wy,      wz,                // first
+      wx * cx, wx * cy, wx * cz,           // second: xx, xy, xz
+      wy * cy, wy * cz, wz * cz,           //         yy, yz, zz
+      dt_s * (root - in.epsilon_rad_s)};  // smoothed STL
   for (int s = 0; s < kMomentSumCount; ++s) lane_sums[s][l] += terms[s];
 }
 
@@ -89,11 +93,13 @@ struct RateLanes {
 // Steps k .. k + count - 1 (count <= 8) of float32 rates, x, y, z into lanes 0 .. count - 1.
 __attribute__((target("avx512f"))) RateLanes LoadRatesF32(const float* rates, std::size_t count) {
   const unsigned floats = static_cast<unsigned>(3 * count);
-  const __mmask16 low = floats >= 16 ? __mmask16{0xFFFF} : static_cast<__mmask16>((1u << floats) - 1);
+  const __mmask16 low =
+      floats >= 16 ? __mmask16{0xFFFF} : static_cast<__mmask16>((1u << floats) - 1);
   const __m512 a = _mm512_maskz_loadu_ps(low, rates);
-  const __m512 b = floats > 16 ? _mm512_maskz_loadu_ps(static_cast<__mmask16>((1u << (floats - 16)) - 1),
-                                                       rates + 16)
-                               : _mm512_setzero_ps();
+  const __m512 b =
+      floats > 16
+          ? _mm512_maskz_loadu_ps(static_cast<__mmask16>((1u << (floats - 16)) - 1), rates + 16)
+          : _mm512_setzero_ps();
   // Element 3 i + c of the 24 floats a:b is component c of step i.
   alignas(64) static const std::int32_t kIndex[3][16] = {
       {0, 3, 6, 9, 12, 15, 18, 21, 0, 0, 0, 0, 0, 0, 0, 0},
@@ -118,9 +124,10 @@ __attribute__((target("avx512f"))) RateLanes LoadRatesF64(const double* rates, s
     return n == 8 ? __mmask8{0xFF} : static_cast<__mmask8>((1u << n) - 1);
   };
   const __m512d a = _mm512_maskz_loadu_pd(mask_from(0), rates);
-  const __m512d b = doubles > 8 ? _mm512_maskz_loadu_pd(mask_from(8), rates + 8) : _mm512_setzero_pd();
-  const __m512d c = doubles > 16 ? _mm512_maskz_loadu_pd(mask_from(16), rates + 16)
-                                 : _mm512_setzero_pd();
+  const __m512d b =
+      doubles > 8 ? _mm512_maskz_loadu_pd(mask_from(8), rates + 8) : _mm512_setzero_pd();
+  const __m512d c =
+      doubles > 16 ? _mm512_maskz_loadu_pd(mask_from(16), rates + 16) : _mm512_setzero_pd();
   // First the six of a:b (indices 0-15), then the last two from c (8 + j).
   alignas(64) static const std::int64_t kFromAb[3][8] = {
       {0, 3, 6, 9, 12, 15, 0, 0}, {1, 4, 7, 10, 13, 0, 0, 0}, {2, 5, 8, 11, 14, 0, 0, 0}};
@@ -167,8 +174,8 @@ __attribute__((target("avx512f"))) MomentSums SumAvx512(const MomentInputs& in) 
     const __m512d rx = SHANKCAL_SUB(g.x, bias_x);
     const __m512d ry = SHANKCAL_SUB(g.y, bias_y);
     const __m512d rz = SHANKCAL_SUB(g.z, bias_z);
-    const __m512d norm2 =
-        SHANKCAL_ADD(SHANKCAL_ADD(SHANKCAL_MUL(rx, rx), SHANKCAL_MUL(ry, ry)), SHANKCAL_MUL(rz, rz));
+    const __m512d norm2 = SHANKCAL_ADD(SHANKCAL_ADD(SHANKCAL_MUL(rx, rx), SHANKCAL_MUL(ry, ry)),
+                                       SHANKCAL_MUL(rz, rz));
     const __m512d along = SHANKCAL_ADD(
         SHANKCAL_ADD(SHANKCAL_MUL(rx, axis_x), SHANKCAL_MUL(ry, axis_y)), SHANKCAL_MUL(rz, axis_z));
     // max(raw, 0) returns raw only when raw > 0, as std::max(0.0, raw) does.
@@ -182,12 +189,12 @@ __attribute__((target("avx512f"))) MomentSums SumAvx512(const MomentInputs& in) 
     const __m512d wx = SHANKCAL_MUL(weight, cx);
     const __m512d wy = SHANKCAL_MUL(weight, cy);
     const __m512d wz = SHANKCAL_MUL(weight, cz);
+    // In AddStepTerms' order.
     const __m512d terms[kMomentSumCount] = {
-        weight,           wx,
-        wy,               wz,
-        SHANKCAL_MUL(wx, cx), SHANKCAL_MUL(wx, cy),
-        SHANKCAL_MUL(wx, cz), SHANKCAL_MUL(wy, cy),
-        SHANKCAL_MUL(wy, cz), SHANKCAL_MUL(wz, cz),
+        weight,
+        wx, wy, wz,
+        SHANKCAL_MUL(wx, cx), SHANKCAL_MUL(wx, cy), SHANKCAL_MUL(wx, cz),
+        SHANKCAL_MUL(wy, cy), SHANKCAL_MUL(wy, cz), SHANKCAL_MUL(wz, cz),
         SHANKCAL_MUL(dt, SHANKCAL_SUB(root, eps))};
     // Lanes past the window's end keep their sums (the scalar path never adds to them).
     for (int s = 0; s < kMomentSumCount; ++s) {

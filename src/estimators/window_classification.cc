@@ -111,7 +111,8 @@ WindowClasses ClassifyWindows(const Recording& recording, const Segmentation& se
       classes.features[w] = ComputeWindowFeature(recording, windows[w]);
     }
   });
-  const std::vector<bool> saturated = FindSaturatedWindows(recording, segmentation, options.threads);
+  const std::vector<bool> saturated =
+      FindSaturatedWindows(recording, segmentation, options.threads);
   std::vector<double> rest_spreads;
   for (std::size_t w = 0; w < windows.size(); ++w) {
     const WindowFeature& f = classes.features[w];
