@@ -2,6 +2,8 @@
 //
 //   BM_ParseRecordingCsv  ParseRecordingCsv on an in-memory CSV (bytes_per_second)
 //   BM_WindowStl          WindowStlRad at one angle over every window (s_per_sample)
+//   BM_WindowMoments/P    the window moments' sample loop, path P (0 scalar, 1 AVX-512)
+//                         over the same windows (s_per_sample)
 //   BM_GridSearch         RunGridSearch, 1 thread, 1-degree sweep (s_per_sample_angle)
 //   BM_StlCostJacobian    one Ceres cost + Jacobian pass over the hour's data term
 //                         (problems/window_stl_cost.h, 120 s knots): s_per_window
@@ -39,6 +41,7 @@
 #include "shankcal/uniform_bspline.h"
 #include "shankcal/windows.h"
 
+#include "calibration/moment_kernels.h"
 #include "calibration/problems/priors.h"
 #include "calibration/problems/window_moments.h"
 #include "calibration/problems/window_stl_cost.h"
@@ -137,6 +140,39 @@ void BM_WindowStl(benchmark::State& state) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_WindowStl)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+
+// The window moments' sample loop (calibration/moment_kernels.h) over the sweep windows,
+// on one path: 0 the scalar reference, 1 AVX-512 (skipped without it). The rates are the
+// simulator's doubles; the CLI reads float32, through the same loop.
+void BM_WindowMoments(benchmark::State& state) {
+  const Inputs& in = SharedInputs();
+  const auto path = state.range(0) == 0 ? internal::MomentPath::kScalar
+                                        : internal::MomentPath::kAvx512;
+  if (!internal::MomentPathAvailable(path)) {
+    state.SkipWithError("this CPU lacks the path");
+    return;
+  }
+  internal::MomentInputs inputs;
+  inputs.t_s = in.hour.t_s.data();
+  inputs.gyro_f64 = reinterpret_cast<const double*>(in.hour.gyro_rad_s.data());
+  const double theta_rad = 12.0 * 3.14159265358979323846 / 180.0;
+  inputs.axis[0] = std::sin(theta_rad);
+  inputs.axis[2] = std::cos(theta_rad);
+  inputs.epsilon_rad_s = 3.14159265358979323846 / 180.0;
+  for (auto _ : state) {
+    double total = 0.0;
+    for (const Window& w : in.sweep_windows.windows) {
+      inputs.first_step = w.first_step;
+      inputs.end_step = w.end_step;
+      total += internal::SumWindowMoments(path, inputs).m0;
+    }
+    benchmark::DoNotOptimize(total);
+  }
+  state.counters["s_per_sample"] = benchmark::Counter(
+      static_cast<double>(in.sweep_steps),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_WindowMoments)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 
 void BM_GridSearch(benchmark::State& state) {
   const Inputs& in = SharedInputs();
