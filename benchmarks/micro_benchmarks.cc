@@ -2,7 +2,7 @@
 //
 //   BM_ParseRecordingCsv  ParseRecordingCsv on an in-memory CSV (bytes_per_second)
 //   BM_WindowStl          WindowStlRad at one angle over every window (s_per_sample)
-//   BM_WindowMoments/P    the window moments' sample loop, path P (0 scalar, 1 AVX-512)
+//   BM_WindowMoments/P    the window moments' sample loop, path P (0 scalar, 1 AVX-512, 2 AVX2)
 //                         over the same windows (s_per_sample)
 //   BM_GridSearch         RunGridSearch, 1 thread, 1-degree sweep (s_per_sample_angle)
 //   BM_StlCostJacobian    one Ceres cost + Jacobian pass over the hour's data term
@@ -142,12 +142,13 @@ void BM_WindowStl(benchmark::State& state) {
 BENCHMARK(BM_WindowStl)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 
 // The window moments' sample loop (calibration/moment_kernels.h) over the sweep windows,
-// on one path: 0 the scalar reference, 1 AVX-512 (skipped without it). The rates are the
+// on one path: 0 the scalar reference, 1 AVX-512, 2 AVX2 (each skipped without it). The rates are the
 // simulator's doubles; the CLI reads float32, through the same loop.
 void BM_WindowMoments(benchmark::State& state) {
   const Inputs& in = SharedInputs();
-  const auto path = state.range(0) == 0 ? internal::MomentPath::kScalar
-                                        : internal::MomentPath::kAvx512;
+  const auto path = state.range(0) == 0   ? internal::MomentPath::kScalar
+                    : state.range(0) == 1 ? internal::MomentPath::kAvx512
+                                          : internal::MomentPath::kAvx2;
   if (!internal::MomentPathAvailable(path)) {
     state.SkipWithError("this CPU lacks the path");
     return;
@@ -172,7 +173,7 @@ void BM_WindowMoments(benchmark::State& state) {
       static_cast<double>(in.sweep_steps),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_WindowMoments)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+BENCHMARK(BM_WindowMoments)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 
 void BM_GridSearch(benchmark::State& state) {
   const Inputs& in = SharedInputs();

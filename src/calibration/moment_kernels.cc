@@ -3,9 +3,10 @@
 // Every path adds the same terms in the same order: eight lanes, lane l taking the steps
 // first_step + l (mod 8) in turn, then ((0 + 1) + (2 + 3)) + ((4 + 5) + (6 + 7)). Each term
 // comes from the same IEEE operations on each path: the scalar baseline has no fused
-// multiply-add, and the AVX-512 path rounds each product, sum, quotient and root on its
+// multiply-add, nor has the AVX2 target (its functions are compiled for "avx2" alone,
+// without "fma"), and the AVX-512 path rounds each product, sum, quotient and root on its
 // own (the _round_ forms, which the compiler may not fuse). So the two agree bit for bit,
-// and a recording calibrates to the same digits on a machine without AVX-512.
+// and a recording calibrates to the same digits on any x86-64 machine.
 #include "calibration/moment_kernels.h"
 
 #include <algorithm>
@@ -14,7 +15,7 @@
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
-#define SHANKCAL_MOMENT_AVX512 1
+#define SHANKCAL_MOMENT_X86_SIMD 1
 #endif
 
 namespace shankcal::internal {
@@ -76,7 +77,7 @@ MomentSums SumScalar(const MomentInputs& in) {
   return ReduceLanes(lane);
 }
 
-#ifdef SHANKCAL_MOMENT_AVX512
+#ifdef SHANKCAL_MOMENT_X86_SIMD
 
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd, which its own
 // -Wmaybe-uninitialized then reports.
@@ -211,7 +212,89 @@ __attribute__((target("avx512f"))) MomentSums SumAvx512(const MomentInputs& in) 
 
 #pragma GCC diagnostic pop
 
-#endif  // SHANKCAL_MOMENT_AVX512
+// AVX2: lanes 0-3 and 4-7 of each block of eight steps in two registers, the rates
+// gathered (masked past the window's end, so nothing beyond it is read).
+__attribute__((target("avx2"))) MomentSums SumAvx2(const MomentInputs& in) {
+  const __m256d bias_x = _mm256_set1_pd(in.bias_rad_s[0]);
+  const __m256d bias_y = _mm256_set1_pd(in.bias_rad_s[1]);
+  const __m256d bias_z = _mm256_set1_pd(in.bias_rad_s[2]);
+  const __m256d axis_x = _mm256_set1_pd(in.axis[0]);
+  const __m256d axis_y = _mm256_set1_pd(in.axis[1]);
+  const __m256d axis_z = _mm256_set1_pd(in.axis[2]);
+  const __m256d pivot_x = _mm256_set1_pd(in.pivot_rad_s[0]);
+  const __m256d pivot_y = _mm256_set1_pd(in.pivot_rad_s[1]);
+  const __m256d pivot_z = _mm256_set1_pd(in.pivot_rad_s[2]);
+  const __m256d eps = _mm256_set1_pd(in.epsilon_rad_s);
+  const __m256d eps2 = _mm256_set1_pd(in.epsilon_rad_s * in.epsilon_rad_s);
+  const __m256d two = _mm256_set1_pd(2.0);
+  const __m256d zero = _mm256_setzero_pd();
+  const __m128i stride3 = _mm_setr_epi32(0, 3, 6, 9);
+  __m256d acc[2][kMomentSumCount];
+  for (auto& half : acc) {
+    for (__m256d& a : half) a = _mm256_setzero_pd();
+  }
+  for (std::size_t k = in.first_step; k < in.end_step; k += kLanes) {
+    for (std::size_t h = 0; h < 2; ++h) {
+      const std::size_t k0 = k + 4 * h;
+      if (k0 >= in.end_step) break;
+      const std::size_t count = std::min<std::size_t>(4, in.end_step - k0);
+      const __m256i active64 = _mm256_cmpgt_epi64(
+          _mm256_set1_epi64x(static_cast<long long>(count)), _mm256_setr_epi64x(0, 1, 2, 3));
+      const __m256d active = _mm256_castsi256_pd(active64);
+      const __m256d t0 = _mm256_maskload_pd(in.t_s + k0, active64);
+      const __m256d t1 = _mm256_maskload_pd(in.t_s + k0 + 1, active64);
+      __m256d g[3];
+      for (int c = 0; c < 3; ++c) {
+        if (in.gyro_f32 != nullptr) {
+          const __m128 active32 = _mm_castsi128_ps(_mm_cmpgt_epi32(
+              _mm_set1_epi32(static_cast<int>(count)), _mm_setr_epi32(0, 1, 2, 3)));
+          g[c] = _mm256_cvtps_pd(_mm_mask_i32gather_ps(_mm_setzero_ps(), in.gyro_f32 + 3 * k0 + c,
+                                                       stride3, active32, 4));
+        } else {
+          g[c] = _mm256_mask_i32gather_pd(zero, in.gyro_f64 + 3 * k0 + c, stride3, active, 8);
+        }
+      }
+      const __m256d dt = _mm256_sub_pd(t1, t0);
+      const __m256d rx = _mm256_sub_pd(g[0], bias_x);
+      const __m256d ry = _mm256_sub_pd(g[1], bias_y);
+      const __m256d rz = _mm256_sub_pd(g[2], bias_z);
+      const __m256d norm2 = _mm256_add_pd(
+          _mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry)), _mm256_mul_pd(rz, rz));
+      const __m256d along =
+          _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(rx, axis_x), _mm256_mul_pd(ry, axis_y)),
+                        _mm256_mul_pd(rz, axis_z));
+      // max(raw, 0) returns raw only when raw > 0, as std::max(0.0, raw) does.
+      const __m256d raw = _mm256_sub_pd(norm2, _mm256_mul_pd(along, along));
+      const __m256d root = _mm256_sqrt_pd(_mm256_add_pd(_mm256_max_pd(raw, zero), eps2));
+      const __m256d weight = _mm256_div_pd(dt, _mm256_mul_pd(two, root));
+      const __m256d cx = _mm256_sub_pd(g[0], pivot_x);
+      const __m256d cy = _mm256_sub_pd(g[1], pivot_y);
+      const __m256d cz = _mm256_sub_pd(g[2], pivot_z);
+      const __m256d wx = _mm256_mul_pd(weight, cx);
+      const __m256d wy = _mm256_mul_pd(weight, cy);
+      const __m256d wz = _mm256_mul_pd(weight, cz);
+      // In AddStepTerms' order.
+      const __m256d terms[kMomentSumCount] = {
+          weight,
+          wx, wy, wz,
+          _mm256_mul_pd(wx, cx), _mm256_mul_pd(wx, cy), _mm256_mul_pd(wx, cz),
+          _mm256_mul_pd(wy, cy), _mm256_mul_pd(wy, cz), _mm256_mul_pd(wz, cz),
+          _mm256_mul_pd(dt, _mm256_sub_pd(root, eps))};
+      // Lanes past the window's end keep their sums (the scalar path never adds to them).
+      for (int s = 0; s < kMomentSumCount; ++s) {
+        acc[h][s] = _mm256_blendv_pd(acc[h][s], _mm256_add_pd(acc[h][s], terms[s]), active);
+      }
+    }
+  }
+  double lane[kMomentSumCount][kLanes];
+  for (int s = 0; s < kMomentSumCount; ++s) {
+    _mm256_storeu_pd(lane[s], acc[0][s]);
+    _mm256_storeu_pd(lane[s] + 4, acc[1][s]);
+  }
+  return ReduceLanes(lane);
+}
+
+#endif  // SHANKCAL_MOMENT_X86_SIMD
 
 }  // namespace
 
@@ -219,7 +302,9 @@ bool MomentPathAvailable(MomentPath path) {
   switch (path) {
     case MomentPath::kScalar:
       return true;
-#ifdef SHANKCAL_MOMENT_AVX512
+#ifdef SHANKCAL_MOMENT_X86_SIMD
+    case MomentPath::kAvx2:
+      return __builtin_cpu_supports("avx2");
     case MomentPath::kAvx512:
       return __builtin_cpu_supports("avx512f");
 #endif
@@ -229,14 +314,16 @@ bool MomentPathAvailable(MomentPath path) {
 }
 
 MomentPath FastestMomentPath() {
-  static const MomentPath path =
-      MomentPathAvailable(MomentPath::kAvx512) ? MomentPath::kAvx512 : MomentPath::kScalar;
+  static const MomentPath path = MomentPathAvailable(MomentPath::kAvx512) ? MomentPath::kAvx512
+                                 : MomentPathAvailable(MomentPath::kAvx2) ? MomentPath::kAvx2
+                                                                          : MomentPath::kScalar;
   return path;
 }
 
 MomentSums SumWindowMoments(MomentPath path, const MomentInputs& inputs) {
-#ifdef SHANKCAL_MOMENT_AVX512
+#ifdef SHANKCAL_MOMENT_X86_SIMD
   if (path == MomentPath::kAvx512) return SumAvx512(inputs);
+  if (path == MomentPath::kAvx2) return SumAvx2(inputs);
 #else
   (void)path;
 #endif

@@ -11,10 +11,11 @@ namespace shankcal::internal {
 // then added as ((0 + 1) + (2 + 3)) + ((4 + 5) + (6 + 7)), on every path.
 constexpr std::size_t kMomentLanes = 8;
 
-enum class MomentPath { kScalar, kAvx512 };
+// kAvx2 holds the eight lanes in two 256-bit registers.
+enum class MomentPath { kScalar, kAvx2, kAvx512 };
 
 bool MomentPathAvailable(MomentPath path);
-// kAvx512 when the CPU has it, else kScalar; decided once.
+// The widest the CPU has (kAvx512, kAvx2, else kScalar); decided once.
 MomentPath FastestMomentPath();
 
 // One window's steps k in [first_step, end_step): dt_k = t_s[k + 1] - t_s[k], the rate g_k

@@ -78,7 +78,7 @@ TEST(MomentKernels, EveryPathGivesTheScalarDigitsForAnyWindowLengthAndStart) {
   const std::size_t steps = 300;
   const KernelSamples samples = RandomKernelSamples(steps, 11, axis);
   int paths_checked = 0;
-  for (const MomentPath path : {MomentPath::kScalar, MomentPath::kAvx512}) {
+  for (const MomentPath path : {MomentPath::kScalar, MomentPath::kAvx2, MomentPath::kAvx512}) {
     if (!MomentPathAvailable(path)) continue;
     ++paths_checked;
     for (const bool float32 : {true, false}) {
@@ -97,12 +97,13 @@ TEST(MomentKernels, EveryPathGivesTheScalarDigitsForAnyWindowLengthAndStart) {
 #if defined(__x86_64__)
   EXPECT_GE(paths_checked, 1);
 #endif
+  EXPECT_TRUE(MomentPathAvailable(FastestMomentPath()));
 }
 
 TEST(MomentKernels, Float32AndDoubleRatesOfTheSameValuesGiveTheSameSums) {
   const double axis[3] = {0.0, 0.0, 1.0};
   const KernelSamples samples = RandomKernelSamples(120, 12, axis);
-  for (const MomentPath path : {MomentPath::kScalar, MomentPath::kAvx512}) {
+  for (const MomentPath path : {MomentPath::kScalar, MomentPath::kAvx2, MomentPath::kAvx512}) {
     if (!MomentPathAvailable(path)) continue;
     ExpectSameDigits(SumWindowMoments(path, InputsFor(samples, true, 3, 110, axis)),
                      SumWindowMoments(path, InputsFor(samples, false, 3, 110, axis)),
