@@ -212,8 +212,61 @@ __attribute__((target("avx512f"))) MomentSums SumAvx512(const MomentInputs& in) 
 
 #pragma GCC diagnostic pop
 
-// AVX2: lanes 0-3 and 4-7 of each block of eight steps in two registers, the rates
-// gathered (masked past the window's end, so nothing beyond it is read).
+// Values begin .. begin + 3 of the `total` at `values`, zeros past the end (never read).
+__attribute__((target("avx2"))) inline __m128 LoadFloatsAvx2(const float* values, int begin,
+                                                             int total) {
+  const int available = total - begin;
+  if (available >= 4) return _mm_loadu_ps(values + begin);
+  if (available <= 0) return _mm_setzero_ps();
+  return _mm_maskload_ps(values + begin, _mm_cmpgt_epi32(_mm_set1_epi32(available),
+                                                         _mm_setr_epi32(0, 1, 2, 3)));
+}
+__attribute__((target("avx2"))) inline __m256d LoadDoublesAvx2(const double* values,
+                                                              long long begin, long long total) {
+  const long long available = total - begin;
+  if (available >= 4) return _mm256_loadu_pd(values + begin);
+  if (available <= 0) return _mm256_setzero_pd();
+  return _mm256_maskload_pd(values + begin, _mm256_cmpgt_epi64(_mm256_set1_epi64x(available),
+                                                               _mm256_setr_epi64x(0, 1, 2, 3)));
+}
+
+// Steps k .. k + count - 1 (count <= 4) of x, y, z interleaved rates into lanes
+// 0 .. count - 1 of g[0], g[1], g[2], nothing read past them. The twelve values
+// a = (x0 y0 z0 x1), b = (y1 z1 x2 y2), c = (z2 x3 y3 z3) are sorted by two blends and a
+// permutation per component.
+__attribute__((target("avx2"))) void LoadRatesF32Avx2(const float* rates, std::size_t count,
+                                                      __m256d g[3]) {
+  const int floats = static_cast<int>(3 * count);
+  const __m128 a = LoadFloatsAvx2(rates, 0, floats);
+  const __m128 b = LoadFloatsAvx2(rates, 4, floats);
+  const __m128 c = LoadFloatsAvx2(rates, 8, floats);
+  const __m128 x = _mm_permute_ps(_mm_blend_ps(_mm_blend_ps(a, b, 0b0100), c, 0b0010),
+                                  _MM_SHUFFLE(1, 2, 3, 0));
+  const __m128 y = _mm_permute_ps(_mm_blend_ps(_mm_blend_ps(a, b, 0b1001), c, 0b0100),
+                                  _MM_SHUFFLE(2, 3, 0, 1));
+  const __m128 z = _mm_permute_ps(_mm_blend_ps(_mm_blend_ps(a, b, 0b0010), c, 0b1001),
+                                  _MM_SHUFFLE(3, 0, 1, 2));
+  g[0] = _mm256_cvtps_pd(x);
+  g[1] = _mm256_cvtps_pd(y);
+  g[2] = _mm256_cvtps_pd(z);
+}
+
+__attribute__((target("avx2"))) void LoadRatesF64Avx2(const double* rates, std::size_t count,
+                                                      __m256d g[3]) {
+  const long long doubles = static_cast<long long>(3 * count);
+  const __m256d a = LoadDoublesAvx2(rates, 0, doubles);
+  const __m256d b = LoadDoublesAvx2(rates, 4, doubles);
+  const __m256d c = LoadDoublesAvx2(rates, 8, doubles);
+  g[0] = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(a, b, 0b0100), c, 0b0010),
+                               _MM_SHUFFLE(1, 2, 3, 0));
+  g[1] = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(a, b, 0b1001), c, 0b0100),
+                               _MM_SHUFFLE(2, 3, 0, 1));
+  g[2] = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(a, b, 0b0010), c, 0b1001),
+                               _MM_SHUFFLE(3, 0, 1, 2));
+}
+
+// AVX2: lanes 0-3 and 4-7 of each block of eight steps in two registers (the rates
+// loaded under a mask past the window's end, so nothing beyond it is read).
 __attribute__((target("avx2"))) MomentSums SumAvx2(const MomentInputs& in) {
   const __m256d bias_x = _mm256_set1_pd(in.bias_rad_s[0]);
   const __m256d bias_y = _mm256_set1_pd(in.bias_rad_s[1]);
@@ -228,7 +281,6 @@ __attribute__((target("avx2"))) MomentSums SumAvx2(const MomentInputs& in) {
   const __m256d eps2 = _mm256_set1_pd(in.epsilon_rad_s * in.epsilon_rad_s);
   const __m256d two = _mm256_set1_pd(2.0);
   const __m256d zero = _mm256_setzero_pd();
-  const __m128i stride3 = _mm_setr_epi32(0, 3, 6, 9);
   __m256d acc[2][kMomentSumCount];
   for (auto& half : acc) {
     for (__m256d& a : half) a = _mm256_setzero_pd();
@@ -244,15 +296,10 @@ __attribute__((target("avx2"))) MomentSums SumAvx2(const MomentInputs& in) {
       const __m256d t0 = _mm256_maskload_pd(in.t_s + k0, active64);
       const __m256d t1 = _mm256_maskload_pd(in.t_s + k0 + 1, active64);
       __m256d g[3];
-      for (int c = 0; c < 3; ++c) {
-        if (in.gyro_f32 != nullptr) {
-          const __m128 active32 = _mm_castsi128_ps(_mm_cmpgt_epi32(
-              _mm_set1_epi32(static_cast<int>(count)), _mm_setr_epi32(0, 1, 2, 3)));
-          g[c] = _mm256_cvtps_pd(_mm_mask_i32gather_ps(_mm_setzero_ps(), in.gyro_f32 + 3 * k0 + c,
-                                                       stride3, active32, 4));
-        } else {
-          g[c] = _mm256_mask_i32gather_pd(zero, in.gyro_f64 + 3 * k0 + c, stride3, active, 8);
-        }
+      if (in.gyro_f32 != nullptr) {
+        LoadRatesF32Avx2(in.gyro_f32 + 3 * k0, count, g);
+      } else {
+        LoadRatesF64Avx2(in.gyro_f64 + 3 * k0, count, g);
       }
       const __m256d dt = _mm256_sub_pd(t1, t0);
       const __m256d rx = _mm256_sub_pd(g[0], bias_x);
