@@ -5,8 +5,8 @@
 // comes from the same IEEE operations on each path: the scalar baseline has no fused
 // multiply-add, nor has the AVX2 target (its functions are compiled for "avx2" alone,
 // without "fma"), and the AVX-512 path rounds each product, sum, quotient and root on its
-// own (the _round_ forms, which the compiler may not fuse). So the two agree bit for bit,
-// and a recording calibrates to the same digits on any x86-64 machine.
+// own (the _round_ forms, which the compiler may not fuse). So all three agree bit for
+// bit, and a recording calibrates to the same digits on any x86-64 machine.
 #include "calibration/moment_kernels.h"
 
 #include <algorithm>
@@ -39,40 +39,34 @@ MomentSums ReduceLanes(const double lane[kMomentSumCount][kLanes]) {
   return sums;
 }
 
-// The reference: adds step k's eleven terms to lane l.
-void AddStepTerms(const MomentInputs& in, std::size_t k,
-                  double lane_sums[kMomentSumCount][kLanes], std::size_t l) {
-  double g[3];
-  for (int i = 0; i < 3; ++i) {
-    g[i] = in.gyro_f32 != nullptr ? static_cast<double>(in.gyro_f32[3 * k + i])
-                                  : in.gyro_f64[3 * k + i];
-  }
-  const double dt_s = in.t_s[k + 1] - in.t_s[k];
-  const double rx = g[0] - in.bias_rad_s[0];
-  const double ry = g[1] - in.bias_rad_s[1];
-  const double rz = g[2] - in.bias_rad_s[2];
-  const double norm2 = (rx * rx + ry * ry) + rz * rz;
-  const double along = (rx * in.axis[0] + ry * in.axis[1]) + rz * in.axis[2];
+// The reference, over rates stored as Rate (float or double), x, y, z interleaved.
+template <typename Rate>
+MomentSums SumScalar(const MomentInputs& in, const Rate* rates) {
   const double eps2 = in.epsilon_rad_s * in.epsilon_rad_s;
-  const double root = std::sqrt(std::max(0.0, norm2 - along * along) + eps2);
-  const double weight = dt_s / (2.0 * root);
-  const double cx = g[0] - in.pivot_rad_s[0];
-  const double cy = g[1] - in.pivot_rad_s[1];
-  const double cz = g[2] - in.pivot_rad_s[2];
-  const double wx = weight * cx, wy = weight * cy, wz = weight * cz;
-  const double terms[kMomentSumCount] = {
-      weight,                              // m0
-      wx,      wy,      wz,                // first
-      wx * cx, wx * cy, wx * cz,           // second: xx, xy, xz
-      wy * cy, wy * cz, wz * cz,           //         yy, yz, zz
-      dt_s * (root - in.epsilon_rad_s)};  // smoothed STL
-  for (int s = 0; s < kMomentSumCount; ++s) lane_sums[s][l] += terms[s];
-}
-
-MomentSums SumScalar(const MomentInputs& in) {
   double lane[kMomentSumCount][kLanes] = {};
   for (std::size_t k = in.first_step; k < in.end_step; ++k) {
-    AddStepTerms(in, k, lane, (k - in.first_step) % kLanes);
+    const std::size_t l = (k - in.first_step) % kLanes;
+    const double* const bias = in.bias_rad_s;
+    const double gx = static_cast<double>(rates[3 * k]);
+    const double gy = static_cast<double>(rates[3 * k + 1]);
+    const double gz = static_cast<double>(rates[3 * k + 2]);
+    const double dt_s = in.t_s[k + 1] - in.t_s[k];
+    const double rx = gx - bias[0], ry = gy - bias[1], rz = gz - bias[2];
+    const double norm2 = (rx * rx + ry * ry) + rz * rz;
+    const double along = (rx * in.axis[0] + ry * in.axis[1]) + rz * in.axis[2];
+    const double root = std::sqrt(std::max(0.0, norm2 - along * along) + eps2);
+    const double weight = dt_s / (2.0 * root);
+    const double cx = gx - in.pivot_rad_s[0];
+    const double cy = gy - in.pivot_rad_s[1];
+    const double cz = gz - in.pivot_rad_s[2];
+    const double wx = weight * cx, wy = weight * cy, wz = weight * cz;
+    const double terms[kMomentSumCount] = {
+        weight,                              // m0
+        wx,      wy,      wz,                // first
+        wx * cx, wx * cy, wx * cz,           // second: xx, xy, xz
+        wy * cy, wy * cz, wz * cz,           //         yy, yz, zz
+        dt_s * (root - in.epsilon_rad_s)};  // smoothed STL
+    for (int s = 0; s < kMomentSumCount; ++s) lane[s][l] += terms[s];
   }
   return ReduceLanes(lane);
 }
@@ -190,7 +184,7 @@ __attribute__((target("avx512f"))) MomentSums SumAvx512(const MomentInputs& in) 
     const __m512d wx = SHANKCAL_MUL(weight, cx);
     const __m512d wy = SHANKCAL_MUL(weight, cy);
     const __m512d wz = SHANKCAL_MUL(weight, cz);
-    // In AddStepTerms' order.
+    // In SumScalar's order.
     const __m512d terms[kMomentSumCount] = {
         weight,
         wx, wy, wz,
@@ -320,7 +314,7 @@ __attribute__((target("avx2"))) MomentSums SumAvx2(const MomentInputs& in) {
       const __m256d wx = _mm256_mul_pd(weight, cx);
       const __m256d wy = _mm256_mul_pd(weight, cy);
       const __m256d wz = _mm256_mul_pd(weight, cz);
-      // In AddStepTerms' order.
+      // In SumScalar's order.
       const __m256d terms[kMomentSumCount] = {
           weight,
           wx, wy, wz,
@@ -374,7 +368,8 @@ MomentSums SumWindowMoments(MomentPath path, const MomentInputs& inputs) {
 #else
   (void)path;
 #endif
-  return SumScalar(inputs);
+  return inputs.gyro_f32 != nullptr ? SumScalar(inputs, inputs.gyro_f32)
+                                    : SumScalar(inputs, inputs.gyro_f64);
 }
 
 }  // namespace shankcal::internal

@@ -50,8 +50,8 @@ struct WindowMoments {
 };
 
 // One pass over the window's samples at the current estimate (theta0, b0, tilt), in
-// eight lanes (calibration/moment_kernels.h: AVX-512 when the CPU has it, the same
-// digits without).
+// eight lanes (calibration/moment_kernels.h: AVX-512 or AVX2 when the CPU has them, the
+// same digits without).
 inline WindowMoments ReweightedMoments(const Recording& recording, const Window& window,
                                        double theta_rad, const Eigen::Vector3d& bias_rad_s,
                                        double epsilon_rad_s, double tilt_rad = 0.0) {
