@@ -89,6 +89,14 @@ void CheckPriorsAreFinite(const CalibrationOptions& options) {
   }
 }
 
+internal::StepDetectionOptions StepDetection(const CalibrationOptions& options) {
+  internal::StepDetectionOptions detection;
+  detection.side_windows = options.step_window_count;
+  detection.min_side_windows = std::min(detection.min_side_windows, options.step_window_count);
+  detection.min_step_deg = options.min_step_deg;
+  return detection;
+}
+
 // The informative windows' own optima, as evidence for re-seat steps in the pauses
 // between them (on the half-turn branch next to the first fit). The first fit's theta* is
 // the bound's optimum at that fit, which is off where the fit is: a fit pulled 25 degrees
@@ -112,11 +120,7 @@ std::vector<internal::DetectedStep> ProposeSteps(const Recording& recording,
                      fit_rad + WrapHalfTurnRad(own_rad - fit_rad), fit_rad};
     }
   });
-  internal::StepDetectionOptions detection;
-  detection.side_windows = options.step_window_count;
-  detection.min_side_windows = std::min(detection.min_side_windows, options.step_window_count);
-  detection.min_step_deg = options.min_step_deg;
-  return internal::DetectSteps(evidence, detection);
+  return internal::DetectSteps(evidence, StepDetection(options));
 }
 
 // Which windows may start the pieces next to new steps: those the previous solve kept
@@ -150,6 +154,39 @@ std::vector<char> TrustedWindows(const Segmentation& segmentation,
 double EdgeStepSizeRad(const internal::Piece& before, const internal::Piece& after,
                        const internal::DetectedStep& step) {
   return after.OffsetRadAt(step.pause_end_s) - before.OffsetRadAt(step.pause_begin_s);
+}
+
+// The pieces of a solve as the result's offset segments, with the knots' covariance in
+// deg^2 (none when the solve has not computed it).
+std::vector<OffsetSegment> OffsetSegments(const PiecewiseSolve& solve) {
+  std::vector<OffsetSegment> segments;
+  for (std::size_t p = 0; p < solve.layout().pieces.size(); ++p) {
+    OffsetSegment segment;
+    segment.t_begin_s = solve.layout().pieces[p].t_begin_s;
+    segment.t_end_s = solve.layout().pieces[p].t_end_s;
+    segment.spline_rad = solve.layout().pieces[p].spline;
+    if (p < solve.covariance().band_rad2.size()) {
+      for (const auto& band : solve.covariance().band_rad2[p]) {
+        std::array<double, 4> band_deg2{};
+        for (int d = 0; d < 4; ++d) band_deg2[d] = band[d] * kRadToDeg * kRadToDeg;
+        segment.knot_covariance_deg2.push_back(band_deg2);
+        segment.knot_sigma_deg.push_back(std::sqrt(std::max(0.0, band_deg2[0])));
+      }
+    }
+    segments.push_back(std::move(segment));
+  }
+  return segments;
+}
+
+// The sigma of the step between segments p - 1 and p: the larger of the pieces'
+// covariance at their data edges next to the pause and the detection's (from the medians
+// and the windows' own scatter next to the pause); the covariance alone at a short piece's
+// end came out far too small (0.02 deg on 15-window pieces of a real recording).
+double StepSigmaDeg(const std::vector<OffsetSegment>& segments, std::size_t p,
+                    const internal::DetectedStep& detected) {
+  const double sigma_before_deg = segments[p - 1].SigmaDeg(detected.pause_begin_s);
+  const double sigma_after_deg = segments[p].SigmaDeg(detected.pause_end_s);
+  return std::max(std::hypot(sigma_before_deg, sigma_after_deg), detected.sigma_rad * kRadToDeg);
 }
 
 }  // namespace
@@ -243,9 +280,12 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   std::vector<internal::DetectedStep> steps;
   if (options.detect_steps) steps = ProposeSteps(recording, segmentation, grid, *solve, options);
   // Final fit: broken at the steps (the middle of each pause), with the consistency gate.
-  // The medians only propose steps: one that the refit finds smaller than min_step_deg
-  // (between the pieces' data edges next to the pause) is taken out again.
-  for (int round = 0; round < 3; ++round) {
+  // The medians only propose steps: one that does not stand in the refit (smaller than
+  // min_step_deg between the pieces' data edges next to the pause, or within 3 of its own
+  // sigmas of zero: internal::StepStands) is taken out again, and the rest refitted. Each
+  // round drops at least one step, so the rounds end.
+  std::vector<OffsetSegment> segments;
+  while (true) {
     std::vector<double> step_times;
     for (const auto& step : steps) step_times.push_back(step.t_s);
     const SolverReport previous = solve->report;
@@ -257,34 +297,25 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
     solve->report.extrapolations += previous.extrapolations;
     solve->report.ceres_iterations += previous.ceres_iterations;
     solve->report.time_s += previous.time_s;
+    // The steps' sigmas need the pieces' covariance at their edges.
+    solve->ComputeCovariance();
+    segments = OffsetSegments(*solve);
     std::vector<internal::DetectedStep> kept;
-    for (std::size_t p = 1; p < solve->layout().pieces.size(); ++p) {
+    for (std::size_t p = 1; p < segments.size(); ++p) {
       const double size_rad = EdgeStepSizeRad(solve->layout().pieces[p - 1],
                                               solve->layout().pieces[p], steps[p - 1]);
-      if (std::abs(size_rad) >= options.min_step_deg * kDegToRad) kept.push_back(steps[p - 1]);
+      const double sigma_rad = StepSigmaDeg(segments, p, steps[p - 1]) * kDegToRad;
+      if (internal::StepStands(WrapHalfTurnRad(size_rad), sigma_rad, StepDetection(options))) {
+        kept.push_back(steps[p - 1]);
+      }
     }
     if (kept.size() == steps.size()) break;
     steps = kept;
   }
 
   // Results.
-  solve->ComputeCovariance();
   result.solver = solve->report;
-  for (std::size_t p = 0; p < solve->layout().pieces.size(); ++p) {
-    OffsetSegment segment;
-    segment.t_begin_s = solve->layout().pieces[p].t_begin_s;
-    segment.t_end_s = solve->layout().pieces[p].t_end_s;
-    segment.spline_rad = solve->layout().pieces[p].spline;
-    if (p < solve->covariance().band_rad2.size()) {
-      for (const auto& band : solve->covariance().band_rad2[p]) {
-        std::array<double, 4> band_deg2{};
-        for (int d = 0; d < 4; ++d) band_deg2[d] = band[d] * kRadToDeg * kRadToDeg;
-        segment.knot_covariance_deg2.push_back(band_deg2);
-        segment.knot_sigma_deg.push_back(std::sqrt(std::max(0.0, band_deg2[0])));
-      }
-    }
-    result.offset.push_back(std::move(segment));
-  }
+  result.offset = std::move(segments);
   // Report theta in (-90, 90] at the start; the spline stays continuous from there.
   const double shift_rad =
       WrapHalfTurnRad(result.offset.front().spline_rad.knots()[1][0]) -
@@ -305,10 +336,8 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
     if (branch_rad == 0.0) continue;
     for (auto& knot : result.offset[p].spline_rad.mutable_knots()) knot[0] += branch_rad;
   }
-  // Each step: the refit's jump between the pieces' data edges next to the pause. Its sigma:
-  // the larger of the pieces' covariance there and the detection's (from the medians and
-  // the windows' own scatter next to the pause); the covariance alone at a short piece's
-  // end came out far too small (0.02 deg on 15-window pieces of a real recording).
+  // Each step: the refit's jump between the pieces' data edges next to the pause, with its
+  // sigma (StepSigmaDeg).
   for (std::size_t p = 1; p < result.offset.size(); ++p) {
     const internal::DetectedStep& detected = steps[p - 1];
     ReseatStep step;
@@ -316,10 +345,7 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
     step.size_deg = WrapHalfTurnDeg(EdgeStepSizeRad(solve->layout().pieces[p - 1],
                                                     solve->layout().pieces[p], detected) *
                                     kRadToDeg);
-    const double sigma_before_deg = result.offset[p - 1].SigmaDeg(detected.pause_begin_s);
-    const double sigma_after_deg = result.offset[p].SigmaDeg(detected.pause_end_s);
-    step.sigma_deg = std::max(std::hypot(sigma_before_deg, sigma_after_deg),
-                              detected.sigma_rad * kRadToDeg);
+    step.sigma_deg = StepSigmaDeg(result.offset, p, detected);
     step.pause_begin_s = detected.pause_begin_s;
     step.pause_end_s = detected.pause_end_s;
     result.steps.push_back(step);

@@ -211,6 +211,8 @@ TEST(Calibrate, LocatesAReseatStepInsteadOfSmearingIt) {
   const CalibrationResult result = Calibrate(simulation.recording, FastOptions());
   ASSERT_EQ(result.steps.size(), 1u);
   EXPECT_NEAR(result.steps[0].size_deg, true_step_deg, 0.5);
+  // A reported step is at least three of its own sigmas from zero (StepStands).
+  EXPECT_GE(std::abs(result.steps[0].size_deg), 3.0 * result.steps[0].sigma_deg);
   EXPECT_GT(result.steps[0].t_s, 595.0);
   EXPECT_LT(result.steps[0].t_s, 665.0);
   // Right after the step the spline already has the new offset.

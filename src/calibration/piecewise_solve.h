@@ -45,8 +45,8 @@ class PiecewiseSolve {
   void Run(const PiecewiseSolve* warm_start, double tolerance_deg, int max_reweightings,
            const std::vector<char>& trusted = {});
   // The knots' covariance at Run's solution and final weights (when
-  // options.compute_covariance), with its report fields. Only the solve whose result is
-  // kept needs it: the first fit and the refits that a dropped step replaces do not.
+  // options.compute_covariance), with its report fields. The refits need it (their steps'
+  // sigmas decide which steps stay); the first fit does not.
   void ComputeCovariance();
 
   const ParameterLayout& layout() const { return *layout_; }

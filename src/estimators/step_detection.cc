@@ -228,4 +228,9 @@ std::vector<DetectedStep> DetectSteps(const std::vector<StepEvidence>& all_windo
   return accepted;
 }
 
+bool StepStands(double size_rad, double sigma_rad, const StepDetectionOptions& options) {
+  return std::abs(size_rad) >= options.min_step_deg * kDegToRad &&
+         std::abs(size_rad) >= options.min_step_sigmas * sigma_rad;
+}
+
 }  // namespace shankcal::internal

@@ -39,7 +39,17 @@ struct StepDetectionOptions {
   // more parameter, chosen among the candidates) and |size| >= min_step_deg.
   double penalty_margin = 4.0;
   double min_step_deg = 2.5;
+  // After the refit, a step stands when its size between the pieces' edges is at least
+  // min_step_deg and at least this many of its own sigma (StepStands): a jump that its
+  // sigma does not tell from zero is the two sides' scatter as likely as a re-seat. On the
+  // real-gait benchmark the one step found in a pause spliced in without one was +3.0 +-
+  // 1.3 deg (2.4 sigma); the injected 3 deg steps found came out at 3.6-7.2 sigma.
+  double min_step_sigmas = 3.0;
 };
+
+// Whether a step of size_rad (after minus before, between the refitted pieces' data edges)
+// with 1-sigma sigma_rad stands (StepDetectionOptions::min_step_sigmas).
+bool StepStands(double size_rad, double sigma_rad, const StepDetectionOptions& options);
 
 // A step in a pause: the pieces meet at t_s, the middle of the pause.
 struct DetectedStep {

@@ -227,5 +227,17 @@ TEST(DetectSteps, FindsTwoStepsInTwoPauses) {
   EXPECT_NEAR(steps[1].size_rad * kRadToDeg, -3.0, 0.75);
 }
 
+TEST(StepStands, NeedsTheMinimumSizeAndThreeOfItsSigmas) {
+  const StepDetectionOptions options;  // 2.5 deg, 3 sigmas
+  // The refitted jump that a spliced pause without a re-seat once gave on a real foot
+  // recording: +3.0 +- 1.3 deg is 2.4 sigmas, no step.
+  EXPECT_FALSE(StepStands(3.0 * kDegToRad, 1.3 * kDegToRad, options));
+  EXPECT_TRUE(StepStands(3.0 * kDegToRad, 0.9 * kDegToRad, options));
+  EXPECT_TRUE(StepStands(-3.0 * kDegToRad, 0.9 * kDegToRad, options));  // either way
+  // However sure, a jump below --min-step is no re-seat.
+  EXPECT_FALSE(StepStands(2.4 * kDegToRad, 0.01 * kDegToRad, options));
+  EXPECT_TRUE(StepStands(2.5 * kDegToRad, 0.5 * kDegToRad, options));  // both bounds count
+}
+
 }  // namespace
 }  // namespace shankcal::internal
