@@ -114,6 +114,25 @@ TEST(CsvReaderTest, AccelCanBeDroppedButIsStillChecked) {
       ParseExpectingError("t,gx,gy,gz,ax,ay,az\n0,1,2,3,4,5,6\n0.01,1,2,3,4,x,6\n", options);
   EXPECT_EQ(error.line(), 3u);
   EXPECT_EQ(error.column(), "ay");
+  // Checked as the kept columns are, though their values are not read: numbers the fast
+  // path declines (an exponent, 20 digits) go to std::from_chars, a NaN is refused or
+  // dropped, and a number beyond double is refused.
+  const std::string header = "t,gx,gy,gz,ax,ay,az\n0,1,2,3,4,5,6\n";
+  EXPECT_EQ(ParseRecordingCsv(header + "0.01,1,2,3,1.5e3,12345678901234567890,-0\n", "a.csv",
+                              options)
+                .size(),
+            2u);
+  const InputError not_finite = ParseExpectingError(header + "0.01,1,2,3,4,5,nan\n", options);
+  EXPECT_EQ(not_finite.line(), 3u);
+  EXPECT_EQ(not_finite.column(), "az");
+  EXPECT_NE(std::string(not_finite.what()).find("not a finite number"), std::string::npos);
+  const InputError too_large = ParseExpectingError(header + "0.01,1,2,3,1e400,5,6\n", options);
+  EXPECT_EQ(too_large.column(), "ax");
+  CsvReadOptions drop = options;
+  drop.nonfinite = NonFinitePolicy::kDrop;
+  EXPECT_EQ(ParseRecordingCsv(header + "0.01,1,2,3,4,inf,6\n0.02,1,2,3,4,5,6\n", "a.csv", drop)
+                .size(),
+            2u);
 }
 
 TEST(CsvReaderTest, DegPerSecondConvertedToRadPerSecond) {

@@ -21,9 +21,11 @@ constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 // Parses one number that starts at `field`; returns the position just past it and its
 // trailing blanks, which must be a field or line end. `end` bounds the text (a line end
 // always comes first, but for the file's last line). Otherwise calls fail(what), which
-// throws. A NaN or inf sets *nonfinite, or with `nonfinite` null fails. A template of this file alone, so that it is inlined into ParseLines' loop (as
-// an out-of-line call it costs about 15% of the parse).
-template <typename FailField>
+// throws. A NaN or inf sets *nonfinite, or with `nonfinite` null fails. A template of this
+// file alone, so that it is inlined into ParseLines' loop (as an out-of-line call it costs
+// about 15% of the parse). With kKeepValue false (a column checked, not kept), a plain
+// decimal is checked as one without its value: *value is then left as it was.
+template <bool kKeepValue, typename FailField>
 const char* ParseNumber(const char* field, const char* end, double* value,
                         const FailField& fail, bool* nonfinite) {
   const char* p = field;
@@ -35,7 +37,9 @@ const char* ParseNumber(const char* field, const char* end, double* value,
     ++p;
   }
   std::from_chars_result parsed{};
-  if (const char* fast_end = internal::ParsePlainDecimal(p, end, value)) {
+  const char* const fast_end = kKeepValue ? internal::ParsePlainDecimal(p, end, value)
+                                          : internal::SkipPlainDecimal(p, end);
+  if (fast_end != nullptr) {
     parsed = {fast_end, std::errc()};
   } else {
     parsed = std::from_chars(p, end, *value);
@@ -47,7 +51,8 @@ const char* ParseNumber(const char* field, const char* end, double* value,
   const bool at_field_end =
       after == end || *after == ',' || *after == '\n' || *after == '\r';
   if (parsed.ec == std::errc() && at_field_end) {
-    if (!std::isfinite(*value)) {
+    // A plain decimal (at most 15 digits) is always finite.
+    if (fast_end == nullptr && !std::isfinite(*value)) {
       if (nonfinite != nullptr) {
         *nonfinite = true;
         return after;
@@ -119,7 +124,7 @@ const char* RowParser::ParseTime(const char* field, const char* end, std::size_t
   }
   // Not a plain number: what std::from_chars makes of it, or its refusal.
   double value = 0.0;
-  after = ParseNumber(field, end, &value, fail, nonfinite);
+  after = ParseNumber<true>(field, end, &value, fail, nonfinite);
   if (!std::isfinite(value)) return after;  // a row to drop: *nonfinite is set
   if (!TimeValueToNs(value, ns_digits_, &t_ns)) FailTimeBeyondInt64(line, p, end);
   if (!SecondsFromOrigin(t_ns, origin_ns_, t_s)) FailTimeBeyondInt64(line, p, end);
@@ -175,6 +180,8 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
   std::array<double, kRoleCount> row{};
   // Local copies, so the loop does not reload them through the options reference.
   const char* const end = block_end;
+  // The accelerometer's columns are checked either way, but read only when kept.
+  const bool keep_accel = out.accel_m_s2 != nullptr;
 
   // With --nonfinite drop, set by a NaN or inf in the row.
   bool nonfinite = false;
@@ -211,8 +218,13 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
             p, end, line, &row[kT],
             [&](const std::string& what) { Fail(line, columns_.names[column], what); },
             nonfinite_out);
+      } else if (!keep_accel && (role == kAx || role == kAy || role == kAz)) {
+        p = ParseNumber<false>(
+            p, end, &row[role],
+            [&](const std::string& what) { Fail(line, columns_.names[column], what); },
+            nonfinite_out);
       } else {
-        p = ParseNumber(
+        p = ParseNumber<true>(
             p, end, &row[role],
             [&](const std::string& what) { Fail(line, columns_.names[column], what); },
             nonfinite_out);

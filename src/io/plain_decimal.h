@@ -36,22 +36,37 @@ inline const char* ReadPlainDigits(const char* p, const char* end, PlainDigits* 
   return p;
 }
 
+// Whether the digits read, followed by `next` (the text's end: null), are a number the
+// fast path reads: at most 15 digits (10^15 - 1 < 2^53; leading zeros count too: the bound
+// only has to hold, not to be tight), no exponent.
+inline bool IsPlainDecimal(const PlainDigits& read, const char* next, const char* end) {
+  constexpr int kMaxDigits = 15;
+  if (read.digits == 0 || read.digits > kMaxDigits) return false;
+  return next == end || (*next != 'e' && *next != 'E');
+}
+
 // Reads the number at [p, end) into *value and returns the position just past it, or
 // returns nullptr, *value untouched, when the fast path does not apply.
 inline const char* ParsePlainDecimal(const char* p, const char* end, double* value) {
   static constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                             1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                             1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-  constexpr int kMaxDigits = 15;  // 10^15 - 1 < 2^53
   PlainDigits read;
   p = ReadPlainDigits(p, end, &read);
-  // Leading zeros count too: the bound only has to hold, not to be tight.
-  if (read.digits == 0 || read.digits > kMaxDigits) return nullptr;
-  if (p != end && (*p == 'e' || *p == 'E')) return nullptr;
+  if (!IsPlainDecimal(read, p, end)) return nullptr;
   const double magnitude =
       static_cast<double>(read.mantissa) / kPowersOfTen[read.fraction_digits];
   *value = read.negative ? -magnitude : magnitude;
   return p;
+}
+
+// The same test without the value, for a column that is checked but not kept (the
+// accelerometer in `grid` and `calibrate`): the division is a third of a number's time.
+// Returns the position just past the number, or nullptr when the fast path does not apply.
+inline const char* SkipPlainDecimal(const char* p, const char* end) {
+  PlainDigits read;
+  p = ReadPlainDigits(p, end, &read);
+  return IsPlainDecimal(read, p, end) ? p : nullptr;
 }
 
 }  // namespace shankcal::internal
