@@ -64,6 +64,8 @@ STILL_STD_DEG_S = 1.5
 STILL_MEAN_DEG_S = 5.0
 PAUSE_S = 12.0
 STEP_DEG = 3.0
+# The windows a side the step detector looks at (StepDetectionOptions::side_windows).
+SIDE_WINDOWS = 60
 RAMP_DEG = 2.0
 INJECTED_BIAS_DEG_S = np.array([0.5, -0.3, 0.4])
 NEAR_STEP_S = 300.0
@@ -314,6 +316,7 @@ COLUMNS = [
     ("grid_check", "3. grid moves (deg)"),
     ("step", "3. step found (t s, size deg)"),
     ("step_err", "3. step size err (deg)"),
+    ("own_jump", "3b. the base's own jump across the pause (grid medians, deg)"),
     ("rms_all", "3. RMS all (deg)"),
     ("rms_near", "3. RMS +-5 min (deg)"),
     ("b_inj", "3. bias err (deg/s)"),
@@ -418,7 +421,7 @@ def splice_pause(rec, full, still_ids, cells):
 
 
 def part_step(row, sc, rec, full, still_ids, cells):
-    cols = ["pause", "grid_check", "step", "step_err", "rms_all", "rms_near", "b_inj"]
+    cols = ["pause", "grid_check", "step", "step_err", "own_jump", "rms_all", "rms_near", "b_inj"]
     keys = ["step_found", "step_size", "rms_all", "rms_near"]
     try:
         if isinstance(full, Failure):
@@ -462,6 +465,16 @@ def part_step(row, sc, rec, full, still_ids, cells):
     before, after = tw[tw < t_step], tw[tw > t_step]
     lo = before[-1] if len(before) else base.t[0]
     hi = after[0] if len(after) else base.t[-1]
+    # What the recording itself does across the pause (no target): the medians of the
+    # base's grid minimisers over up to SIDE_WINDOWS walking windows on either side. The
+    # injected step comes on top of it, and a spline without a step there smooths it away.
+    base_walk = np.isin(tg0, tw) & np.isfinite(g0)
+    g_before = g0[base_walk & (tg0 < t_step)][-SIDE_WINDOWS:]
+    g_after = g0[base_walk & (tg0 > t_step)][:SIDE_WINDOWS]
+    if len(g_before) and len(g_after):
+        row.put("own_jump", f"{float(np.median(g_after) - np.median(g_before)):+.1f}")
+    else:
+        row.put("own_jump", "n/a")
     steps = inj_cal.json.get("steps", [])
     if steps:
         nearest = min(steps, key=lambda s: abs(s["t_s"] - t_step))
