@@ -1,8 +1,7 @@
 // shankcal_parse_only IN.csv [--repeat N] [--threads N] [--as-calibrate]: reads a
-// recording CSV with
-// ReadRecordingCsv (on 2 threads by default, as the CLI does) and prints its rows, its size
-// and the parse throughput. run_scaling.sh uses it to measure the
-// parse on the same files that `shankcal grid` and `shankcal calibrate` read.
+// recording CSV with ReadRecordingCsv (on 2 threads by default, as the CLI does) and prints
+// its rows, its size and the parse throughput. run_scaling.sh uses it to measure the parse
+// on the same files that `shankcal grid` and `shankcal calibrate` read.
 //
 // Output (one line, space-separated key=value, for scripts):
 //   rows=5040000 bytes=231234567 threads=2 seconds=0.412 mb_per_s=561.2

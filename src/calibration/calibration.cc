@@ -284,6 +284,7 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   // min_step_deg between the pieces' data edges next to the pause, or within 3 of its own
   // sigmas of zero: internal::StepStands) is taken out again, and the rest refitted. Each
   // round drops at least one step, so the rounds end.
+  const internal::StepDetectionOptions step_rule = StepDetection(options);
   std::vector<OffsetSegment> segments;
   while (true) {
     std::vector<double> step_times;
@@ -305,7 +306,7 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
       const double size_rad = EdgeStepSizeRad(solve->layout().pieces[p - 1],
                                               solve->layout().pieces[p], steps[p - 1]);
       const double sigma_rad = StepSigmaDeg(segments, p, steps[p - 1]) * kDegToRad;
-      if (internal::StepStands(WrapHalfTurnRad(size_rad), sigma_rad, StepDetection(options))) {
+      if (internal::StepStands(WrapHalfTurnRad(size_rad), sigma_rad, step_rule)) {
         kept.push_back(steps[p - 1]);
       }
     }

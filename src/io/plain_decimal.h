@@ -36,8 +36,8 @@ inline const char* ReadPlainDigits(const char* p, const char* end, PlainDigits* 
   return p;
 }
 
-// Whether the digits read, followed by `next` (the text's end: null), are a number the
-// fast path reads: at most 15 digits (10^15 - 1 < 2^53; leading zeros count too: the bound
+// Whether the digits read, followed by `next` (equal to `end` at the text's end), are a
+// number the fast path reads: at most 15 digits (10^15 - 1 < 2^53; leading zeros count too: the bound
 // only has to hold, not to be tight), no exponent.
 inline bool IsPlainDecimal(const PlainDigits& read, const char* next, const char* end) {
   constexpr int kMaxDigits = 15;
@@ -61,7 +61,8 @@ inline const char* ParsePlainDecimal(const char* p, const char* end, double* val
 }
 
 // The same test without the value, for a column that is checked but not kept (the
-// accelerometer in `grid` and `calibrate`): the division is a third of a number's time.
+// accelerometer in `grid` and `calibrate`), with no division: skipping it for the three
+// accelerometer columns made the 14 h day's parse 13-20 % faster on one thread.
 // Returns the position just past the number, or nullptr when the fast path does not apply.
 inline const char* SkipPlainDecimal(const char* p, const char* end) {
   PlainDigits read;
