@@ -94,6 +94,11 @@ struct CsvReadOptions {
   // `grid` and `calibrate` read so; `apply` and the Python module keep every digit.
   // Default: false.
   bool float32_gyro = false;
+  // Whether the recording keeps the rates at all. They are parsed and checked either way;
+  // `calibrate --low-memory` reads a file's times first without them (Recording::t_s
+  // alone), and its rates afterwards in blocks (README, "A week in bounded memory").
+  // Default: true.
+  bool keep_gyro = true;
 
   // Throws UsageError naming the flag (--rate) for a value the reader cannot use.
   void Validate() const;

@@ -64,7 +64,7 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     const double noise_rad_s =
         std::max(classes.features[w].spread_rad_s / std::sqrt(3.0), 1e-4 * kDegToRad);
     const double independent =
-        std::min(static_cast<double>(windows[w].step_count()),
+        std::min(static_cast<double>(classes.features[w].steps),
                  (windows[w].t_end_s - windows[w].t_start_s) / kRestCorrelationTimeS);
     m.information = independent / (noise_rad_s * noise_rad_s);
     bias.Link(windows[w].t_center_s(), m.knots, m.weights);

@@ -35,6 +35,7 @@ struct Fixture {
       classes.rest.push_back(w);
       classes.features[w].mean_rate_rad_s = bias_rad_s + Eigen::Vector3d(sway(rng), sway(rng), sway(rng));
       classes.features[w].spread_rad_s = std::sqrt(3.0) * noise_deg_s * kDegToRad;
+      classes.features[w].steps = segmentation.windows[w].step_count();
     }
   }
   Segmentation segmentation;

@@ -40,6 +40,7 @@
 #include <ceres/ceres.h>
 
 #include "calibration/bias_estimate.h"
+#include "calibration/classified_calibration.h"
 #include "calibration/offset_objective.h"
 #include "calibration/piecewise_solve.h"
 #include "calibration/tilt_estimate.h"
@@ -232,6 +233,23 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
                             const std::vector<GridWindowResult>& grid,
                             const CalibrationOptions& options) {
   options.Validate();
+  if (grid.size() != segmentation.windows.size()) {
+    throw std::invalid_argument("grid and segmentation differ in length");
+  }
+  return internal::CalibrateClassified(recording, segmentation, grid,
+                                       ClassifyWindows(recording, segmentation, grid, options),
+                                       nullptr, options);
+}
+
+namespace internal {
+
+CalibrationResult CalibrateClassified(const Recording& recording,
+                                      const Segmentation& segmentation,
+                                      const std::vector<GridWindowResult>& grid,
+                                      const WindowClasses& classes,
+                                      const std::vector<SampleRange>* swing_blocks,
+                                      const CalibrationOptions& options) {
+  options.Validate();
   if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
     throw SolverError("this Ceres build has no SuiteSparse; install libsuitesparse-dev and "
                       "a Ceres built with it (Debian's libceres-dev is)");
@@ -240,7 +258,6 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
     throw std::invalid_argument("grid and segmentation differ in length");
   }
   CheckPriorsAreFinite(options);
-  const WindowClasses classes = ClassifyWindows(recording, segmentation, grid, options);
   const auto& windows = segmentation.windows;
   const internal::BiasEstimate bias = internal::EstimateBias(segmentation, classes, options);
   const SolveInputs inputs{recording, segmentation, grid, options, classes, bias.bias};
@@ -381,9 +398,13 @@ CalibrationResult Calibrate(const Recording& recording, const Segmentation& segm
   const double applied_tilt_rad = options.estimate_tilt ? joint_tilt_rad : 0.0;
   // Which way is forward, and up (with the accelerometer, when the recording has it).
   result.leg_frame = internal::DecideLegFrame(
-      internal::SwingAboutFlexionAxis(recording, result, applied_tilt_rad),
+      swing_blocks != nullptr
+          ? internal::SwingAboutFlexionAxis(recording, *swing_blocks, result, applied_tilt_rad)
+          : internal::SwingAboutFlexionAxis(recording, result, applied_tilt_rad),
       internal::SumGravity(recording), applied_tilt_rad);
   return result;
 }
+
+}  // namespace internal
 
 }  // namespace shankcal

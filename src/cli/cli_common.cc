@@ -122,7 +122,9 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
     // Gravity, from slices of the file: the recording keeps no accelerometer.
     out.gravity = recording.has_accel() ? internal::SumGravity(recording) : internal::GravitySums{};
     if (!recording.has_accel()) {
-      internal::ForEachRecordingSlice(input.path, read, [&](const Recording& slice) {
+      CsvReadOptions slice_read = read;
+      slice_read.keep_gyro = true;  // still or walking: the rates tell
+      internal::ForEachRecordingSlice(input.path, slice_read, [&](const Recording& slice) {
         out.gravity.Add(internal::SumGravity(slice));
         return slice.has_accel();  // a file without an accelerometer: one slice tells
       });

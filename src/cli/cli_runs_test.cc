@@ -185,6 +185,50 @@ TEST_F(CliTest, OutputsAreByteIdenticalAcrossRunsAndThreadCounts) {
   }
 }
 
+// The JSON without solver.time_s and input.command_line, the two lines a re-run may change.
+std::string WithoutTimeAndCommandLine(const std::string& text) {
+  std::istringstream in(WithoutTime(text));
+  std::string kept, line;
+  while (std::getline(in, line)) {
+    if (!Contains(line, "\"command_line\":")) kept += line + "\n";
+  }
+  return kept;
+}
+
+// --low-memory reads the times, then the rates in blocks, keeping only the walking's
+// samples: nothing in the outputs may tell (README, "A week in bounded memory").
+TEST_F(CliTest, LowMemoryWritesWhatReadingTheWholeFileWrites) {
+  Simulate({"--hours", "0.42", "--seed", "11", "--reseat-steps", "1"}, dir_ / "day.csv");
+  std::map<std::string, std::string> outputs[2];
+  for (int low = 0; low < 2; ++low) {
+    const std::string json = dir_ / ("cal" + std::to_string(low) + ".json");
+    const std::string csv = dir_ / ("off" + std::to_string(low) + ".csv");
+    std::vector<std::string> args = {"calibrate", dir_ / "day.csv", "--out", json,
+                                     "--offset-csv", csv, "--threads", "2"};
+    if (low) args.push_back("--low-memory");
+    const RunResult r = RunCli(args);
+    ASSERT_EQ(r.exit_code, kOk) << Describe(r);
+    outputs[low] = {{"off.csv", ReadFile(csv)},
+                    {"cal.json", WithoutTimeAndCommandLine(ReadFile(json))}};
+    if (low) EXPECT_TRUE(Contains(r.out, "re-seat step")) << r.out;
+  }
+  for (const auto& [name, content] : outputs[0]) {
+    EXPECT_TRUE(content == outputs[1][name]) << name << " differs with --low-memory";
+  }
+}
+
+TEST_F(CliTest, LowMemoryRefusesWhatNeedsEverySample) {
+  SimulateWalk(dir_ / "walk.csv");
+  ExpectRefused("calibrate", dir_ / "walk.csv", kUsage, {"--low-memory", "--report"},
+                {"--low-memory", "--report", dir_ / "report.html"});
+  ExpectRefused("calibrate", dir_ / "walk.csv", kUsage, {"--low-memory", "--axes auto"},
+                {"--low-memory", "--axes", "auto"});
+  ExpectRefused("calibrate", "/dev/null", kUsage, {"--low-memory", "not a regular file"},
+                {"--low-memory"});
+  ExpectRefused("calibrate", dir_ / "walk.csv", kUsage, {"contradict"},
+                {"--low-memory", "--no-low-memory"});
+}
+
 // stderr here is a file, not a terminal: a successful run prints no progress at all.
 TEST_F(CliTest, ProgressNeverAppearsWhenStderrIsNotATerminal) {
   SimulateWalk(dir_ / "walk.csv");
@@ -197,16 +241,6 @@ TEST_F(CliTest, ProgressNeverAppearsWhenStderrIsNotATerminal) {
 }
 
 // ---- reproducing a run (--options-from) ------------------------------------------------
-
-// The JSON without solver.time_s and input.command_line, the two lines a re-run may change.
-std::string WithoutTimeAndCommandLine(const std::string& text) {
-  std::istringstream in(WithoutTime(text));
-  std::string kept, line;
-  while (std::getline(in, line)) {
-    if (!Contains(line, "\"command_line\":")) kept += line + "\n";
-  }
-  return kept;
-}
 
 // A copy of the recording `from` whose gyro columns are stored as (z, x, y): read with
 // --axes=y,z,x it is the same recording, read without it a different one.

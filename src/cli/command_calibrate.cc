@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <future>
@@ -10,7 +11,12 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
+#include "calibration/classified_calibration.h"
+#include "estimators/window_stream.h"
 #include "io/options_json.h"
+#include "io/recording_blocks.h"
 #include "shankcal/errors.h"
 #include "shankcal/file_digest.h"
 #include "shankcal/output_files.h"
@@ -22,6 +28,10 @@
 namespace shankcal::cli {
 namespace {
 
+// Files from this size on are read twice (--low-memory): about 40 h at 100 Hz, whose
+// times and rates take 0.3 GB held whole.
+constexpr std::uint64_t kReadTwiceBytes = std::uint64_t{1} << 30;
+
 struct CalibrateCommand {
   InputOptions input;
   std::string out_path, offset_csv_path, report_path;
@@ -31,6 +41,7 @@ struct CalibrateCommand {
   CsvReadOptions recorded_read;  // --options-from's input
   bool quiet = false;
   bool strict = false;
+  bool low_memory = false, no_low_memory = false;
   const CLI::App* app_ = nullptr;  // to ask which flags were given
 
   void AddTo(CLI::App& app) {
@@ -70,6 +81,14 @@ struct CalibrateCommand {
                  "Estimate the band's tilt about the sensor's x jointly with the offset; the "
                  "leg frame (apply) then uses it (without: reported only)");
     app.add_option("--threads", options.threads, "Worker threads")->capture_default_str();
+    app.add_flag("--low-memory", low_memory,
+                 "Read the file twice, its times and then its rates in blocks, holding only "
+                 "the samples that the solve reads again (the walking): a week in well under "
+                 "1 GB, the same results; on by default for files of 1 GB or more. Not with "
+                 "--report (which plots every sample) or --axes auto");
+    app.add_flag("--no-low-memory", no_low_memory,
+                 "Read the file once and hold it whole, however large (faster where the "
+                 "memory allows: a week at 100 Hz takes about 1.6 GB)");
     app.add_flag("--verbose", options.verbose, "Print Ceres' iterations");
     app.add_flag("--quiet", quiet, "Print nothing but errors and warnings");
     Warnings::AddStrictFlag(app, &strict);
@@ -138,6 +157,7 @@ struct CalibrateCommand {
                                       : input.ReadOptionsOver(recorded_read, options.threads);
     read_options.keep_accel = false;  // the calibration reads the gyro only
     read_options.float32_gyro = true;  // half the memory (csv_reader.h)
+    const bool read_twice = ReadTwice();
     // --verbose prints Ceres' log on stdout, which a progress line would garble.
     Progress progress(quiet || options.verbose);
     progress.Step(0, 4, "reading " + input.path);
@@ -147,19 +167,27 @@ struct CalibrateCommand {
     CsvReadReport read_report;
     Warnings warnings;
     InputFound found;
+    if (read_twice) read_options.keep_gyro = false;  // the times first
     // No half-turn warning: the leg frame below resolves it.
-    const Recording recording =
+    Recording recording =
         ReadInput(input, read_options, &read_report, quiet, warnings, &found, false);
+    read_options.keep_gyro = true;
+    const RecordingIdentity identity = RecordingIdentity::Of(recording, "");
+    const bool has_accel = recording.has_accel();
     GridOptions grid_options;
     grid_options.threads = options.threads;
     progress.Step(1, 4, "grid search");
-    const RecordingGrid gridded =
-        GridRecording(input.path, recording, options.windows, grid_options);
-    const Segmentation& segmentation = gridded.segmentation;
-    const std::vector<GridWindowResult>& grid = gridded.grid;
-    progress.Step(2, 4, "solving");
-    CalibrationResult result = Calibrate(recording, segmentation, grid, options);
-    if (result.offset_observable && !recording.has_accel()) {
+    RecordingGrid gridded;
+    CalibrationResult result;
+    if (read_twice) {
+      progress.Step(2, 4, "grid search and solving");
+      result = CalibrateReadingRatesAgain(std::move(recording), read_options, grid_options);
+    } else {
+      gridded = GridRecording(input.path, recording, options.windows, grid_options);
+      progress.Step(2, 4, "solving");
+      result = Calibrate(recording, gridded.segmentation, gridded.grid, options);
+    }
+    if (result.offset_observable && !has_accel) {
       // The recording keeps no accelerometer; gravity came from the file's slices.
       result.leg_frame = internal::DecideLegFrame(
           {result.leg_frame.swing_skewness, result.leg_frame.walking_blocks}, found.gravity,
@@ -167,11 +195,13 @@ struct CalibrateCommand {
     }
 
     progress.Step(3, 4, "writing outputs");
-    RunInfo run{input.path, read_options, command_line,
-                RecordingIdentity::Of(recording, sha256.get()), read_report, found.axes};
+    RecordingIdentity input_identity = identity;
+    input_identity.sha256 = sha256.get();
+    RunInfo run{input.path, read_options, command_line, input_identity, read_report, found.axes};
     WriteCalibrationJson(out_path, result, options, run);
     if (!offset_csv_path.empty()) WriteOffsetCsv(offset_csv_path, result);
-    const double report_s = WriteReportIfAsked(recording, segmentation, grid, result, run);
+    const double report_s =
+        WriteReportIfAsked(recording, gridded.segmentation, gridded.grid, result, run);
     progress.Clear();
     if (!result.cross_check.warning.empty()) warnings.Warn(result.cross_check.warning);
     if (!result.offset_observable) {
@@ -186,6 +216,60 @@ struct CalibrateCommand {
       std::printf("wrote %s (report, %.2f s)\n", report_path.c_str(), report_s);
     }
     return warnings.ExitStatus(strict);
+  }
+
+  // Whether to read the file twice (--low-memory): asked for, or a regular file of
+  // kReadTwiceBytes or more, unless a report or --axes auto needs every sample or
+  // --no-low-memory says not to.
+  bool ReadTwice() const {
+    struct stat info {};
+    // A file that is not there is the read's to refuse (exit 2, naming it).
+    if (::stat(input.path.c_str(), &info) != 0) return false;
+    const bool regular = S_ISREG(info.st_mode);
+    if (low_memory && no_low_memory) {
+      throw UsageError("--low-memory and --no-low-memory contradict each other");
+    }
+    if (no_low_memory) return false;
+    if (low_memory) {
+      if (!report_path.empty()) {
+        throw UsageError("--low-memory cannot write --report, which plots every sample");
+      }
+      if (input.AutoAxes()) {
+        throw UsageError("--low-memory cannot find --axes auto, which reads every sample");
+      }
+      if (!regular) {
+        throw UsageError("--low-memory reads the input twice: " + input.path +
+                         " is not a regular file");
+      }
+      return true;
+    }
+    return regular && report_path.empty() && !input.AutoAxes() &&
+           static_cast<std::uint64_t>(info.st_size) >= kReadTwiceBytes;
+  }
+
+  // --low-memory: `times`, the file's times (read without rates), cut into windows; the
+  // rates read again in blocks, each window classified and its samples kept only when the
+  // solve reads them again (estimators/window_stream.h).
+  CalibrationResult CalibrateReadingRatesAgain(Recording times, const CsvReadOptions& read,
+                                               const GridOptions& grid_options) const {
+    const std::size_t samples = times.size();
+    Segmentation segmentation = SegmentIntoWindows(times.t_s, options.windows);
+    RequireAtLeastOneWindow(input.path, times.t_s, segmentation, options.windows.length_s);
+    internal::WindowStream stream(std::move(times), std::move(segmentation), grid_options,
+                                  options);
+    const auto changed = [&](const char* what) {
+      throw InputError(input.path, 0, "",
+                       std::string("the file changed while it was read (its second read, for "
+                                   "the rates, found ") + what + " rows than its first)");
+    };
+    internal::ForEachRecordingBlock(input.path, read, [&](const Recording& block) {
+      if (stream.samples_added() + block.size() > samples) changed("more");
+      stream.Add(block.gyro_f32_rad_s);
+    });
+    if (stream.samples_added() != samples) changed("fewer");
+    const internal::ReducedRecording reduced = stream.Finish();
+    return internal::CalibrateClassified(reduced.recording, reduced.segmentation, reduced.grid,
+                                         reduced.classes, &reduced.swing_blocks, options);
   }
 
   // The forward direction, when the swing cannot tell it (leg_frame.h): the leg frame

@@ -53,16 +53,22 @@ bool IsWalkingBlock(double rate2_sum, double n) {
   return std::sqrt(rate2_sum / n) > kWalkingRmsRateDegS * kDegToRad;
 }
 
-// Calls block(begin, end) for each 1 s block of samples [begin, end) of `r`.
+// Calls block(begin, end) for each 1 s block of samples [begin, end) of the times `t_s`.
 template <typename Block>
-void ForEachBlock(const Recording& r, const Block& block) {
+void ForEachBlockOfTimes(const std::vector<double>& t_s, const Block& block) {
   std::size_t begin = 0;
-  for (std::size_t k = 1; k <= r.size(); ++k) {
-    if (k == r.size() || r.t_s[k] - r.t_s[begin] >= kBlockS) {
+  for (std::size_t k = 1; k <= t_s.size(); ++k) {
+    if (k == t_s.size() || t_s[k] - t_s[begin] >= kBlockS) {
       block(begin, k);
       begin = k;
     }
   }
+}
+
+// The same over the samples of `r`.
+template <typename Block>
+void ForEachBlock(const Recording& r, const Block& block) {
+  ForEachBlockOfTimes(r.t_s, block);
 }
 
 // Sums the still and the walking 1 s blocks of `r`.
@@ -247,31 +253,75 @@ GravitySums SumGravity(const Recording& sensor_frame) {
   return out;
 }
 
+namespace {
+
+// Adds the swing of the walking block [begin, end) of `r` about the flexion axis to its
+// moments (count, m2, m3); false when the block is not walking.
+bool AddSwingBlock(const Recording& r, std::size_t begin, std::size_t end,
+                   const Calibration& calibration, double tilt_rad, double& count, double& m2,
+                   double& m3) {
+  const double n = static_cast<double>(end - begin);
+  if (n < 2.0) return false;
+  double rate2_sum = 0.0;
+  for (std::size_t k = begin; k < end; ++k) rate2_sum += r.Gyro(k).squaredNorm();
+  if (!IsWalkingBlock(rate2_sum, n)) return false;
+  // The offset and the bias change slowly: one value per block.
+  const double t_s = 0.5 * (r.t_s[begin] + r.t_s[end - 1]);
+  const Eigen::Vector3d u = TiltedFlexionAxis(calibration.OffsetDeg(t_s) * kDegToRad, tilt_rad);
+  const Eigen::Vector3d bias = calibration.BiasRadS(t_s);
+  for (std::size_t k = begin; k < end; ++k) {
+    const double rate = (r.Gyro(k) - bias).dot(u);
+    m2 += rate * rate;
+    m3 += rate * rate * rate;
+  }
+  count += n;
+  return true;
+}
+
+SwingEvidence SwingFromMoments(double count, double m2, double m3, int walking_blocks) {
+  SwingEvidence out;
+  out.walking_blocks = walking_blocks;
+  if (count > 0.0 && m2 > 0.0) out.skewness = (m3 / count) / std::pow(m2 / count, 1.5);
+  return out;
+}
+
+}  // namespace
+
 SwingEvidence SwingAboutFlexionAxis(const Recording& r, const Calibration& calibration,
                                     double tilt_rad) {
   double count = 0.0, m2 = 0.0, m3 = 0.0;
-  SwingEvidence out;
+  int walking_blocks = 0;
   ForEachBlock(r, [&](std::size_t begin, std::size_t end) {
-    const double n = static_cast<double>(end - begin);
-    if (n < 2.0) return;
-    double rate2_sum = 0.0;
-    for (std::size_t k = begin; k < end; ++k) rate2_sum += r.Gyro(k).squaredNorm();
-    if (!IsWalkingBlock(rate2_sum, n)) return;
-    // The offset and the bias change slowly: one value per block.
-    const double t_s = 0.5 * (r.t_s[begin] + r.t_s[end - 1]);
-    const Eigen::Vector3d u =
-        TiltedFlexionAxis(calibration.OffsetDeg(t_s) * kDegToRad, tilt_rad);
-    const Eigen::Vector3d bias = calibration.BiasRadS(t_s);
-    for (std::size_t k = begin; k < end; ++k) {
-      const double rate = (r.Gyro(k) - bias).dot(u);
-      m2 += rate * rate;
-      m3 += rate * rate * rate;
-    }
-    count += n;
-    ++out.walking_blocks;
+    if (AddSwingBlock(r, begin, end, calibration, tilt_rad, count, m2, m3)) ++walking_blocks;
   });
-  if (count > 0.0 && m2 > 0.0) out.skewness = (m3 / count) / std::pow(m2 / count, 1.5);
-  return out;
+  return SwingFromMoments(count, m2, m3, walking_blocks);
+}
+
+std::vector<SampleRange> SwingBlocks(const std::vector<double>& t_s) {
+  std::vector<SampleRange> blocks;
+  ForEachBlockOfTimes(t_s,
+                      [&](std::size_t begin, std::size_t end) { blocks.push_back({begin, end}); });
+  return blocks;
+}
+
+bool IsSwingBlock(const Recording& r, SampleRange range) {
+  const double n = static_cast<double>(range.end - range.begin);
+  if (n < 2.0) return false;
+  double rate2_sum = 0.0;
+  for (std::size_t k = range.begin; k < range.end; ++k) rate2_sum += r.Gyro(k).squaredNorm();
+  return IsWalkingBlock(rate2_sum, n);
+}
+
+SwingEvidence SwingAboutFlexionAxis(const Recording& r, const std::vector<SampleRange>& walking,
+                                    const Calibration& calibration, double tilt_rad) {
+  double count = 0.0, m2 = 0.0, m3 = 0.0;
+  int walking_blocks = 0;
+  for (const SampleRange& block : walking) {
+    if (AddSwingBlock(r, block.begin, block.end, calibration, tilt_rad, count, m2, m3)) {
+      ++walking_blocks;
+    }
+  }
+  return SwingFromMoments(count, m2, m3, walking_blocks);
 }
 
 LegFrame DecideLegFrame(const SwingEvidence& swing, const GravitySums& gravity, double tilt_rad) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -76,6 +77,27 @@ struct SwingEvidence {
 };
 SwingEvidence SwingAboutFlexionAxis(const Recording& sensor_frame, const Calibration& calibration,
                                     double tilt_rad);
+
+// The samples [begin, end) of one of a recording's 1 s blocks (which start at a sample and
+// end at the first sample 1 s or more after it).
+struct SampleRange {
+  std::size_t begin = 0, end = 0;
+};
+
+// The 1 s blocks that the swing above is measured on, from the times alone.
+std::vector<SampleRange> SwingBlocks(const std::vector<double>& t_s);
+
+// Whether the swing above uses the block `range` of `sensor_frame` (walking: an RMS rate
+// above 50 deg/s over at least 2 samples).
+bool IsSwingBlock(const Recording& sensor_frame, SampleRange range);
+
+// The same evidence from the blocks `walking` of `sensor_frame`, in time order: those of
+// SwingBlocks for which IsSwingBlock holds, with their samples (a recording that holds
+// only some of its samples: `calibrate --low-memory`). The same numbers as the whole
+// recording gives.
+SwingEvidence SwingAboutFlexionAxis(const Recording& sensor_frame,
+                                    const std::vector<SampleRange>& walking,
+                                    const Calibration& calibration, double tilt_rad);
 
 // The leg frame's half turn (leg_frame.h) from the swing (z_sign, when at least 10 walking
 // blocks have |skewness| >= 0.3) and gravity (y_sign, when the mean specific force is

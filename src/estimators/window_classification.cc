@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "core/median.h"
 #include "core/parallel_for.h"
@@ -19,6 +20,7 @@ constexpr double kMinRailRadS = 4.0;
 
 WindowFeature ComputeWindowFeature(const Recording& recording, const Window& window) {
   WindowFeature feature;
+  feature.steps = window.step_count();
   double duration_s = 0.0;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (std::size_t k = window.first_step; k < window.end_step; ++k) {
@@ -99,40 +101,106 @@ std::vector<bool> FindSaturatedWindows(const Recording& recording, const Segment
   return saturated;
 }
 
-WindowClasses ClassifyWindows(const Recording& recording, const Segmentation& segmentation,
-                              const std::vector<GridWindowResult>& grid,
-                              const CalibrationOptions& options) {
-  const auto& windows = segmentation.windows;
-  WindowClasses classes;
-  classes.features.resize(windows.size());
-  classes.roles.assign(windows.size(), WindowRole::kUninformative);
-  ParallelForBlocks(windows.size(), options.threads, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t w = begin; w < end; ++w) {
-      classes.features[w] = ComputeWindowFeature(recording, windows[w]);
+void SaturationStream::Add(const Eigen::Vector3f& rate_rad_s) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const float value = rate_rad_s[axis];
+    rail_rad_s_[axis] = std::max(rail_rad_s_[axis], std::abs(static_cast<double>(value)));
+    if (samples_ > 0 && value == run_value_[axis]) continue;
+    if (samples_ > 0) {
+      const Run run{run_begin_[axis], samples_,
+                    std::abs(static_cast<double>(run_value_[axis])), axis};
+      if (run.end - run.begin >= static_cast<std::size_t>(kClipRunSamples) &&
+          run.magnitude_rad_s >= 0.99 * kMinRailRadS) {
+        candidates_.push_back(run);
+      }
     }
-  });
-  const std::vector<bool> saturated =
-      FindSaturatedWindows(recording, segmentation, options.threads);
+    run_begin_[axis] = samples_;
+    run_value_[axis] = value;
+  }
+  ++samples_;
+}
+
+std::vector<bool> SaturationStream::SaturatedWindows(const Segmentation& segmentation) {
+  const std::vector<Window>& windows = segmentation.windows;
+  std::vector<bool> saturated(windows.size(), false);
+  if (samples_ == 0) return saturated;
+  for (int axis = 0; axis < 3; ++axis) {
+    const Run last{run_begin_[axis], samples_,
+                   std::abs(static_cast<double>(run_value_[axis])), axis};
+    if (last.end - last.begin >= static_cast<std::size_t>(kClipRunSamples) &&
+        last.magnitude_rad_s >= 0.99 * kMinRailRadS) {
+      candidates_.push_back(last);
+    }
+  }
+  for (const Run& run : candidates_) {
+    const double rail = rail_rad_s_[run.axis];
+    if (rail < kMinRailRadS || run.magnitude_rad_s < 0.99 * rail) continue;
+    // The windows whose steps [first_step, end_step) meet the run's samples.
+    const auto before_run = [](const Window& window, std::size_t k) {
+      return window.end_step <= k;
+    };
+    auto w = std::lower_bound(windows.begin(), windows.end(), run.begin, before_run);
+    for (; w != windows.end() && w->first_step < run.end; ++w) {
+      if (w->end_step > w->first_step) {
+        saturated[static_cast<std::size_t>(w - windows.begin())] = true;
+      }
+    }
+  }
+  return saturated;
+}
+
+bool MayInform(const WindowFeature& f, const GridWindowResult& grid,
+               const CalibrationOptions& options) {
+  return !IsRestFeature(f, options) &&
+         grid.single_axis_score() >= options.min_single_axis_score &&
+         grid.stl_mean_rad >= options.min_motion_deg * kDegToRad;
+}
+
+bool IsRestFeature(const WindowFeature& f, const CalibrationOptions& options) {
+  return f.spread_rad_s < options.rest_spread_max_deg_s * kDegToRad &&
+         f.mean_rate_rad_s.norm() < options.rest_mean_max_deg_s * kDegToRad;
+}
+
+WindowClasses ClassesFromFeatures(std::vector<WindowFeature> features,
+                                  const std::vector<bool>& saturated,
+                                  const std::vector<GridWindowResult>& grid,
+                                  const CalibrationOptions& options) {
+  WindowClasses classes;
+  classes.features = std::move(features);
+  classes.roles.assign(classes.features.size(), WindowRole::kUninformative);
   std::vector<double> rest_spreads;
-  for (std::size_t w = 0; w < windows.size(); ++w) {
+  for (std::size_t w = 0; w < classes.features.size(); ++w) {
     const WindowFeature& f = classes.features[w];
     if (saturated[w]) {
       classes.roles[w] = WindowRole::kSaturated;
       ++classes.saturated_count;
-    } else if (f.spread_rad_s < options.rest_spread_max_deg_s * kDegToRad &&
-               f.mean_rate_rad_s.norm() < options.rest_mean_max_deg_s * kDegToRad) {
+    } else if (IsRestFeature(f, options)) {
       classes.roles[w] = WindowRole::kRest;
       classes.rest.push_back(w);
       // The spread of |g - mean| over three axes: per axis, a third of its square.
       rest_spreads.push_back(f.spread_rad_s / std::sqrt(3.0));
-    } else if (grid[w].single_axis_score() >= options.min_single_axis_score &&
-               grid[w].stl_mean_rad >= options.min_motion_deg * kDegToRad) {
+    } else if (MayInform(f, grid[w], options)) {
       classes.roles[w] = WindowRole::kInformative;
       classes.informative.push_back(w);
     }
   }
-  classes.rest_noise_rad_s = std::max(Median(rest_spreads), 1e-4 * kDegToRad);
+  classes.rest_noise_rad_s = std::max(Median(std::move(rest_spreads)), 1e-4 * kDegToRad);
   return classes;
+}
+
+WindowClasses ClassifyWindows(const Recording& recording, const Segmentation& segmentation,
+                              const std::vector<GridWindowResult>& grid,
+                              const CalibrationOptions& options) {
+  const auto& windows = segmentation.windows;
+  std::vector<WindowFeature> features(windows.size());
+  ParallelForBlocks(windows.size(), options.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t w = begin; w < end; ++w) {
+      features[w] = ComputeWindowFeature(recording, windows[w]);
+    }
+  });
+  const std::vector<bool> saturated =
+      FindSaturatedWindows(recording, segmentation, options.threads);
+  return ClassesFromFeatures(std::move(features), saturated, grid, options);
 }
 
 }  // namespace shankcal::internal

@@ -19,6 +19,9 @@ namespace shankcal::internal {
 struct WindowFeature {
   Eigen::Vector3d mean_rate_rad_s = Eigen::Vector3d::Zero();  // dt-weighted
   double spread_rad_s = 0.0;  // rms deviation of |g - mean| over the window
+  // The window's integration steps (Window::step_count), for what weighs a rest window
+  // without reading its samples again.
+  std::size_t steps = 0;
 };
 
 WindowFeature ComputeWindowFeature(const Recording& recording, const Window& window);
@@ -29,6 +32,30 @@ WindowFeature ComputeWindowFeature(const Recording& recording, const Window& win
 // The same windows for any thread count.
 std::vector<bool> FindSaturatedWindows(const Recording& recording,
                                        const Segmentation& segmentation, int threads = 1);
+
+// FindSaturatedWindows for rates that arrive one sample at a time, in order (`calibrate
+// --low-memory`, which never holds them all): the same windows.
+class SaturationStream {
+ public:
+  void Add(const Eigen::Vector3f& rate_rad_s);  // the next sample's rate, as stored
+  // After the last sample: one flag per window of `segmentation` (of these samples).
+  std::vector<bool> SaturatedWindows(const Segmentation& segmentation);
+
+ private:
+  struct Run {
+    std::size_t begin, end;  // samples [begin, end)
+    double magnitude_rad_s;
+    int axis;
+  };
+
+  std::size_t samples_ = 0;
+  double rail_rad_s_[3] = {0.0, 0.0, 0.0};  // each axis' largest magnitude so far
+  float run_value_[3] = {0.0f, 0.0f, 0.0f};
+  std::size_t run_begin_[3] = {0, 0, 0};
+  // Runs long enough and large enough to be at a plausible rail; which are at the rail
+  // is known after the last sample.
+  std::vector<Run> candidates_;
+};
 
 struct WindowClasses {
   std::vector<WindowRole> roles;          // one per window
@@ -48,5 +75,20 @@ struct WindowClasses {
 WindowClasses ClassifyWindows(const Recording& recording, const Segmentation& segmentation,
                               const std::vector<GridWindowResult>& grid,
                               const CalibrationOptions& options);
+
+// ClassifyWindows' last step: the roles from each window's feature, saturation and grid
+// result (one each per window).
+WindowClasses ClassesFromFeatures(std::vector<WindowFeature> features,
+                                  const std::vector<bool>& saturated,
+                                  const std::vector<GridWindowResult>& grid,
+                                  const CalibrationOptions& options);
+
+// Whether a window with feature `f` is rest (before saturation, which comes first).
+bool IsRestFeature(const WindowFeature& f, const CalibrationOptions& options);
+
+// Whether a window with feature `f` and result `grid` is informative unless it is
+// saturated: the windows whose samples the calibration reads again.
+bool MayInform(const WindowFeature& f, const GridWindowResult& grid,
+               const CalibrationOptions& options);
 
 }  // namespace shankcal::internal

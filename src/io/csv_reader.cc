@@ -29,6 +29,7 @@
 #include "io/csv_rows.h"
 #include "io/csv_text.h"
 #include "io/csv_time.h"
+#include "io/recording_blocks.h"
 #include "shankcal/errors.h"
 
 namespace shankcal {
@@ -69,10 +70,18 @@ void MoveRowsDown(Recording& recording, std::size_t from, std::size_t count, std
   move(recording.accel_m_s2);
 }
 
+// What a text is: a whole file, or a block of a file's lines (with its header line first)
+// that the whole file's read has already checked.
+enum class TextIs { kWholeFile, kCheckedBlock };
+
 // Reads the recording that `text` holds. `file`: the mapped file that `text` views, whose
 // rows are then read with pread rather than through the mapping; null for text in memory.
+// A checked block skips the checks that need the whole file (a block may hold no rows,
+// only walking, or only still samples) and may come out empty.
 Recording Parse(std::string_view text, const std::string& name, const CsvReadOptions& options,
-                const CsvFile* file, CsvReadReport* report) {
+                const CsvFile* file, CsvReadReport* report,
+                TextIs text_is = TextIs::kWholeFile) {
+  const bool whole_file = text_is == TextIs::kWholeFile;
   const auto fail = [&name](const std::string& what) { throw InputError(name, 0, "", what); };
   options.Validate();
   if (text.empty()) fail("empty file");
@@ -91,7 +100,10 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   const std::size_t first_data_line = options.header ? 2 : 1;
   const std::size_t data_begin =
       !options.header ? header_begin : header_end == text.size() ? header_end : header_end + 1;
-  if (OnlyBlankLinesFrom(text, data_begin)) fail("no data rows (the file holds only a header)");
+  if (OnlyBlankLinesFrom(text, data_begin)) {
+    if (!whole_file) return Recording{};
+    fail("no data rows (the file holds only a header)");
+  }
 
   // The data start at line 2 (1 without a header), inside chunk 0 or, for a header
   // longer than a chunk, in a later one.
@@ -100,16 +112,18 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   Recording recording;
   recording.source = name;
   ResizeLarge(recording.t_s, row_capacity);
-  if (options.float32_gyro) {
+  if (options.keep_gyro && options.float32_gyro) {
     ResizeLarge(recording.gyro_f32_rad_s, row_capacity);
-  } else {
+  } else if (options.keep_gyro) {
     ResizeLarge(recording.gyro_rad_s, row_capacity);
   }
   const bool keep_accel = columns.has_accel && options.keep_accel;
   if (keep_accel) ResizeLarge(recording.accel_m_s2, row_capacity);
   const RowDestination out{recording.t_s.data(),
-                           options.float32_gyro ? nullptr : recording.gyro_rad_s.data(),
-                           options.float32_gyro ? recording.gyro_f32_rad_s.data() : nullptr,
+                           options.keep_gyro && !options.float32_gyro
+                               ? recording.gyro_rad_s.data() : nullptr,
+                           options.keep_gyro && options.float32_gyro
+                               ? recording.gyro_f32_rad_s.data() : nullptr,
                            keep_accel ? recording.accel_m_s2.data() : nullptr};
 
   recording.t_origin_ns = FindTimeOrigin(text, data_begin, columns, options);
@@ -157,6 +171,7 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
     if (result.largest_gyro_abs > largest.largest_gyro_abs) largest = result;
   }
   if (report != nullptr) *report = found;
+  if (row_count == 0 && !whole_file) return Recording{};
   if (row_count == 0) {
     // Every row had NaN or inf (--nonfinite drop): nothing is left to read, which is the
     // file's problem, not a zero-length recording for the caller to trip over.
@@ -165,12 +180,14 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
                          std::to_string(found.nonfinite_rows_dropped) +
                          " dropped by --nonfinite drop): no samples are left");
   }
-  CheckGyroPlausible(name, options.gyro_unit, largest);
+  if (whole_file) CheckGyroPlausible(name, options.gyro_unit, largest);
   recording.t_s.resize(row_count);
-  if (options.rate_hz == 0.0) CheckSampleIntervalPlausible(name, options.time_unit, recording.t_s);
-  if (options.float32_gyro) {
+  if (whole_file && options.rate_hz == 0.0) {
+    CheckSampleIntervalPlausible(name, options.time_unit, recording.t_s);
+  }
+  if (options.keep_gyro && options.float32_gyro) {
     recording.gyro_f32_rad_s.resize(row_count);
-  } else {
+  } else if (options.keep_gyro) {
     recording.gyro_rad_s.resize(row_count);
   }
   if (keep_accel) recording.accel_m_s2.resize(row_count);
@@ -213,6 +230,15 @@ Recording ParseRecordingCsv(std::string_view text, const std::string& name,
                             const CsvReadOptions& options, CsvReadReport* report) {
   return Parse(text, name, options, nullptr, report);
 }
+
+namespace internal {
+
+Recording ParseCheckedBlockCsv(std::string_view text, const std::string& name,
+                               const CsvReadOptions& options) {
+  return Parse(text, name, options, nullptr, nullptr, TextIs::kCheckedBlock);
+}
+
+}  // namespace internal
 
 Recording ReadRecordingCsv(const std::string& path, const CsvReadOptions& options,
                            CsvReadReport* report) {

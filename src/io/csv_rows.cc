@@ -269,7 +269,7 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
         gyro_rad_s_from_file_ * Eigen::Vector3d(row[kGx], row[kGy], row[kGz]);
     if (out.gyro_rad_s != nullptr) {
       out.gyro_rad_s[r] = gyro_rad_s;
-    } else {
+    } else if (out.gyro_f32_rad_s != nullptr) {
       out.gyro_f32_rad_s[r] = gyro_rad_s.cast<float>();
     }
     if (out.accel_m_s2 != nullptr) {

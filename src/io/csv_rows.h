@@ -31,8 +31,8 @@ inline constexpr double kMaxAbsTimeS = 4e9;
 // gyro_f32_rad_s[r]) and, with accelerometer columns, accel_m_s2[r].
 struct RowDestination {
   double* t_s;
-  Eigen::Vector3d* gyro_rad_s;      // null for a float32 gyro
-  Eigen::Vector3f* gyro_f32_rad_s;  // null for a double gyro
+  Eigen::Vector3d* gyro_rad_s;      // null for a float32 gyro, or none kept
+  Eigen::Vector3f* gyro_f32_rad_s;  // null for a double gyro, or none kept
   Eigen::Vector3d* accel_m_s2;  // null without accelerometer columns
 };
 

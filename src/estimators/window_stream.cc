@@ -1,0 +1,162 @@
+// Classifying a recording's windows as its rates are read (src/estimators/window_stream.h).
+#include "estimators/window_stream.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <utility>
+
+#include "core/parallel_for.h"
+#include "core/release_pages.h"
+
+namespace shankcal::internal {
+
+WindowStream::WindowStream(Recording times, Segmentation segmentation,
+                           const GridOptions& grid_options, const CalibrationOptions& options)
+    : times_(std::move(times)),
+      segmentation_(std::move(segmentation)),
+      grid_options_(grid_options),
+      options_(options),
+      blocks_(SwingBlocks(times_.t_s)),
+      keep_(times_.size(), false),
+      grid_(segmentation_.windows.size()),
+      features_(segmentation_.windows.size()),
+      walking_(blocks_.size(), 0) {
+  grid_options_.Validate();
+}
+
+void WindowStream::Add(const std::vector<Eigen::Vector3f>& gyro_f32_rad_s) {
+  if (samples_added() + gyro_f32_rad_s.size() > times_.size()) {
+    throw std::logic_error("WindowStream: more rates than times");
+  }
+  const auto first = times_.t_s.begin() + static_cast<std::ptrdiff_t>(samples_added());
+  buffer_.t_s.insert(buffer_.t_s.end(), first,
+                     first + static_cast<std::ptrdiff_t>(gyro_f32_rad_s.size()));
+  buffer_.gyro_f32_rad_s.insert(buffer_.gyro_f32_rad_s.end(), gyro_f32_rad_s.begin(),
+                                gyro_f32_rad_s.end());
+  for (const Eigen::Vector3f& rate : gyro_f32_rad_s) saturation_.Add(rate);
+  ProcessReady();
+  DropProcessed();
+}
+
+// Classifies the windows and blocks whose samples are all in the buffer.
+void WindowStream::ProcessReady() {
+  const std::vector<Window>& windows = segmentation_.windows;
+  const std::size_t available = samples_added();
+  std::size_t ready_end = next_window_;
+  while (ready_end < windows.size() && windows[ready_end].end_step < available) ++ready_end;
+  if (ready_end > next_window_) {
+    // The ready windows, their samples counted from the buffer's first.
+    Segmentation ready;
+    ready.median_dt_s = segmentation_.median_dt_s;
+    for (std::size_t w = next_window_; w < ready_end; ++w) {
+      Window window = windows[w];
+      window.first_step -= buffer_begin_;
+      window.end_step -= buffer_begin_;
+      ready.windows.push_back(window);
+    }
+    const std::vector<GridWindowResult> grid = RunGridSearch(buffer_, ready, grid_options_);
+    ParallelForBlocks(ready.windows.size(), options_.threads, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        features_[next_window_ + i] = ComputeWindowFeature(buffer_, ready.windows[i]);
+      }
+    });
+    for (std::size_t i = 0; i < ready.windows.size(); ++i) {
+      const std::size_t w = next_window_ + i;
+      grid_[w] = grid[i];
+      if (!MayInform(features_[w], grid_[w], options_)) continue;
+      // Its samples, the one after its last step included (its time ends the last step).
+      for (std::size_t k = windows[w].first_step; k <= windows[w].end_step; ++k) keep_[k] = true;
+    }
+    next_window_ = ready_end;
+  }
+  while (next_block_ < blocks_.size() && blocks_[next_block_].end <= available) {
+    const SampleRange block = blocks_[next_block_];
+    if (IsSwingBlock(buffer_, {block.begin - buffer_begin_, block.end - buffer_begin_})) {
+      walking_[next_block_] = 1;
+      for (std::size_t k = block.begin; k < block.end; ++k) keep_[k] = true;
+    }
+    ++next_block_;
+  }
+}
+
+// Moves the kept rates of the samples that no window or block still to come holds out of
+// the buffer, and drops the rest.
+void WindowStream::DropProcessed() {
+  std::size_t drop_end = samples_added();
+  if (next_window_ < segmentation_.windows.size()) {
+    drop_end = std::min(drop_end, segmentation_.windows[next_window_].first_step);
+  }
+  if (next_block_ < blocks_.size()) drop_end = std::min(drop_end, blocks_[next_block_].begin);
+  if (drop_end <= buffer_begin_) return;
+  std::size_t kept_here = 0;
+  for (std::size_t k = buffer_begin_; k < drop_end; ++k) kept_here += keep_[k] ? 1 : 0;
+  std::vector<Eigen::Vector3f> kept;
+  kept.reserve(kept_here);  // exactly: a week keeps some 18 million rates
+  // The kept times move down to the front of the times, in place (never past a time not
+  // yet read), and the pages of those read are given back.
+  std::vector<double>& t_s = times_.t_s;
+  for (std::size_t k = buffer_begin_; k < drop_end; ++k) {
+    if (!keep_[k]) continue;
+    kept.push_back(buffer_.gyro_f32_rad_s[k - buffer_begin_]);
+    t_s[kept_count_++] = t_s[k];
+  }
+  ReleasePages(t_s.data() + kept_count_, t_s.data() + drop_end);
+  if (!kept.empty()) kept_rates_.push_back(std::move(kept));
+  const auto dropped = static_cast<std::ptrdiff_t>(drop_end - buffer_begin_);
+  buffer_.t_s.erase(buffer_.t_s.begin(), buffer_.t_s.begin() + dropped);
+  buffer_.gyro_f32_rad_s.erase(buffer_.gyro_f32_rad_s.begin(),
+                               buffer_.gyro_f32_rad_s.begin() + dropped);
+  buffer_begin_ = drop_end;
+}
+
+ReducedRecording WindowStream::Finish() {
+  if (samples_added() != times_.size()) {
+    throw std::logic_error("WindowStream: fewer rates than times");
+  }
+  ProcessReady();
+  DropProcessed();
+  ReducedRecording out;
+  const std::vector<bool> saturated = saturation_.SaturatedWindows(segmentation_);
+  out.recording.t_origin_ns = times_.t_origin_ns;
+  out.recording.source = times_.source;
+  // The kept times are the times' front (DropProcessed), the rates in pieces: each goes
+  // to its own array, and what held it back to the kernel.
+  out.recording.t_s.assign(times_.t_s.begin(),
+                           times_.t_s.begin() + static_cast<std::ptrdiff_t>(kept_count_));
+  ReleasePages(times_.t_s.data(), times_.t_s.data() + times_.t_s.size());
+  times_ = Recording{};
+  out.recording.gyro_f32_rad_s.reserve(kept_count_);
+  for (std::vector<Eigen::Vector3f>& piece : kept_rates_) {
+    out.recording.gyro_f32_rad_s.insert(out.recording.gyro_f32_rad_s.end(), piece.begin(),
+                                        piece.end());
+    ReleasePages(piece.data(), piece.data() + piece.size());
+    std::vector<Eigen::Vector3f>().swap(piece);
+  }
+
+  // A sample's index among the kept ones, for increasing samples.
+  std::size_t rank = 0, sample = 0;
+  const auto kept_before = [&](std::size_t k) {
+    for (; sample < k; ++sample) rank += keep_[sample] ? 1 : 0;
+    return rank;
+  };
+  out.segmentation = segmentation_;
+  for (std::size_t w = 0; w < out.segmentation.windows.size(); ++w) {
+    Window& window = out.segmentation.windows[w];
+    const std::size_t steps = window.step_count();
+    window.first_step = kept_before(window.first_step);
+    window.end_step = window.first_step + (MayInform(features_[w], grid_[w], options_) ? steps : 0);
+  }
+  rank = 0;
+  sample = 0;
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    if (!walking_[b]) continue;
+    const std::size_t begin = kept_before(blocks_[b].begin);
+    out.swing_blocks.push_back({begin, begin + (blocks_[b].end - blocks_[b].begin)});
+  }
+  std::vector<bool>().swap(keep_);
+  out.classes = ClassesFromFeatures(std::move(features_), saturated, grid_, options_);
+  out.grid = std::move(grid_);
+  return out;
+}
+
+}  // namespace shankcal::internal

@@ -1,0 +1,77 @@
+// A recording too large to hold (a week at 100 Hz: 60 million samples, 1.2 GB of times
+// and rates), classified from its rates as they are read, block by block, keeping only the
+// samples that the calibration reads again: those of the windows that may inform the
+// offset and of the swing's walking blocks (`calibrate --low-memory`; README, "A week in
+// bounded memory"). Every number is the one that the whole recording in memory gives.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "estimators/axis_detection.h"
+#include "estimators/window_classification.h"
+#include "shankcal/calibration_options.h"
+#include "shankcal/grid_result.h"
+#include "shankcal/grid_search.h"
+#include "shankcal/recording.h"
+#include "shankcal/windows.h"
+
+namespace shankcal::internal {
+
+struct ReducedRecording {
+  // The kept samples, in time order, with their times (t_origin_ns and source as the
+  // whole recording's); rates in float32.
+  Recording recording;
+  // Every window of the whole recording, its sample indices into `recording`: a window
+  // whose samples are not kept (rest, uninformative) is empty (first_step == end_step).
+  Segmentation segmentation;
+  std::vector<GridWindowResult> grid;  // one per window
+  WindowClasses classes;               // as ClassifyWindows gives them
+  // The swing's walking 1 s blocks (SwingAboutFlexionAxis), indices into `recording`.
+  std::vector<SampleRange> swing_blocks;
+};
+
+class WindowStream {
+ public:
+  // `times`: the whole recording's times (its t_s, without rates: CsvReadOptions::
+  // keep_gyro false), and `segmentation`, its windows.
+  WindowStream(Recording times, Segmentation segmentation, const GridOptions& grid_options,
+               const CalibrationOptions& options);
+
+  // The next samples' rates, rad/s, in file order.
+  void Add(const std::vector<Eigen::Vector3f>& gyro_f32_rad_s);
+  std::size_t samples_added() const { return buffer_begin_ + buffer_.size(); }
+
+  // After the last sample (throws std::logic_error when fewer or more were added than
+  // the times hold).
+  ReducedRecording Finish();
+
+ private:
+  void ProcessReady();
+  void DropProcessed();
+
+  Recording times_;
+  Segmentation segmentation_;
+  GridOptions grid_options_;
+  CalibrationOptions options_;
+  std::vector<SampleRange> blocks_;  // every swing block of the times
+
+  // The rates of samples [buffer_begin_, buffer_begin_ + buffer_.size()), with their times.
+  Recording buffer_;
+  std::size_t buffer_begin_ = 0;
+  std::size_t next_window_ = 0, next_block_ = 0;  // the first not yet classified
+  std::vector<bool> keep_;  // per sample of the whole recording
+  // The kept samples so far: their times the first kept_count_ of times_.t_s, their rates
+  // in pieces (no vector's doubling on a week's rates).
+  std::vector<std::vector<Eigen::Vector3f>> kept_rates_;
+  std::size_t kept_count_ = 0;
+
+  std::vector<GridWindowResult> grid_;
+  std::vector<WindowFeature> features_;
+  std::vector<char> walking_;  // per swing block
+  SaturationStream saturation_;
+};
+
+}  // namespace shankcal::internal

@@ -1,0 +1,36 @@
+// Consecutive blocks of a recording file's lines, each parsed as a small recording
+// (internal): for `calibrate --low-memory`, which reads a file's times first (the whole
+// file's read, with every check) and its rates afterwards block by block, so that it
+// never holds every rate of a week at once (README, "A week in bounded memory").
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <string_view>
+
+#include "shankcal/csv_reader.h"
+#include "shankcal/recording.h"
+
+namespace shankcal::internal {
+
+// Reads the data lines of `path` in consecutive blocks of whole lines (about block_bytes
+// each, every line in exactly one), parses each with `options` (each on one thread, up to
+// options.threads blocks at once) and calls visit(block) on each in file order, on the
+// calling thread. The blocks' rows, in order, are the whole file's rows (the same rows
+// dropped with --nonfinite drop); their times count from each block's first row. Returns
+// the number of rows visited. Throws InputError naming `path` when it cannot be read, or
+// when a block does not parse: the whole file's read has checked every row, so the file
+// changed since.
+std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions& options,
+                                  const std::function<void(const Recording&)>& visit,
+                                  std::size_t block_bytes = std::size_t{8} << 20);
+
+// The reader's parse of `text`, a block of a file's lines that the whole file's read has
+// already checked (its header line first, when it has one): without the checks that need
+// the whole file (the gyro's and the sample interval's plausibility, rows left); empty
+// when the block holds no row. Defined by the reader (csv_reader.cc).
+Recording ParseCheckedBlockCsv(std::string_view text, const std::string& name,
+                               const CsvReadOptions& options);
+
+}  // namespace shankcal::internal
