@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/float32_rates.h"
+
 #include "estimators/window_stream.h"
 #include "shankcal/grid_search.h"
 #include "shankcal/simulator.h"
@@ -15,13 +17,6 @@
 namespace shankcal {
 namespace {
 
-Recording Float32(const Recording& recording) {
-  Recording out = recording;
-  for (const auto& g : recording.gyro_rad_s) out.gyro_f32_rad_s.push_back(g.cast<float>());
-  out.gyro_rad_s.clear();
-  return out;
-}
-
 // Calibrate(whole) and the reduced recording's calibration, side by side.
 struct BothWays {
   CalibrationResult whole, reduced;
@@ -29,7 +24,7 @@ struct BothWays {
 };
 
 BothWays CalibrateBothWays(const Recording& recording, const CalibrationOptions& options) {
-  const Recording whole = Float32(recording);
+  const Recording whole = testing::WithFloat32Rates(recording);
   const Segmentation segmentation = SegmentIntoWindows(whole.t_s, options.windows);
   GridOptions grid_options;
   grid_options.threads = options.threads;

@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 
+#include <sys/stat.h>
+
 #include "estimators/axis_detection.h"
+#include "io/recording_blocks.h"
 #include "io/recording_slices.h"
 #include "shankcal/errors.h"
 
@@ -109,16 +113,7 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
     // The offset is a half-turn angle: --axes with x and z both negated gives the same
     // offset and a leg frame turned by 180 degrees. The swing tells which way is forward
     // (calibrate records it in OUT.json's leg_frame; grid can only warn).
-    const double skewness = warn_half_turn ? internal::SwingSkewnessAboutZ(recording) : 0.0;
-    if (skewness < -0.3) {
-      char what[320];
-      std::snprintf(what, sizeof what,
-                    "the forward swing turns about -z (skewness %.2f of the rate about z): z "
-                    "points to the subject's left, so the leg frame is turned by 180 degrees "
-                    "about y; negate the x and z entries of --axes, or use --axes auto",
-                    skewness);
-      warnings.Warn(what);
-    }
+    if (warn_half_turn) WarnOfSwingAboutMinusZ(internal::SwingSkewnessAboutZ(recording), warnings);
     // Gravity, from slices of the file: the recording keeps no accelerometer.
     out.gravity = recording.has_accel() ? internal::SumGravity(recording) : internal::GravitySums{};
     if (!recording.has_accel()) {
@@ -173,6 +168,87 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
   out.axes = {true, detection.leg_alignment, detection.flexion_alignment,
               detection.swing_skewness, detection.leg_from, detection.unresolved};
   return recording;
+}
+
+namespace {
+
+// Files from this size on are read twice (--low-memory): about 40 h at 100 Hz, whose
+// times and rates take 0.3 GB held whole.
+constexpr std::uint64_t kReadTwiceBytes = std::uint64_t{1} << 30;
+
+}  // namespace
+
+void LowMemoryFlags::AddTo(CLI::App& app, const std::string& holds,
+                           const std::string& not_with) {
+  app.add_flag("--low-memory", low_memory,
+               "Read the file twice, its times and then its rates in blocks, holding " + holds +
+                   ": a week in well under 1 GB, the same results; on by default for files of "
+                   "1 GB or more. Not with " + not_with);
+  app.add_flag("--no-low-memory", no_low_memory,
+               "Read the file once and hold it whole, however large (faster where the "
+               "memory allows: a week at 100 Hz takes about 1.2 GB of samples)");
+}
+
+bool LowMemoryFlags::ReadTwice(const InputOptions& input,
+                               std::vector<std::string> needing_every_sample) const {
+  if (low_memory && no_low_memory) {
+    throw UsageError("--low-memory and --no-low-memory contradict each other");
+  }
+  if (no_low_memory) return false;
+  struct stat info {};
+  // A file that is not there is the read's to refuse (exit 2, naming it).
+  if (::stat(input.path.c_str(), &info) != 0) return false;
+  if (input.AutoAxes()) {
+    needing_every_sample.push_back("find --axes auto, which reads every sample");
+  }
+  const bool regular = S_ISREG(info.st_mode);
+  if (!low_memory) {
+    return regular && needing_every_sample.empty() &&
+           static_cast<std::uint64_t>(info.st_size) >= kReadTwiceBytes;
+  }
+  if (!needing_every_sample.empty()) {
+    throw UsageError("--low-memory cannot " + needing_every_sample.front());
+  }
+  if (!regular) {
+    throw UsageError("--low-memory reads the input twice: " + input.path +
+                     " is not a regular file");
+  }
+  return true;
+}
+
+internal::ReducedRecording ReadRatesAgain(const std::string& path, Recording times,
+                                          Segmentation segmentation, const CsvReadOptions& read,
+                                          const GridOptions& grid_options,
+                                          const CalibrationOptions& options,
+                                          const internal::WindowStreamOptions& stream_options) {
+  const std::size_t samples = times.size();
+  internal::WindowStream stream(std::move(times), std::move(segmentation), grid_options, options,
+                                stream_options);
+  const auto changed = [&](const char* what) {
+    throw InputError(path, 0, "",
+                     std::string("the file changed while it was read (its second read, for "
+                                 "the rates, found ") + what + " rows than its first)");
+  };
+  CsvReadOptions rates = read;
+  rates.keep_gyro = true;
+  rates.float32_gyro = true;
+  internal::ForEachRecordingBlock(path, rates, [&](const Recording& block) {
+    if (stream.samples_added() + block.size() > samples) changed("more");
+    stream.Add(block.gyro_f32_rad_s);
+  });
+  if (stream.samples_added() != samples) changed("fewer");
+  return stream.Finish();
+}
+
+void WarnOfSwingAboutMinusZ(double skewness, Warnings& warnings) {
+  if (!(skewness < -0.3)) return;
+  char what[320];
+  std::snprintf(what, sizeof what,
+                "the forward swing turns about -z (skewness %.2f of the rate about z): z "
+                "points to the subject's left, so the leg frame is turned by 180 degrees "
+                "about y; negate the x and z entries of --axes, or use --axes auto",
+                skewness);
+  warnings.Warn(what);
 }
 
 void Warnings::Warn(const std::string& what) {

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "estimators/axis_detection.h"
+#include "estimators/window_stream.h"
 #include "exit_codes.h"
 #include "shankcal/angles.h"
 #include "shankcal/csv_reader.h"
@@ -79,6 +80,38 @@ struct InputFound {
 Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadReport* report,
                     bool quiet, Warnings& warnings, InputFound* found = nullptr,
                     bool warn_half_turn = true);
+
+// --low-memory and --no-low-memory (grid and calibrate): whether to read the input twice,
+// its times first and then its rates in blocks, holding only what the command needs of
+// them (README, "A week in bounded memory").
+struct LowMemoryFlags {
+  bool low_memory = false, no_low_memory = false;
+
+  // `holds`: what the command holds when it reads twice, and `not_with`, the options that
+  // need every sample, for the help.
+  void AddTo(CLI::App& app, const std::string& holds, const std::string& not_with);
+  // Whether to read twice: asked for, or a regular file of 1 GB or more unless
+  // --no-low-memory or a need for every sample says not to. `needing_every_sample`: the
+  // given options that need every sample, as what they do ("write --report, which plots
+  // every sample"); --axes auto is one. Throws UsageError when --low-memory is asked for
+  // with one of them, for a pipe, or with --no-low-memory.
+  bool ReadTwice(const InputOptions& input,
+                 std::vector<std::string> needing_every_sample) const;
+};
+
+// --low-memory's second read: the windows of `times` (the file's times, read without
+// rates), classified from the file's rates read again in blocks with `read`
+// (estimators/window_stream.h). Throws InputError naming the file when the second read
+// finds other rows than the first.
+internal::ReducedRecording ReadRatesAgain(const std::string& path, Recording times,
+                                          Segmentation segmentation, const CsvReadOptions& read,
+                                          const GridOptions& grid_options,
+                                          const CalibrationOptions& options,
+                                          const internal::WindowStreamOptions& stream);
+
+// Warns, when the swing's skewness about S.z (internal::SwingSkewnessAboutZ) is below
+// -0.3, that z points to the subject's left (ReadInput's warn_half_turn).
+void WarnOfSwingAboutMinusZ(double skewness, Warnings& warnings);
 
 // The run's warnings: each is printed to stderr at once ("shankcal: warning: ..."),
 // whatever --quiet says, and counted, so that --strict can end the run with

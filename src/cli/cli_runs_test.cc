@@ -3,6 +3,8 @@
 // thread count, reproducing a run from its JSON, and the simulator's flags.
 #include "cli/cli_test_support.h"
 
+#include <regex>
+
 namespace shankcal::cli_test {
 namespace {
 
@@ -215,6 +217,25 @@ TEST_F(CliTest, LowMemoryWritesWhatReadingTheWholeFileWrites) {
   for (const auto& [name, content] : outputs[0]) {
     EXPECT_TRUE(content == outputs[1][name]) << name << " differs with --low-memory";
   }
+}
+
+TEST_F(CliTest, GridWithLowMemoryWritesAndWarnsAsReadingTheWholeFile) {
+  SimulateWalk(dir_ / "walk.csv");
+  RunResult runs[2];
+  for (int low = 0; low < 2; ++low) {
+    // z to the subject's left: the half-turn warning, from the rates' read when read twice.
+    std::vector<std::string> args = {"grid", dir_ / "walk.csv", "--axes=-x,y,-z", "--out",
+                                     dir_ / ("grid" + std::to_string(low) + ".csv")};
+    if (low) args.push_back("--low-memory");
+    runs[low] = RunCli(args);
+    ASSERT_EQ(runs[low].exit_code, kOk) << Describe(runs[low]);
+  }
+  EXPECT_TRUE(ReadFile(dir_ / "grid0.csv") == ReadFile(dir_ / "grid1.csv"));
+  EXPECT_TRUE(Contains(runs[1].err, "turns about -z")) << runs[1].err;
+  EXPECT_EQ(runs[1].err, runs[0].err);
+  EXPECT_EQ(runs[1].out, std::regex_replace(runs[0].out, std::regex("grid0"), "grid1"));
+  ExpectRefused("grid", dir_ / "walk.csv", kUsage, {"--low-memory", "--sweep-csv"},
+                {"--low-memory", "--sweep-csv", dir_ / "sweep.csv"});
 }
 
 TEST_F(CliTest, LowMemoryRefusesWhatNeedsEverySample) {

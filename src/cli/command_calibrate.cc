@@ -11,12 +11,8 @@
 #include <string>
 #include <vector>
 
-#include <sys/stat.h>
-
 #include "calibration/classified_calibration.h"
-#include "estimators/window_stream.h"
 #include "io/options_json.h"
-#include "io/recording_blocks.h"
 #include "shankcal/errors.h"
 #include "shankcal/file_digest.h"
 #include "shankcal/output_files.h"
@@ -28,10 +24,6 @@
 namespace shankcal::cli {
 namespace {
 
-// Files from this size on are read twice (--low-memory): about 40 h at 100 Hz, whose
-// times and rates take 0.3 GB held whole.
-constexpr std::uint64_t kReadTwiceBytes = std::uint64_t{1} << 30;
-
 struct CalibrateCommand {
   InputOptions input;
   std::string out_path, offset_csv_path, report_path;
@@ -41,7 +33,7 @@ struct CalibrateCommand {
   CsvReadOptions recorded_read;  // --options-from's input
   bool quiet = false;
   bool strict = false;
-  bool low_memory = false, no_low_memory = false;
+  LowMemoryFlags memory;
   const CLI::App* app_ = nullptr;  // to ask which flags were given
 
   void AddTo(CLI::App& app) {
@@ -81,14 +73,8 @@ struct CalibrateCommand {
                  "Estimate the band's tilt about the sensor's x jointly with the offset; the "
                  "leg frame (apply) then uses it (without: reported only)");
     app.add_option("--threads", options.threads, "Worker threads")->capture_default_str();
-    app.add_flag("--low-memory", low_memory,
-                 "Read the file twice, its times and then its rates in blocks, holding only "
-                 "the samples that the solve reads again (the walking): a week in well under "
-                 "1 GB, the same results; on by default for files of 1 GB or more. Not with "
+    memory.AddTo(app, "only the samples that the solve reads again (the walking)",
                  "--report (which plots every sample) or --axes auto");
-    app.add_flag("--no-low-memory", no_low_memory,
-                 "Read the file once and hold it whole, however large (faster where the "
-                 "memory allows: a week at 100 Hz takes about 1.6 GB)");
     app.add_flag("--verbose", options.verbose, "Print Ceres' iterations");
     app.add_flag("--quiet", quiet, "Print nothing but errors and warnings");
     Warnings::AddStrictFlag(app, &strict);
@@ -157,7 +143,11 @@ struct CalibrateCommand {
                                       : input.ReadOptionsOver(recorded_read, options.threads);
     read_options.keep_accel = false;  // the calibration reads the gyro only
     read_options.float32_gyro = true;  // half the memory (csv_reader.h)
-    const bool read_twice = ReadTwice();
+    std::vector<std::string> needing_every_sample;
+    if (!report_path.empty()) {
+      needing_every_sample.push_back("write --report, which plots every sample");
+    }
+    const bool read_twice = memory.ReadTwice(input, needing_every_sample);
     // --verbose prints Ceres' log on stdout, which a progress line would garble.
     Progress progress(quiet || options.verbose);
     progress.Step(0, 4, "reading " + input.path);
@@ -218,56 +208,16 @@ struct CalibrateCommand {
     return warnings.ExitStatus(strict);
   }
 
-  // Whether to read the file twice (--low-memory): asked for, or a regular file of
-  // kReadTwiceBytes or more, unless a report or --axes auto needs every sample or
-  // --no-low-memory says not to.
-  bool ReadTwice() const {
-    struct stat info {};
-    // A file that is not there is the read's to refuse (exit 2, naming it).
-    if (::stat(input.path.c_str(), &info) != 0) return false;
-    const bool regular = S_ISREG(info.st_mode);
-    if (low_memory && no_low_memory) {
-      throw UsageError("--low-memory and --no-low-memory contradict each other");
-    }
-    if (no_low_memory) return false;
-    if (low_memory) {
-      if (!report_path.empty()) {
-        throw UsageError("--low-memory cannot write --report, which plots every sample");
-      }
-      if (input.AutoAxes()) {
-        throw UsageError("--low-memory cannot find --axes auto, which reads every sample");
-      }
-      if (!regular) {
-        throw UsageError("--low-memory reads the input twice: " + input.path +
-                         " is not a regular file");
-      }
-      return true;
-    }
-    return regular && report_path.empty() && !input.AutoAxes() &&
-           static_cast<std::uint64_t>(info.st_size) >= kReadTwiceBytes;
-  }
-
   // --low-memory: `times`, the file's times (read without rates), cut into windows; the
   // rates read again in blocks, each window classified and its samples kept only when the
   // solve reads them again (estimators/window_stream.h).
   CalibrationResult CalibrateReadingRatesAgain(Recording times, const CsvReadOptions& read,
                                                const GridOptions& grid_options) const {
-    const std::size_t samples = times.size();
     Segmentation segmentation = SegmentIntoWindows(times.t_s, options.windows);
     RequireAtLeastOneWindow(input.path, times.t_s, segmentation, options.windows.length_s);
-    internal::WindowStream stream(std::move(times), std::move(segmentation), grid_options,
-                                  options);
-    const auto changed = [&](const char* what) {
-      throw InputError(input.path, 0, "",
-                       std::string("the file changed while it was read (its second read, for "
-                                   "the rates, found ") + what + " rows than its first)");
-    };
-    internal::ForEachRecordingBlock(input.path, read, [&](const Recording& block) {
-      if (stream.samples_added() + block.size() > samples) changed("more");
-      stream.Add(block.gyro_f32_rad_s);
-    });
-    if (stream.samples_added() != samples) changed("fewer");
-    const internal::ReducedRecording reduced = stream.Finish();
+    const internal::ReducedRecording reduced =
+        ReadRatesAgain(input.path, std::move(times), std::move(segmentation), read, grid_options,
+                       options, {});
     return internal::CalibrateClassified(reduced.recording, reduced.segmentation, reduced.grid,
                                          reduced.classes, &reduced.swing_blocks, options);
   }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "shankcal/angles.h"
@@ -28,6 +29,7 @@ struct GridCommand {
   int step_deg = 1;
   int threads = 2;
   bool strict = false;
+  LowMemoryFlags memory;
 
   void AddTo(CLI::App& app) {
     input.AddTo(app);
@@ -42,6 +44,7 @@ struct GridCommand {
     app.add_option("--sweep-csv", sweep_csv_path,
                    "Also write the STL summed over all windows at each sweep angle "
                    "(theta_deg,stl_sum_rad): the paper's Fig. 2");
+    memory.AddTo(app, "only the times and the results", "--sweep-csv or --axes auto");
   }
 
   int Run() const {
@@ -59,12 +62,22 @@ struct GridCommand {
     CsvReadOptions read_options = input.ReadOptions(threads);
     read_options.keep_accel = false;  // the grid reads the gyro only
     read_options.float32_gyro = true;  // half the memory (csv_reader.h)
+    std::vector<std::string> needing_every_sample;
+    if (!sweep_csv_path.empty()) {
+      needing_every_sample.push_back("write --sweep-csv, which sums every window's STL curve");
+    }
+    const bool read_twice = memory.ReadTwice(input, needing_every_sample);
+    if (read_twice) read_options.keep_gyro = false;  // the times first
     CsvReadReport read_report;
     Warnings warnings;
-    const Recording recording = ReadInput(input, read_options, &read_report, false, warnings);
+    // Read twice, the swing about -z is warned of from the rates' read.
+    Recording recording = ReadInput(input, read_options, &read_report, false, warnings,
+                                    nullptr, !read_twice);
     progress.Step(1, 3, "grid search");
     const RecordingGrid gridded =
-        GridRecording(input.path, recording, window_options, grid_options);
+        read_twice ? GridReadingRatesAgain(std::move(recording), read_options, window_options,
+                                           grid_options, warnings)
+                   : GridRecording(input.path, recording, window_options, grid_options);
     const Segmentation& segmentation = gridded.segmentation;
     const std::vector<GridWindowResult>& grid = gridded.grid;
     progress.Step(2, 3, "writing outputs");
@@ -95,6 +108,24 @@ struct GridCommand {
     }
     std::printf("wrote %s\n", out_path.c_str());
     return warnings.ExitStatus(strict);
+  }
+
+  // --low-memory: the windows of `times` (the file's times, read without rates), and the
+  // grid over them from the rates read again in blocks.
+  RecordingGrid GridReadingRatesAgain(Recording times, const CsvReadOptions& read,
+                                      const WindowOptions& window_options,
+                                      const GridOptions& grid_options, Warnings& warnings) const {
+    RecordingGrid out;
+    out.segmentation = SegmentIntoWindows(times.t_s, window_options);
+    RequireAtLeastOneWindow(input.path, times.t_s, out.segmentation, window_options.length_s);
+    internal::WindowStreamOptions stream;
+    stream.keep_samples = false;
+    stream.swing_about_z = true;
+    internal::ReducedRecording reduced = ReadRatesAgain(
+        input.path, std::move(times), out.segmentation, read, grid_options, {}, stream);
+    WarnOfSwingAboutMinusZ(reduced.swing_skewness_about_z, warnings);
+    out.grid = std::move(reduced.grid);
+    return out;
   }
 
   void WriteSweep(const Recording& recording, const Segmentation& segmentation,

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include <Eigen/Eigenvalues>
 
@@ -71,44 +72,56 @@ void ForEachBlock(const Recording& r, const Block& block) {
   ForEachBlockOfTimes(r.t_s, block);
 }
 
+// Classifies the 1 s block [begin, end) of `r` and adds it to its sums: still, walking or
+// neither.
+void AddBlock(const Recording& r, std::size_t begin, std::size_t end, Sums& still,
+              Sums& walking) {
+  const bool has_accel = r.has_accel();
+  const double n = static_cast<double>(end - begin);
+  if (n < 2.0) return;
+  double rate_sum = 0.0, rate2_sum = 0.0;
+  Eigen::Vector3d accel_sum = Eigen::Vector3d::Zero(), accel2_sum = Eigen::Vector3d::Zero();
+  for (std::size_t k = begin; k < end; ++k) {
+    const Eigen::Vector3d w = r.Gyro(k);  // once: it may be a float32 cast
+    rate_sum += w.norm();
+    rate2_sum += w.squaredNorm();
+    if (has_accel) {
+      accel_sum += r.accel_m_s2[k];
+      accel2_sum += r.accel_m_s2[k].cwiseAbs2();
+    }
+  }
+  const double accel_std =
+      has_accel ? (accel2_sum / n - (accel_sum / n).cwiseAbs2()).cwiseMax(0.0).cwiseSqrt().maxCoeff()
+                : 0.0;
+  const bool is_still = rate_sum / n < kStillMeanRateDegS * kDegToRad &&
+                        (!has_accel || accel_std < kStillAccelStdMS2);
+  const bool is_walking = IsWalkingBlock(rate2_sum, n);
+  if (!is_still && !is_walking) return;
+  Sums& sums = is_still ? still : walking;
+  ++sums.blocks;
+  sums.count += n;
+  sums.accel += accel_sum;
+  if (!is_walking) return;
+  for (std::size_t k = begin; k < end; ++k) {
+    const Eigen::Vector3d w = r.Gyro(k);
+    sums.rate_outer += w * w.transpose();
+    sums.rate2 += w.cwiseAbs2();
+    sums.rate3 += w.cwiseAbs2().cwiseProduct(w);
+  }
+}
+
 // Sums the still and the walking 1 s blocks of `r`.
 void SumBlocks(const Recording& r, Sums& still, Sums& walking) {
-  const bool has_accel = r.has_accel();
-  // One block of samples [begin, end): classify it and add it to its sums.
-  const auto add_block = [&](std::size_t begin, std::size_t end) {
-    const double n = static_cast<double>(end - begin);
-    if (n < 2.0) return;
-    double rate_sum = 0.0, rate2_sum = 0.0;
-    Eigen::Vector3d accel_sum = Eigen::Vector3d::Zero(), accel2_sum = Eigen::Vector3d::Zero();
-    for (std::size_t k = begin; k < end; ++k) {
-      const Eigen::Vector3d w = r.Gyro(k);  // once: it may be a float32 cast
-      rate_sum += w.norm();
-      rate2_sum += w.squaredNorm();
-      if (has_accel) {
-        accel_sum += r.accel_m_s2[k];
-        accel2_sum += r.accel_m_s2[k].cwiseAbs2();
-      }
-    }
-    const double accel_std =
-        has_accel ? (accel2_sum / n - (accel_sum / n).cwiseAbs2()).cwiseMax(0.0).cwiseSqrt().maxCoeff()
-                  : 0.0;
-    const bool is_still = rate_sum / n < kStillMeanRateDegS * kDegToRad &&
-                          (!has_accel || accel_std < kStillAccelStdMS2);
-    const bool is_walking = IsWalkingBlock(rate2_sum, n);
-    if (!is_still && !is_walking) return;
-    Sums& sums = is_still ? still : walking;
-    ++sums.blocks;
-    sums.count += n;
-    sums.accel += accel_sum;
-    if (!is_walking) return;
-    for (std::size_t k = begin; k < end; ++k) {
-      const Eigen::Vector3d w = r.Gyro(k);
-      sums.rate_outer += w * w.transpose();
-      sums.rate2 += w.cwiseAbs2();
-      sums.rate3 += w.cwiseAbs2().cwiseProduct(w);
-    }
-  };
-  ForEachBlock(r, add_block);
+  ForEachBlock(r, [&](std::size_t begin, std::size_t end) {
+    AddBlock(r, begin, end, still, walking);
+  });
+}
+
+// The walking blocks' swing skewness about S.z; 0 with fewer than kMinWalkingBlocks.
+double SkewnessAboutZ(const Sums& walking) {
+  if (walking.blocks < kMinWalkingBlocks) return 0.0;
+  const double m2 = walking.rate2.z() / walking.count;
+  return m2 > 0.0 ? walking.rate3.z() / walking.count / std::pow(m2, 1.5) : 0.0;
 }
 
 }  // namespace
@@ -207,10 +220,23 @@ AxisDetection DetectAxes(const Recording& file_frame) {
 double SwingSkewnessAboutZ(const Recording& sensor_frame) {
   Sums still, walking;
   SumBlocks(sensor_frame, still, walking);
-  if (walking.blocks < kMinWalkingBlocks) return 0.0;
-  const double m2 = walking.rate2.z() / walking.count;
-  return m2 > 0.0 ? walking.rate3.z() / walking.count / std::pow(m2, 1.5) : 0.0;
+  return SkewnessAboutZ(walking);
 }
+
+struct SwingAboutZStream::BlockSums {
+  Sums still, walking;
+};
+
+SwingAboutZStream::SwingAboutZStream() : sums_(std::make_unique<BlockSums>()) {}
+SwingAboutZStream::~SwingAboutZStream() = default;
+SwingAboutZStream::SwingAboutZStream(SwingAboutZStream&&) noexcept = default;
+SwingAboutZStream& SwingAboutZStream::operator=(SwingAboutZStream&&) noexcept = default;
+
+void SwingAboutZStream::AddBlock(const Recording& sensor_frame, SampleRange block) {
+  internal::AddBlock(sensor_frame, block.begin, block.end, sums_->still, sums_->walking);
+}
+
+double SwingAboutZStream::Skewness() const { return SkewnessAboutZ(sums_->walking); }
 
 void GravitySums::Add(const GravitySums& other) {
   still += other.still;

@@ -3,6 +3,7 @@
 // the subject's right, for either leg; S.x = S.y x S.z, forward when the offset is zero.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,22 @@ SwingEvidence SwingAboutFlexionAxis(const Recording& sensor_frame, const Calibra
 // end at the first sample 1 s or more after it).
 struct SampleRange {
   std::size_t begin = 0, end = 0;
+};
+
+// SwingSkewnessAboutZ of a recording whose 1 s blocks (SwingBlocks) come one at a time,
+// in time order, each with its samples (`grid --low-memory`): the same number.
+class SwingAboutZStream {
+ public:
+  SwingAboutZStream();
+  ~SwingAboutZStream();
+  SwingAboutZStream(SwingAboutZStream&&) noexcept;
+  SwingAboutZStream& operator=(SwingAboutZStream&&) noexcept;
+  void AddBlock(const Recording& sensor_frame, SampleRange block);
+  double Skewness() const;
+
+ private:
+  struct BlockSums;
+  std::unique_ptr<BlockSums> sums_;
 };
 
 // The 1 s blocks that the swing above is measured on, from the times alone.

@@ -11,11 +11,13 @@
 namespace shankcal::internal {
 
 WindowStream::WindowStream(Recording times, Segmentation segmentation,
-                           const GridOptions& grid_options, const CalibrationOptions& options)
+                           const GridOptions& grid_options, const CalibrationOptions& options,
+                           const WindowStreamOptions& stream)
     : times_(std::move(times)),
       segmentation_(std::move(segmentation)),
       grid_options_(grid_options),
       options_(options),
+      stream_(stream),
       blocks_(SwingBlocks(times_.t_s)),
       keep_(times_.size(), false),
       grid_(segmentation_.windows.size()),
@@ -36,6 +38,10 @@ void WindowStream::Add(const std::vector<Eigen::Vector3f>& gyro_f32_rad_s) {
   for (const Eigen::Vector3f& rate : gyro_f32_rad_s) saturation_.Add(rate);
   ProcessReady();
   DropProcessed();
+}
+
+bool WindowStream::Kept(std::size_t w) const {
+  return stream_.keep_samples && MayInform(features_[w], grid_[w], options_);
 }
 
 // Classifies the windows and blocks whose samples are all in the buffer.
@@ -63,7 +69,7 @@ void WindowStream::ProcessReady() {
     for (std::size_t i = 0; i < ready.windows.size(); ++i) {
       const std::size_t w = next_window_ + i;
       grid_[w] = grid[i];
-      if (!MayInform(features_[w], grid_[w], options_)) continue;
+      if (!Kept(w)) continue;
       // Its samples, the one after its last step included (its time ends the last step).
       for (std::size_t k = windows[w].first_step; k <= windows[w].end_step; ++k) keep_[k] = true;
     }
@@ -71,7 +77,9 @@ void WindowStream::ProcessReady() {
   }
   while (next_block_ < blocks_.size() && blocks_[next_block_].end <= available) {
     const SampleRange block = blocks_[next_block_];
-    if (IsSwingBlock(buffer_, {block.begin - buffer_begin_, block.end - buffer_begin_})) {
+    const SampleRange in_buffer{block.begin - buffer_begin_, block.end - buffer_begin_};
+    if (stream_.swing_about_z) swing_about_z_.AddBlock(buffer_, in_buffer);
+    if (stream_.keep_samples && IsSwingBlock(buffer_, in_buffer)) {
       walking_[next_block_] = 1;
       for (std::size_t k = block.begin; k < block.end; ++k) keep_[k] = true;
     }
@@ -144,7 +152,7 @@ ReducedRecording WindowStream::Finish() {
     Window& window = out.segmentation.windows[w];
     const std::size_t steps = window.step_count();
     window.first_step = kept_before(window.first_step);
-    window.end_step = window.first_step + (MayInform(features_[w], grid_[w], options_) ? steps : 0);
+    window.end_step = window.first_step + (Kept(w) ? steps : 0);
   }
   rank = 0;
   sample = 0;
@@ -154,6 +162,7 @@ ReducedRecording WindowStream::Finish() {
     out.swing_blocks.push_back({begin, begin + (blocks_[b].end - blocks_[b].begin)});
   }
   std::vector<bool>().swap(keep_);
+  out.swing_skewness_about_z = stream_.swing_about_z ? swing_about_z_.Skewness() : 0.0;
   out.classes = ClassesFromFeatures(std::move(features_), saturated, grid_, options_);
   out.grid = std::move(grid_);
   return out;

@@ -20,6 +20,15 @@
 
 namespace shankcal::internal {
 
+struct WindowStreamOptions {
+  // Whether to keep the samples that the calibration reads again (`calibrate`); `grid`
+  // needs none. Default: true.
+  bool keep_samples = true;
+  // Whether to sum the swing's skewness about S.z (SwingSkewnessAboutZ: `grid`'s
+  // half-turn warning). Default: false.
+  bool swing_about_z = false;
+};
+
 struct ReducedRecording {
   // The kept samples, in time order, with their times (t_origin_ns and source as the
   // whole recording's); rates in float32.
@@ -31,6 +40,8 @@ struct ReducedRecording {
   WindowClasses classes;               // as ClassifyWindows gives them
   // The swing's walking 1 s blocks (SwingAboutFlexionAxis), indices into `recording`.
   std::vector<SampleRange> swing_blocks;
+  // SwingSkewnessAboutZ of the whole recording (WindowStreamOptions::swing_about_z; else 0).
+  double swing_skewness_about_z = 0.0;
 };
 
 class WindowStream {
@@ -38,7 +49,7 @@ class WindowStream {
   // `times`: the whole recording's times (its t_s, without rates: CsvReadOptions::
   // keep_gyro false), and `segmentation`, its windows.
   WindowStream(Recording times, Segmentation segmentation, const GridOptions& grid_options,
-               const CalibrationOptions& options);
+               const CalibrationOptions& options, const WindowStreamOptions& stream = {});
 
   // The next samples' rates, rad/s, in file order.
   void Add(const std::vector<Eigen::Vector3f>& gyro_f32_rad_s);
@@ -51,11 +62,14 @@ class WindowStream {
  private:
   void ProcessReady();
   void DropProcessed();
+  bool Kept(std::size_t w) const;  // whether window w's samples are kept
 
   Recording times_;
   Segmentation segmentation_;
   GridOptions grid_options_;
   CalibrationOptions options_;
+  WindowStreamOptions stream_;
+  SwingAboutZStream swing_about_z_;
   std::vector<SampleRange> blocks_;  // every swing block of the times
 
   // The rates of samples [buffer_begin_, buffer_begin_ + buffer_.size()), with their times.

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/float32_rates.h"
+
 #include "shankcal/angles.h"
 #include "testing/synthetic_swing.h"
 #include "testing/test_seed.h"
@@ -17,20 +19,23 @@
 namespace shankcal::internal {
 namespace {
 
-Recording Float32(const Recording& recording) {
-  Recording out = recording;
-  out.gyro_f32_rad_s.clear();
-  for (const auto& g : recording.gyro_rad_s) out.gyro_f32_rad_s.push_back(g.cast<float>());
-  out.gyro_rad_s.clear();
-  return out;
-}
-
 Recording TimesOf(const Recording& recording) {
   Recording times;
   times.t_s = recording.t_s;
   times.t_origin_ns = recording.t_origin_ns;
   times.source = recording.source;
   return times;
+}
+
+// The same results, digit for digit, window by window.
+void ExpectTheSameGrid(const std::vector<GridWindowResult>& streamed,
+                       const std::vector<GridWindowResult>& whole) {
+  ASSERT_EQ(streamed.size(), whole.size());
+  for (std::size_t w = 0; w < whole.size(); ++w) {
+    EXPECT_EQ(streamed[w].grid_deg, whole[w].grid_deg) << "window " << w;
+    EXPECT_EQ(streamed[w].stl_min_rad, whole[w].stl_min_rad) << "window " << w;
+    EXPECT_EQ(streamed[w].stl_mean_rad, whole[w].stl_mean_rad) << "window " << w;
+  }
 }
 
 std::vector<bool> StreamedSaturation(const Recording& recording, const Segmentation& segmentation) {
@@ -42,7 +47,8 @@ std::vector<bool> StreamedSaturation(const Recording& recording, const Segmentat
 TEST(SaturationStream, FlagsTheWindowsThatTheWholeRecordingsSearchFlags) {
   testing::SwingOptions swing;
   swing.duration_s = 12.0;
-  Recording recording = Float32(testing::MakeSwingRecording(swing, testing::SeedFromTestName()));
+  Recording recording =
+      testing::WithFloat32Rates(testing::MakeSwingRecording(swing, testing::SeedFromTestName()));
   const Segmentation segmentation = SegmentIntoWindows(recording.t_s, {});
   EXPECT_EQ(StreamedSaturation(recording, segmentation),
             FindSaturatedWindows(recording, segmentation));
@@ -91,7 +97,7 @@ Recording BoutsAndPauses(std::uint64_t seed) {
     }
     t0_s += 60.0;
   }
-  return Float32(recording);
+  return testing::WithFloat32Rates(recording);
 }
 
 // The rates fed in blocks of 1 to 3000 samples.
@@ -122,7 +128,7 @@ TEST(WindowStream, ClassifiesAsTheWholeRecordingAndKeepsOnlyTheSamplesReadAgain)
   const WindowClasses classes = ClassifyWindows(whole, segmentation, grid, options);
   const ReducedRecording reduced = StreamInRandomBlocks(whole, segmentation, options, seed);
 
-  ASSERT_EQ(reduced.grid.size(), grid.size());
+  ExpectTheSameGrid(reduced.grid, grid);
   ASSERT_EQ(reduced.segmentation.windows.size(), segmentation.windows.size());
   EXPECT_EQ(classes.roles, reduced.classes.roles);
   EXPECT_EQ(classes.informative, reduced.classes.informative);
@@ -131,9 +137,6 @@ TEST(WindowStream, ClassifiesAsTheWholeRecordingAndKeepsOnlyTheSamplesReadAgain)
   EXPECT_EQ(classes.rest_noise_rad_s, reduced.classes.rest_noise_rad_s);
   std::size_t kept_windows = 0;
   for (std::size_t w = 0; w < grid.size(); ++w) {
-    EXPECT_EQ(reduced.grid[w].grid_deg, grid[w].grid_deg);
-    EXPECT_EQ(reduced.grid[w].stl_min_rad, grid[w].stl_min_rad);
-    EXPECT_EQ(reduced.grid[w].stl_mean_rad, grid[w].stl_mean_rad);
     EXPECT_EQ(reduced.classes.features[w].mean_rate_rad_s, classes.features[w].mean_rate_rad_s);
     EXPECT_EQ(reduced.classes.features[w].spread_rad_s, classes.features[w].spread_rad_s);
     EXPECT_EQ(reduced.classes.features[w].steps, classes.features[w].steps);
@@ -179,10 +182,35 @@ TEST(WindowStream, ClassifiesAsTheWholeRecordingAndKeepsOnlyTheSamplesReadAgain)
   }
 }
 
+TEST(WindowStream, ForTheGridKeepsNoSampleAndSumsTheSwingAboutZAsTheWholeRecording) {
+  const std::uint64_t seed = testing::SeedFromTestName();
+  Recording whole = BoutsAndPauses(seed);
+  // z turned to the subject's left, as a wrong --axes would (grid's half-turn warning).
+  for (auto& rate : whole.gyro_f32_rad_s) rate = Eigen::Vector3f(-rate.x(), rate.y(), -rate.z());
+  const Segmentation segmentation = SegmentIntoWindows(whole.t_s, {});
+  WindowStreamOptions for_grid;
+  for_grid.keep_samples = false;
+  for_grid.swing_about_z = true;
+  WindowStream stream(TimesOf(whole), segmentation, {}, {}, for_grid);
+  for (std::size_t k = 0; k < whole.size(); k += 777) {
+    const auto begin = whole.gyro_f32_rad_s.begin() + static_cast<std::ptrdiff_t>(k);
+    const std::size_t count = std::min<std::size_t>(777, whole.size() - k);
+    stream.Add({begin, begin + static_cast<std::ptrdiff_t>(count)});
+  }
+  const ReducedRecording reduced = stream.Finish();
+  EXPECT_EQ(reduced.recording.size(), 0u);
+  EXPECT_TRUE(reduced.swing_blocks.empty());
+  const double skewness = SwingSkewnessAboutZ(whole);
+  EXPECT_LT(skewness, -0.3);
+  EXPECT_EQ(reduced.swing_skewness_about_z, skewness);
+  ExpectTheSameGrid(reduced.grid, RunGridSearch(whole, segmentation, {}));
+}
+
 TEST(WindowStream, RefusesMoreOrFewerRatesThanTimes) {
   testing::SwingOptions swing;
   swing.duration_s = 5.0;
-  const Recording whole = Float32(testing::MakeSwingRecording(swing, testing::SeedFromTestName()));
+  const Recording whole =
+      testing::WithFloat32Rates(testing::MakeSwingRecording(swing, testing::SeedFromTestName()));
   const Segmentation segmentation = SegmentIntoWindows(whole.t_s, {});
   WindowStream short_of_rates(TimesOf(whole), segmentation, {}, {});
   short_of_rates.Add({whole.gyro_f32_rad_s.begin(), whole.gyro_f32_rad_s.end() - 1});

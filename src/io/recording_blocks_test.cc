@@ -16,10 +16,6 @@
 namespace shankcal::internal {
 namespace {
 
-void WriteText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
-
 // `rows` rows at 100 Hz with distinct rates; `line_end` "\n" or "\r\n"; every 97th row has
 // a NaN in gx (for --nonfinite drop) when `with_nan`.
 std::string RowsCsv(int rows, const std::string& header, const std::string& line_end,
@@ -84,7 +80,7 @@ CsvReadOptions Float32(int threads) {
 TEST(ForEachRecordingBlock, GivesTheWholeFilesRowsInOrderForAnyBlockSize) {
   testing::TestDirectory dir;
   const std::string path = (dir / "rec.csv").string();
-  WriteText(dir / "rec.csv", RowsCsv(1500, "\xEF\xBB\xBFt,gx,gy,gz", "\n", false));
+  testing::WriteFile(dir / "rec.csv", RowsCsv(1500, "\xEF\xBB\xBFt,gx,gy,gz", "\n", false));
   ExpectTheWholeFilesRows(path, Float32(1));
   ExpectTheWholeFilesRows(path, Float32(3));
 }
@@ -92,18 +88,18 @@ TEST(ForEachRecordingBlock, GivesTheWholeFilesRowsInOrderForAnyBlockSize) {
 TEST(ForEachRecordingBlock, KeepsCrlfLinesWithoutHeaderAndDropsTheSameRows) {
   testing::TestDirectory dir;
   const std::string crlf = (dir / "crlf.csv").string();
-  WriteText(crlf, RowsCsv(800, "t,gx,gy,gz", "\r\n", false));
+  testing::WriteFile(crlf, RowsCsv(800, "t,gx,gy,gz", "\r\n", false));
   ExpectTheWholeFilesRows(crlf, Float32(2));
 
   const std::string bare = (dir / "bare.csv").string();
-  WriteText(bare, RowsCsv(800, "", "\n", false));
+  testing::WriteFile(bare, RowsCsv(800, "", "\n", false));
   CsvReadOptions no_header = Float32(2);
   no_header.header = false;
   no_header.columns = CsvColumnChoice::Parse("t=1,gx=2,gy=3,gz=4");
   ExpectTheWholeFilesRows(bare, no_header);
 
   const std::string gaps = (dir / "nan.csv").string();
-  WriteText(gaps, RowsCsv(800, "t,gx,gy,gz", "\n", true));
+  testing::WriteFile(gaps, RowsCsv(800, "t,gx,gy,gz", "\n", true));
   CsvReadOptions drop = Float32(2);
   drop.nonfinite = NonFinitePolicy::kDrop;
   ExpectTheWholeFilesRows(gaps, drop);
@@ -113,7 +109,7 @@ TEST(ForEachRecordingBlock, KeepsCrlfLinesWithoutHeaderAndDropsTheSameRows) {
 TEST(ForEachRecordingBlock, KeepsEachBlocksTimesAsTheFileSpacesThem) {
   testing::TestDirectory dir;
   const std::string path = (dir / "rec.csv").string();
-  WriteText(path, RowsCsv(600, "t,gx,gy,gz", "\n", false));
+  testing::WriteFile(path, RowsCsv(600, "t,gx,gy,gz", "\n", false));
   const Concatenated blocks = ReadInBlocks(path, Float32(2), 500);
   ASSERT_FALSE(blocks.intervals_s.empty());
   for (double dt_s : blocks.intervals_s) EXPECT_NEAR(dt_s, 0.01, 1e-9);
@@ -126,7 +122,7 @@ TEST(ForEachRecordingBlock, RefusesAFileThatNoLongerParsesNamingIt) {
   std::string text = RowsCsv(600, "t,gx,gy,gz", "\n", false);
   const std::string row_300 = "\n3.00,";
   text.replace(text.find(row_300), row_300.size(), "\n3.0x,");
-  WriteText(path, text);
+  testing::WriteFile(path, text);
   try {
     ReadInBlocks(path, Float32(1), 1000);
     FAIL() << "no error";

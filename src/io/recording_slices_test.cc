@@ -14,10 +14,6 @@
 namespace shankcal::internal {
 namespace {
 
-void WriteText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
-
 // 2000 rows at 100 Hz; ax is the row index, so a slice's rows can be told.
 std::string NumberedCsv() {
   std::string text = "\xEF\xBB\xBFt,gx,gy,gz,ax,ay,az\n";
@@ -32,7 +28,7 @@ std::string NumberedCsv() {
 TEST(ForEachRecordingSlice, ReadsWholeLinesSpreadOverTheFileWithTheAccelerometer) {
   testing::TestDirectory dir;
   const std::string path = (dir / "rec.csv").string();
-  WriteText(dir / "rec.csv", NumberedCsv());
+  testing::WriteFile(dir / "rec.csv", NumberedCsv());
   CsvReadOptions read;
   read.keep_accel = false;  // the slices keep it whatever the caller's read does
   SliceOptions few;
@@ -70,7 +66,7 @@ TEST(ForEachRecordingSlice, ReadsWholeLinesSpreadOverTheFileWithTheAccelerometer
 TEST(ForEachRecordingSlice, VisitsTheSameSlicesInFileOrderOnAnyNumberOfThreads) {
   testing::TestDirectory dir;
   const std::string path = (dir / "rec.csv").string();
-  WriteText(dir / "rec.csv", NumberedCsv());
+  testing::WriteFile(dir / "rec.csv", NumberedCsv());
   SliceOptions some;
   some.max_slices = 7;  // an odd count: the last batch of two is one slice
   some.slice_bytes = 3000;

@@ -36,6 +36,11 @@ class TestDirectory {
   std::filesystem::path path_;
 };
 
+// Writes `text` to `path`, byte for byte.
+inline void WriteFile(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
 inline std::string ReadFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
