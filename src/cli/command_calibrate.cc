@@ -160,7 +160,6 @@ struct CalibrateCommand {
     // No half-turn warning: the leg frame below resolves it.
     Recording recording =
         ReadInput(input, read_options, &read_report, quiet, warnings, &found, false);
-    read_options.keep_gyro = true;
     const RecordingIdentity identity = RecordingIdentity::Of(recording, "");
     const bool has_accel = recording.has_accel();
     GridOptions grid_options;

@@ -281,16 +281,11 @@ GravitySums SumGravity(const Recording& sensor_frame) {
 
 namespace {
 
-// Adds the swing of the walking block [begin, end) of `r` about the flexion axis to its
-// moments (count, m2, m3); false when the block is not walking.
-bool AddSwingBlock(const Recording& r, std::size_t begin, std::size_t end,
+// Adds the swing of the walking block [begin, end) of `r` (IsSwingBlock) about the
+// flexion axis to its moments (count, m2, m3).
+void AddSwingBlock(const Recording& r, std::size_t begin, std::size_t end,
                    const Calibration& calibration, double tilt_rad, double& count, double& m2,
                    double& m3) {
-  const double n = static_cast<double>(end - begin);
-  if (n < 2.0) return false;
-  double rate2_sum = 0.0;
-  for (std::size_t k = begin; k < end; ++k) rate2_sum += r.Gyro(k).squaredNorm();
-  if (!IsWalkingBlock(rate2_sum, n)) return false;
   // The offset and the bias change slowly: one value per block.
   const double t_s = 0.5 * (r.t_s[begin] + r.t_s[end - 1]);
   const Eigen::Vector3d u = TiltedFlexionAxis(calibration.OffsetDeg(t_s) * kDegToRad, tilt_rad);
@@ -300,8 +295,7 @@ bool AddSwingBlock(const Recording& r, std::size_t begin, std::size_t end,
     m2 += rate * rate;
     m3 += rate * rate * rate;
   }
-  count += n;
-  return true;
+  count += static_cast<double>(end - begin);
 }
 
 SwingEvidence SwingFromMoments(double count, double m2, double m3, int walking_blocks) {
@@ -318,7 +312,9 @@ SwingEvidence SwingAboutFlexionAxis(const Recording& r, const Calibration& calib
   double count = 0.0, m2 = 0.0, m3 = 0.0;
   int walking_blocks = 0;
   ForEachBlock(r, [&](std::size_t begin, std::size_t end) {
-    if (AddSwingBlock(r, begin, end, calibration, tilt_rad, count, m2, m3)) ++walking_blocks;
+    if (!IsSwingBlock(r, {begin, end})) return;
+    AddSwingBlock(r, begin, end, calibration, tilt_rad, count, m2, m3);
+    ++walking_blocks;
   });
   return SwingFromMoments(count, m2, m3, walking_blocks);
 }
@@ -341,13 +337,10 @@ bool IsSwingBlock(const Recording& r, SampleRange range) {
 SwingEvidence SwingAboutFlexionAxis(const Recording& r, const std::vector<SampleRange>& walking,
                                     const Calibration& calibration, double tilt_rad) {
   double count = 0.0, m2 = 0.0, m3 = 0.0;
-  int walking_blocks = 0;
   for (const SampleRange& block : walking) {
-    if (AddSwingBlock(r, block.begin, block.end, calibration, tilt_rad, count, m2, m3)) {
-      ++walking_blocks;
-    }
+    AddSwingBlock(r, block.begin, block.end, calibration, tilt_rad, count, m2, m3);
   }
-  return SwingFromMoments(count, m2, m3, walking_blocks);
+  return SwingFromMoments(count, m2, m3, static_cast<int>(walking.size()));
 }
 
 LegFrame DecideLegFrame(const SwingEvidence& swing, const GravitySums& gravity, double tilt_rad) {

@@ -109,9 +109,9 @@ std::vector<SampleRange> SwingBlocks(const std::vector<double>& t_s);
 bool IsSwingBlock(const Recording& sensor_frame, SampleRange range);
 
 // The same evidence from the blocks `walking` of `sensor_frame`, in time order: those of
-// SwingBlocks for which IsSwingBlock holds, with their samples (a recording that holds
-// only some of its samples: `calibrate --low-memory`). The same numbers as the whole
-// recording gives.
+// SwingBlocks for which IsSwingBlock holds (not tested again), with their samples (a
+// recording that holds only some of its samples: `calibrate --low-memory`). The same
+// numbers as the whole recording gives.
 SwingEvidence SwingAboutFlexionAxis(const Recording& sensor_frame,
                                     const std::vector<SampleRange>& walking,
                                     const Calibration& calibration, double tilt_rad);

@@ -101,19 +101,23 @@ std::vector<bool> FindSaturatedWindows(const Recording& recording, const Segment
   return saturated;
 }
 
+// The run of `axis` that ends before sample samples_ is a candidate when it is long
+// enough and large enough to be at a plausible rail.
+void SaturationStream::CloseRun(int axis) {
+  const Run run{run_begin_[axis], samples_, std::abs(static_cast<double>(run_value_[axis])),
+                axis};
+  if (run.end - run.begin >= static_cast<std::size_t>(kClipRunSamples) &&
+      run.magnitude_rad_s >= 0.99 * kMinRailRadS) {
+    candidates_.push_back(run);
+  }
+}
+
 void SaturationStream::Add(const Eigen::Vector3f& rate_rad_s) {
   for (int axis = 0; axis < 3; ++axis) {
     const float value = rate_rad_s[axis];
     rail_rad_s_[axis] = std::max(rail_rad_s_[axis], std::abs(static_cast<double>(value)));
     if (samples_ > 0 && value == run_value_[axis]) continue;
-    if (samples_ > 0) {
-      const Run run{run_begin_[axis], samples_,
-                    std::abs(static_cast<double>(run_value_[axis])), axis};
-      if (run.end - run.begin >= static_cast<std::size_t>(kClipRunSamples) &&
-          run.magnitude_rad_s >= 0.99 * kMinRailRadS) {
-        candidates_.push_back(run);
-      }
-    }
+    if (samples_ > 0) CloseRun(axis);
     run_begin_[axis] = samples_;
     run_value_[axis] = value;
   }
@@ -124,14 +128,7 @@ std::vector<bool> SaturationStream::SaturatedWindows(const Segmentation& segment
   const std::vector<Window>& windows = segmentation.windows;
   std::vector<bool> saturated(windows.size(), false);
   if (samples_ == 0) return saturated;
-  for (int axis = 0; axis < 3; ++axis) {
-    const Run last{run_begin_[axis], samples_,
-                   std::abs(static_cast<double>(run_value_[axis])), axis};
-    if (last.end - last.begin >= static_cast<std::size_t>(kClipRunSamples) &&
-        last.magnitude_rad_s >= 0.99 * kMinRailRadS) {
-      candidates_.push_back(last);
-    }
-  }
+  for (int axis = 0; axis < 3; ++axis) CloseRun(axis);
   for (const Run& run : candidates_) {
     const double rail = rail_rad_s_[run.axis];
     if (rail < kMinRailRadS || run.magnitude_rad_s < 0.99 * rail) continue;

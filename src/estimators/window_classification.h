@@ -47,6 +47,7 @@ class SaturationStream {
     double magnitude_rad_s;
     int axis;
   };
+  void CloseRun(int axis);
 
   std::size_t samples_ = 0;
   double rail_rad_s_[3] = {0.0, 0.0, 0.0};  // each axis' largest magnitude so far

@@ -112,18 +112,15 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   Recording recording;
   recording.source = name;
   ResizeLarge(recording.t_s, row_capacity);
-  if (options.keep_gyro && options.float32_gyro) {
-    ResizeLarge(recording.gyro_f32_rad_s, row_capacity);
-  } else if (options.keep_gyro) {
-    ResizeLarge(recording.gyro_rad_s, row_capacity);
-  }
+  const bool keep_f32_gyro = options.keep_gyro && options.float32_gyro;
+  const bool keep_f64_gyro = options.keep_gyro && !options.float32_gyro;
+  if (keep_f32_gyro) ResizeLarge(recording.gyro_f32_rad_s, row_capacity);
+  if (keep_f64_gyro) ResizeLarge(recording.gyro_rad_s, row_capacity);
   const bool keep_accel = columns.has_accel && options.keep_accel;
   if (keep_accel) ResizeLarge(recording.accel_m_s2, row_capacity);
   const RowDestination out{recording.t_s.data(),
-                           options.keep_gyro && !options.float32_gyro
-                               ? recording.gyro_rad_s.data() : nullptr,
-                           options.keep_gyro && options.float32_gyro
-                               ? recording.gyro_f32_rad_s.data() : nullptr,
+                           keep_f64_gyro ? recording.gyro_rad_s.data() : nullptr,
+                           keep_f32_gyro ? recording.gyro_f32_rad_s.data() : nullptr,
                            keep_accel ? recording.accel_m_s2.data() : nullptr};
 
   recording.t_origin_ns = FindTimeOrigin(text, data_begin, columns, options);
@@ -185,11 +182,8 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   if (whole_file && options.rate_hz == 0.0) {
     CheckSampleIntervalPlausible(name, options.time_unit, recording.t_s);
   }
-  if (options.keep_gyro && options.float32_gyro) {
-    recording.gyro_f32_rad_s.resize(row_count);
-  } else if (options.keep_gyro) {
-    recording.gyro_rad_s.resize(row_count);
-  }
+  if (keep_f32_gyro) recording.gyro_f32_rad_s.resize(row_count);
+  if (keep_f64_gyro) recording.gyro_rad_s.resize(row_count);
   if (keep_accel) recording.accel_m_s2.resize(row_count);
   return recording;
 }

@@ -265,12 +265,14 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
     const std::size_t r = cursor.row;
     if (result.rows == 0) result.first_row_line = line;
     out.t_s[r] = row[kT];
-    const Eigen::Vector3d gyro_rad_s =
-        gyro_rad_s_from_file_ * Eigen::Vector3d(row[kGx], row[kGy], row[kGz]);
-    if (out.gyro_rad_s != nullptr) {
-      out.gyro_rad_s[r] = gyro_rad_s;
-    } else if (out.gyro_f32_rad_s != nullptr) {
-      out.gyro_f32_rad_s[r] = gyro_rad_s.cast<float>();
+    if (out.gyro_rad_s != nullptr || out.gyro_f32_rad_s != nullptr) {
+      const Eigen::Vector3d gyro_rad_s =
+          gyro_rad_s_from_file_ * Eigen::Vector3d(row[kGx], row[kGy], row[kGz]);
+      if (out.gyro_rad_s != nullptr) {
+        out.gyro_rad_s[r] = gyro_rad_s;
+      } else {
+        out.gyro_f32_rad_s[r] = gyro_rad_s.cast<float>();
+      }
     }
     if (out.accel_m_s2 != nullptr) {
       out.accel_m_s2[r] = sensor_from_file_ * Eigen::Vector3d(row[kAx], row[kAy], row[kAz]);
