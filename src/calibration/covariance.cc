@@ -98,7 +98,8 @@ double WithinBoutInflation(const UsedWindows& used, const std::vector<double>& b
 // neighbours' (within 10 minutes each side, where the band's creep is straight),
 //   delta_k = m_k - (lambda m_k-1 + (1 - lambda) m_k+1),
 //   var(delta_k) = tau^2 (1 + lambda^2 + (1 - lambda)^2) + v_k + lambda^2 v_k-1 + ...,
-// v the bouts' within variances. Zero with fewer than 5 triples.
+// v the bouts' within variances, estimated by BoutVarianceFromTriplesRad2 (covariance.h).
+// Zero with fewer than 5 triples.
 double BetweenBoutVarianceRad2(const UsedWindows& used, const ParameterLayout& layout,
                                const Segmentation& segmentation, const WindowWeights& weights,
                                const std::vector<double>& bout_information, double inflation) {
@@ -137,30 +138,69 @@ double BetweenBoutVarianceRad2(const UsedWindows& used, const ParameterLayout& l
                   gain);
   }
   if (scaled.size() < 5) return 0.0;
-  // Paule-Mandel: the tau^2 at which the triples' standardised squares average what a
-  // chi-square with one degree of freedom does, each capped at 9 (3 sigma: a step among
-  // them counts as no more than that; E min(chi2_1, 9) = 0.995). Bouts differ in their
-  // information by 30 times (a curve of 15 windows, a walk of 200), so a plain spread
-  // would be the poor bouts' own.
-  const auto mean_capped = [&](double tau2) {
-    double sum = 0.0;
-    for (std::size_t k = 0; k < scaled.size(); ++k) {
-      sum += std::min(scaled[k] * scaled[k] / (tau2 + own[k]), 9.0);
-    }
-    return sum / static_cast<double>(scaled.size());
-  };
-  constexpr double kTarget = 0.995;
-  if (mean_capped(0.0) <= kTarget) return 0.0;
-  double low = 0.0, high = 1e-6;
-  while (mean_capped(high) > kTarget && high < 1.0) high *= 4.0;
-  for (int iteration = 0; iteration < 60; ++iteration) {
-    const double middle = 0.5 * (low + high);
-    (mean_capped(middle) > kTarget ? low : high) = middle;
-  }
-  return 0.5 * (low + high);
+  return BoutVarianceFromTriplesRad2(scaled, own);
 }
 
 }  // namespace
+
+double BoutVarianceFromTriplesRad2(const std::vector<double>& delta_rad,
+                                   const std::vector<double>& own_rad2) {
+  // The objective in tau: log tau + sum_k l_k(tau), with
+  //   l_k(tau) = -1/2 log(tau^2 + own_k) - 1/2 min(delta_k^2 / (tau^2 + own_k), 9).
+  double scale_rad2 = 0.0;
+  for (std::size_t k = 0; k < delta_rad.size(); ++k) {
+    scale_rad2 = std::max(scale_rad2, delta_rad[k] * delta_rad[k] + own_rad2[k]);
+  }
+  if (delta_rad.size() < 2 || !(scale_rad2 > 0.0) || !std::isfinite(scale_rad2)) return 0.0;
+  const auto objective = [&](double tau_rad) {
+    double sum = std::log(tau_rad);
+    for (std::size_t k = 0; k < delta_rad.size(); ++k) {
+      const double variance = tau_rad * tau_rad + own_rad2[k];
+      sum -= 0.5 * (std::log(variance) + std::min(delta_rad[k] * delta_rad[k] / variance, 9.0));
+    }
+    return sum;
+  };
+  // With two triples or more the objective falls towards both ends (log tau at zero, and
+  // (1 - n) log tau far above every triple), so its maximum is inside: a grid of 40
+  // points per decade over six decades below 10 times the largest triple finds its
+  // neighbourhood (the cap can make it bumpy), and a golden-section search refines it.
+  const double tau_max_rad = 10.0 * std::sqrt(scale_rad2);
+  constexpr int kPerDecade = 40;
+  constexpr int kGridPoints = 6 * kPerDecade + 1;
+  const auto grid_tau = [&](int j) {
+    return tau_max_rad * std::pow(10.0, static_cast<double>(j - (kGridPoints - 1)) / kPerDecade);
+  };
+  int best = 0;
+  double best_value = objective(grid_tau(0));
+  for (int j = 1; j < kGridPoints; ++j) {
+    const double value = objective(grid_tau(j));
+    if (value > best_value) {
+      best_value = value;
+      best = j;
+    }
+  }
+  double low = grid_tau(std::max(best - 1, 0)), high = grid_tau(std::min(best + 1, kGridPoints - 1));
+  const double inverse_golden = (std::sqrt(5.0) - 1.0) / 2.0;
+  double a = high - inverse_golden * (high - low), b = low + inverse_golden * (high - low);
+  double value_a = objective(a), value_b = objective(b);
+  for (int iteration = 0; iteration < 60; ++iteration) {
+    if (value_a > value_b) {
+      high = b;
+      b = a;
+      value_b = value_a;
+      a = high - inverse_golden * (high - low);
+      value_a = objective(a);
+    } else {
+      low = a;
+      a = b;
+      value_a = value_b;
+      b = low + inverse_golden * (high - low);
+      value_b = objective(b);
+    }
+  }
+  const double tau_rad = 0.5 * (low + high);
+  return tau_rad * tau_rad;
+}
 
 KnotCovariance ComputeKnotCovariance(ParameterLayout& layout, const Segmentation& segmentation,
                                      const WindowWeights& weights, const CalibrationOptions& options) {

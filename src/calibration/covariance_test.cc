@@ -2,8 +2,10 @@
 // (src/calibration/covariance.h).
 #include "calibration/covariance.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -84,6 +86,64 @@ TEST(ComputeKnotCovariance, WidensTheOffsetsSigmaByTheBoutsOwnOffsets) {
   // spline with knots 2 minutes apart follows the bouts: its sigma must widen (0.25 to
   // 0.43 degrees here; with one inflation for all, it did not).
   EXPECT_GT(MeanKnotSigmaDeg(b), 1.5 * MeanKnotSigmaDeg(a));
+}
+
+// Triples of neighbouring bouts, each delta_k ~ N(0, tau^2 + own_k): own_k drawn between
+// (0.02 deg)^2 and (0.05 deg)^2, as on 2 h gait days.
+struct Triples {
+  Triples(std::size_t count, double tau_deg, std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> own_sigma_deg(0.02, 0.05);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    for (std::size_t k = 0; k < count; ++k) {
+      const double own_deg = own_sigma_deg(rng);
+      own_rad2.push_back(std::pow(own_deg * kDegToRad, 2));
+      delta_rad.push_back(std::hypot(tau_deg, own_deg) * kDegToRad * unit(rng));
+    }
+  }
+  std::vector<double> delta_rad, own_rad2;
+};
+
+double TauDeg(const Triples& triples) {
+  return std::sqrt(BoutVarianceFromTriplesRad2(triples.delta_rad, triples.own_rad2)) * kRadToDeg;
+}
+
+TEST(BoutVarianceFromTriples, AHandfulOfTriplesNeverGivesZeroWhereTheBoutsDiffer) {
+  // A 2 h day's 6 triples, bouts with their own offsets of 0.06 degrees, 400 days.
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  std::vector<double> tau_deg;
+  for (int day = 0; day < 400; ++day) tau_deg.push_back(TauDeg(Triples(6, 0.06, rng)));
+  std::sort(tau_deg.begin(), tau_deg.end());
+  // Not one day without a bout term (the moment estimate, Paule-Mandel, had none on 12
+  // of these 400, and on 12 of the 16 two-hour gait days).
+  EXPECT_GT(tau_deg.front(), 0.002);
+  // The median day within a factor of 1.5 of the truth.
+  EXPECT_GT(tau_deg[200], 0.04);
+  EXPECT_LT(tau_deg[200], 0.09);
+}
+
+TEST(BoutVarianceFromTriples, ManyTriplesFindTheBoutsOwnOffset) {
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  EXPECT_NEAR(TauDeg(Triples(2000, 0.06, rng)), 0.06, 0.006);
+  EXPECT_NEAR(TauDeg(Triples(2000, 0.2, rng)), 0.2, 0.02);
+}
+
+TEST(BoutVarianceFromTriples, WithoutBoutOffsetsManyTriplesLeaveOnlyATrace) {
+  // The log tau term's floor: about own^(1/2) n^(-1/4), a fifth of a bout's own sigma.
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  EXPECT_LT(TauDeg(Triples(400, 0.0, rng)), 0.015);
+}
+
+TEST(BoutVarianceFromTriples, AStepAmongTheTriplesCountsAsNoMoreThanThreeSigma) {
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  Triples triples(40, 0.06, rng);
+  const double without_deg = TauDeg(triples);
+  triples.delta_rad[20] = 4.0 * kDegToRad;  // a 4 degree re-seat between two bouts
+  EXPECT_LT(TauDeg(triples), 1.5 * without_deg);
+}
+
+TEST(BoutVarianceFromTriples, FewerThanTwoTriplesGiveZero) {
+  EXPECT_EQ(BoutVarianceFromTriplesRad2({}, {}), 0.0);
+  EXPECT_EQ(BoutVarianceFromTriplesRad2({0.001}, {1e-6}), 0.0);
 }
 
 }  // namespace
