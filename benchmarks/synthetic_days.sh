@@ -2,12 +2,13 @@
 # The synthetic days' scores: offset RMS error, RMS(error / sigma), bias error and the
 # re-seat steps, against the simulator's truth (evaluate_synthetic.py).
 #
-# Usage: benchmarks/synthetic_days.sh [--shankcal EXE] [--scratch DIR] [--with-14h]
-#                                     [--out TABLE.md] [-- calibrate options...]
+# Usage: benchmarks/synthetic_days.sh [--shankcal EXE] [--scratch DIR] [--seeds "1 2 3 4"]
+#                                     [--with-14h] [--out TABLE.md] [-- calibrate options...]
 #
 # The days: 2 h of each gait model (datasets/day_2h.json, model A, the one the estimator
 # was tuned on; day_2h_gait_b.json, model B, written for testing), seeds 1-4, each with
-# its re-seat step and without it (--reseat-steps 0): 16 days. --with-14h adds the 14 h
+# its re-seat step and without it (--reseat-steps 0): 16 days. --seeds picks others (a
+# check on days that nothing was chosen on). --with-14h adds the 14 h
 # day of each model (seed 1). The recordings are simulated once into the scratch dir
 # (default /tmp/shankcal-days) and reused. Prints a Markdown table, one row per day, then
 # how many days have RMS(error / sigma) within 0.6-1.4 (issue 11's target).
@@ -18,16 +19,18 @@ repo="$(cd "$here/.." && pwd)"
 shankcal="$repo/build/shankcal"
 scratch="${SHANKCAL_DAYS_DIR:-/tmp/shankcal-days}"
 with_14h=0
+seeds="1 2 3 4"
 out_md=""
 calibrate_options=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --shankcal) shankcal="$2"; shift 2 ;;
     --scratch) scratch="$2"; shift 2 ;;
+    --seeds) seeds="$2"; shift 2 ;;
     --with-14h) with_14h=1; shift ;;
     --out) out_md="$2"; shift 2 ;;
     --) shift; calibrate_options=("$@"); break ;;
-    -h|--help) sed -n "2,14p" "$0"; exit 0 ;;
+    -h|--help) sed -n "2,15p" "$0"; exit 0 ;;
     *) echo "synthetic_days.sh: unknown option $1" >&2; exit 1 ;;
   esac
 done
@@ -53,7 +56,7 @@ day() {
 for model in a b; do
   scenario=day_2h.json
   [[ $model == b ]] && scenario=day_2h_gait_b.json
-  for seed in 1 2 3 4; do
+  for seed in $seeds; do
     day "${model}_2h_seed${seed}" "$scenario" "$seed"
     day "${model}_2h_seed${seed}_no_reseat" "$scenario" "$seed" --reseat-steps 0
   done

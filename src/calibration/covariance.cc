@@ -98,8 +98,9 @@ double WithinBoutInflation(const UsedWindows& used, const std::vector<double>& b
 // neighbours' (within 10 minutes each side, where the band's creep is straight),
 //   delta_k = m_k - (lambda m_k-1 + (1 - lambda) m_k+1),
 //   var(delta_k) = tau^2 (1 + lambda^2 + (1 - lambda)^2) + v_k + lambda^2 v_k-1 + ...,
-// v the bouts' within variances, estimated by BoutVarianceFromTriplesRad2 (covariance.h).
-// Zero with fewer than 5 triples.
+// v the bouts' within variances, estimated by BoutVarianceFromTriplesRad2 (covariance.h),
+// from as few as two triples (the moment estimate used before needed 5; 2 h gait days with
+// 3 or 4 had no bout term at all, and RMS(error / sigma) up to 2.8).
 double BetweenBoutVarianceRad2(const UsedWindows& used, const ParameterLayout& layout,
                                const Segmentation& segmentation, const WindowWeights& weights,
                                const std::vector<double>& bout_information, double inflation) {
@@ -137,7 +138,6 @@ double BetweenBoutVarianceRad2(const UsedWindows& used, const ParameterLayout& l
                    (1.0 - lambda) * (1.0 - lambda) / bout_information[b + 1]) /
                   gain);
   }
-  if (scaled.size() < 5) return 0.0;
   return BoutVarianceFromTriplesRad2(scaled, own);
 }
 
