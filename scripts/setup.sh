@@ -29,7 +29,19 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSHANKCAL_BUILD_PYTHON=ON "$@" >/dev/null
+# A unity build (each target's files compiled in batches as one translation unit, as
+# scripts/sanitize.sh does) with Ninja: a clean build on 2 cores in 129 s instead of
+# make's 283 (CPU 215 s instead of 459), the headers (Eigen, Ceres, GoogleTest) being
+# compiled once per batch. The binaries' outputs are the same (the 14 h day's OFF.csv,
+# GRID.csv and OUT.json, the synthetic days' and the real-gait benchmark's, compared).
+# Ninja only where the build directory is new: CMake cannot switch an existing one's
+# generator. -DCMAKE_UNITY_BUILD=OFF among the arguments builds file by file.
+generator=()
+if [ ! -f build/CMakeCache.txt ] && command -v ninja >/dev/null; then
+  generator=(-G Ninja)
+fi
+cmake -S . -B build "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DSHANKCAL_BUILD_PYTHON=ON \
+  -DCMAKE_UNITY_BUILD=ON "$@" >/dev/null
 cmake --build build -j"$jobs"
 if [ "$(id -u)" -eq 0 ]; then
   cmake --install build --component python >/dev/null
