@@ -11,7 +11,25 @@
 #include "shankcal/errors.h"
 
 namespace shankcal::internal {
+// Not in the anonymous namespace: SwingAboutZStream::BlockSums, which has external linkage,
+// holds two (GCC warns of -Wsubobject-linkage otherwise, in the unity builds).
+namespace axis_detection {
+
+// Sums over the samples of one kind of block.
+struct Sums {
+  double count = 0.0;
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rate_outer = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rate2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rate3 = Eigen::Vector3d::Zero();
+  int blocks = 0;
+};
+
+}  // namespace axis_detection
+
 namespace {
+
+using axis_detection::Sums;
 
 constexpr double kBlockS = 1.0;
 constexpr double kStillMeanRateDegS = 10.0;
@@ -25,16 +43,6 @@ constexpr double kMinSwingSkewness = 0.3;
 // Rotation about the shank over ab/adduction, RMS, beside the flexion axis: 1.9-8.3 on the
 // 16 shared shin recordings with walking.
 constexpr double kMinAxialRatio = 1.25;
-
-// Sums over the samples of one kind of block.
-struct Sums {
-  double count = 0.0;
-  Eigen::Vector3d accel = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d rate_outer = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rate2 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d rate3 = Eigen::Vector3d::Zero();
-  int blocks = 0;
-};
 
 void Refuse(const std::string& why) {
   throw UsageError("--axes auto: " + why + "; give the mapping with --axes (README, \"Bring "
