@@ -99,7 +99,7 @@ double WithinBoutInflation(const UsedWindows& used, const std::vector<double>& b
 //   delta_k = m_k - (lambda m_k-1 + (1 - lambda) m_k+1),
 //   var(delta_k) = tau^2 (1 + lambda^2 + (1 - lambda)^2) + v_k + lambda^2 v_k-1 + ...,
 // v the bouts' within variances, estimated by BoutVarianceFromTriplesRad2 (covariance.h),
-// from as few as two triples (the moment estimate used before needed 5; 2 h gait days with
+// from as few as three triples (the moment estimate used before needed 5; 2 h gait days with
 // 3 or 4 had no bout term at all, and RMS(error / sigma) up to 2.8).
 double BetweenBoutVarianceRad2(const UsedWindows& used, const ParameterLayout& layout,
                                const Segmentation& segmentation, const WindowWeights& weights,
@@ -151,7 +151,7 @@ double BoutVarianceFromTriplesRad2(const std::vector<double>& delta_rad,
   for (std::size_t k = 0; k < delta_rad.size(); ++k) {
     scale_rad2 = std::max(scale_rad2, delta_rad[k] * delta_rad[k] + own_rad2[k]);
   }
-  if (delta_rad.size() < 2 || !(scale_rad2 > 0.0) || !std::isfinite(scale_rad2)) return 0.0;
+  if (delta_rad.size() < 3 || !(scale_rad2 > 0.0) || !std::isfinite(scale_rad2)) return 0.0;
   const auto objective = [&](double tau_rad) {
     double sum = std::log(tau_rad);
     for (std::size_t k = 0; k < delta_rad.size(); ++k) {
@@ -160,8 +160,8 @@ double BoutVarianceFromTriplesRad2(const std::vector<double>& delta_rad,
     }
     return sum;
   };
-  // With two triples or more the objective falls towards both ends (log tau at zero, and
-  // (1 - n) log tau far above every triple), so its maximum is inside: a grid of 40
+  // The objective falls towards both ends (log tau at zero, and (1 - n) log tau far above
+  // every triple), so its maximum is inside: a grid of 40
   // points per decade over six decades below 10 times the largest triple finds its
   // neighbourhood (the cap can make it bumpy), and a golden-section search refines it.
   const double tau_max_rad = 10.0 * std::sqrt(scale_rad2);

@@ -38,7 +38,13 @@ struct KnotCovariance {
 // weighs as one triple against many: without bout offsets, its floor is about a bout's
 // own sigma times n^(-1/4). Bouts differ in their information by 30 times (a curve of 15
 // windows, a walk of 200), so a plain spread of the triples would be the poor bouts' own.
-// Zero for fewer than two triples.
+// Zero for fewer than three: with two, the objective falls only as 1 / tau beyond the
+// triples, and where both hold a poor bout their own scale decides (NCSU s004_01: two
+// triples with within sigmas of 2.3 and 3.1 degrees gave a bout term of 3 degrees, and the
+// offset's sigma went from 0.18 to 1.9 degrees, for a recording whose injected differences
+// the benchmark recovers to 0.5 degrees RMS). With poor triples among good ones the log tau
+// term still pulls the estimate up: NCSU s002_04's four triples, one of them 3 of its own
+// sigmas off, give 1.4 degrees where that triple alone says 0.85.
 double BoutVarianceFromTriplesRad2(const std::vector<double>& delta_rad,
                                    const std::vector<double>& own_rad2);
 

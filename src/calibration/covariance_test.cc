@@ -141,9 +141,10 @@ TEST(BoutVarianceFromTriples, AStepAmongTheTriplesCountsAsNoMoreThanThreeSigma) 
   EXPECT_LT(TauDeg(triples), 1.5 * without_deg);
 }
 
-TEST(BoutVarianceFromTriples, FewerThanTwoTriplesGiveZeroAndThreeAnEstimate) {
+TEST(BoutVarianceFromTriples, FewerThanThreeTriplesGiveZeroAndThreeAnEstimate) {
   EXPECT_EQ(BoutVarianceFromTriplesRad2({}, {}), 0.0);
   EXPECT_EQ(BoutVarianceFromTriplesRad2({0.001}, {1e-6}), 0.0);
+  EXPECT_EQ(BoutVarianceFromTriplesRad2({0.002, -0.002}, {1e-6, 1e-6}), 0.0);
   // Three triples, each 2 sigma of its own from zero (delta^2 = 4 own, own = 1e-6): with
   // x = tau^2 / own the objective's derivative vanishes at -2 x^2 + 11 x + 1 = 0, so
   // x = (11 + sqrt(129)) / 4 = 5.589 (the plain likelihood's maximum: x = 3).
