@@ -113,8 +113,8 @@ TEST(BoutVarianceFromTriples, AHandfulOfTriplesNeverGivesZeroWhereTheBoutsDiffer
   std::vector<double> tau_deg;
   for (int day = 0; day < 400; ++day) tau_deg.push_back(TauDeg(Triples(6, 0.06, rng)));
   std::sort(tau_deg.begin(), tau_deg.end());
-  // Not one day without a bout term (the moment estimate, Paule-Mandel, had none on 12
-  // of these 400, and on 12 of the 16 two-hour gait days).
+  // Not one day without a bout term (the moment estimate, Paule-Mandel, had none on 12 of
+  // 400 such days drawn with another seed, and on 12 of the 16 two-hour gait days).
   EXPECT_GT(tau_deg.front(), 0.002);
   // The median day within a factor of 1.5 of the truth.
   EXPECT_GT(tau_deg[200], 0.04);
