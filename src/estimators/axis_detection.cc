@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
 
 #include <Eigen/Eigenvalues>
 
@@ -11,25 +10,7 @@
 #include "shankcal/errors.h"
 
 namespace shankcal::internal {
-// Not in the anonymous namespace: SwingAboutZStream::BlockSums, which has external linkage,
-// holds two (GCC warns of -Wsubobject-linkage otherwise, in the unity builds).
-namespace axis_detection {
-
-// Sums over the samples of one kind of block.
-struct Sums {
-  double count = 0.0;
-  Eigen::Vector3d accel = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d rate_outer = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rate2 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d rate3 = Eigen::Vector3d::Zero();
-  int blocks = 0;
-};
-
-}  // namespace axis_detection
-
 namespace {
-
-using axis_detection::Sums;
 
 constexpr double kBlockS = 1.0;
 constexpr double kStillMeanRateDegS = 10.0;
@@ -82,8 +63,8 @@ void ForEachBlock(const Recording& r, const Block& block) {
 
 // Classifies the 1 s block [begin, end) of `r` and adds it to its sums: still, walking or
 // neither.
-void AddBlock(const Recording& r, std::size_t begin, std::size_t end, Sums& still,
-              Sums& walking) {
+void AddBlock(const Recording& r, std::size_t begin, std::size_t end, BlockSums& still,
+              BlockSums& walking) {
   const bool has_accel = r.has_accel();
   const double n = static_cast<double>(end - begin);
   if (n < 2.0) return;
@@ -105,7 +86,7 @@ void AddBlock(const Recording& r, std::size_t begin, std::size_t end, Sums& stil
                         (!has_accel || accel_std < kStillAccelStdMS2);
   const bool is_walking = IsWalkingBlock(rate2_sum, n);
   if (!is_still && !is_walking) return;
-  Sums& sums = is_still ? still : walking;
+  BlockSums& sums = is_still ? still : walking;
   ++sums.blocks;
   sums.count += n;
   sums.accel += accel_sum;
@@ -119,14 +100,14 @@ void AddBlock(const Recording& r, std::size_t begin, std::size_t end, Sums& stil
 }
 
 // Sums the still and the walking 1 s blocks of `r`.
-void SumBlocks(const Recording& r, Sums& still, Sums& walking) {
+void SumBlocks(const Recording& r, BlockSums& still, BlockSums& walking) {
   ForEachBlock(r, [&](std::size_t begin, std::size_t end) {
     AddBlock(r, begin, end, still, walking);
   });
 }
 
 // The walking blocks' swing skewness about S.z; 0 with fewer than kMinWalkingBlocks.
-double SkewnessAboutZ(const Sums& walking) {
+double SkewnessAboutZ(const BlockSums& walking) {
   if (walking.blocks < kMinWalkingBlocks) return 0.0;
   const double m2 = walking.rate2.z() / walking.count;
   return m2 > 0.0 ? walking.rate3.z() / walking.count / std::pow(m2, 1.5) : 0.0;
@@ -135,7 +116,7 @@ double SkewnessAboutZ(const Sums& walking) {
 }  // namespace
 
 AxisDetection DetectAxes(const Recording& file_frame) {
-  Sums still, walking;
+  BlockSums still, walking;
   SumBlocks(file_frame, still, walking);
   const bool has_accel = file_frame.has_accel();
   AxisDetection out;
@@ -226,25 +207,16 @@ AxisDetection DetectAxes(const Recording& file_frame) {
 }
 
 double SwingSkewnessAboutZ(const Recording& sensor_frame) {
-  Sums still, walking;
+  BlockSums still, walking;
   SumBlocks(sensor_frame, still, walking);
   return SkewnessAboutZ(walking);
 }
 
-struct SwingAboutZStream::BlockSums {
-  Sums still, walking;
-};
-
-SwingAboutZStream::SwingAboutZStream() : sums_(std::make_unique<BlockSums>()) {}
-SwingAboutZStream::~SwingAboutZStream() = default;
-SwingAboutZStream::SwingAboutZStream(SwingAboutZStream&&) noexcept = default;
-SwingAboutZStream& SwingAboutZStream::operator=(SwingAboutZStream&&) noexcept = default;
-
 void SwingAboutZStream::AddBlock(const Recording& sensor_frame, SampleRange block) {
-  internal::AddBlock(sensor_frame, block.begin, block.end, sums_->still, sums_->walking);
+  internal::AddBlock(sensor_frame, block.begin, block.end, still_, walking_);
 }
 
-double SwingAboutZStream::Skewness() const { return SkewnessAboutZ(sums_->walking); }
+double SwingAboutZStream::Skewness() const { return SkewnessAboutZ(walking_); }
 
 void GravitySums::Add(const GravitySums& other) {
   still += other.still;
@@ -275,7 +247,7 @@ Eigen::Vector3d GravitySums::Direction(std::string* from) const {
 GravitySums SumGravity(const Recording& sensor_frame) {
   GravitySums out;
   if (!sensor_frame.has_accel()) return out;
-  Sums still, walking;
+  BlockSums still, walking;
   SumBlocks(sensor_frame, still, walking);
   out.has_accel = true;
   out.still = still.accel;

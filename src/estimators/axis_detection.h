@@ -3,7 +3,6 @@
 // the subject's right, for either leg; S.x = S.y x S.z, forward when the offset is zero.
 #pragma once
 
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -85,20 +84,26 @@ struct SampleRange {
   std::size_t begin = 0, end = 0;
 };
 
+// Sums over the samples of one kind of 1 s block (still or walking), for the axis
+// detection and the swing's skewness.
+struct BlockSums {
+  double count = 0.0;
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rate_outer = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rate2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rate3 = Eigen::Vector3d::Zero();
+  int blocks = 0;
+};
+
 // SwingSkewnessAboutZ of a recording whose 1 s blocks (SwingBlocks) come one at a time,
 // in time order, each with its samples (`grid --low-memory`): the same number.
 class SwingAboutZStream {
  public:
-  SwingAboutZStream();
-  ~SwingAboutZStream();
-  SwingAboutZStream(SwingAboutZStream&&) noexcept;
-  SwingAboutZStream& operator=(SwingAboutZStream&&) noexcept;
   void AddBlock(const Recording& sensor_frame, SampleRange block);
   double Skewness() const;
 
  private:
-  struct BlockSums;
-  std::unique_ptr<BlockSums> sums_;
+  BlockSums still_, walking_;
 };
 
 // The 1 s blocks that the swing above is measured on, from the times alone.
