@@ -161,9 +161,9 @@ double BoutVarianceFromTriplesRad2(const std::vector<double>& delta_rad,
     return sum;
   };
   // The objective falls towards both ends (log tau at zero, and (1 - n) log tau far above
-  // every triple), so its maximum is inside: a grid of 40
-  // points per decade over six decades below 10 times the largest triple finds its
-  // neighbourhood (the cap can make it bumpy), and a golden-section search refines it.
+  // every triple), so its maximum is inside: a grid of 40 points per decade over six
+  // decades below 10 times the largest triple finds its neighbourhood (the cap can make
+  // it bumpy), and a golden-section search refines it.
   const double tau_max_rad = 10.0 * std::sqrt(scale_rad2);
   constexpr int kPerDecade = 40;
   constexpr int kGridPoints = 6 * kPerDecade + 1;

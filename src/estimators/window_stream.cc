@@ -21,7 +21,7 @@ WindowStream::WindowStream(Recording times, Segmentation segmentation,
       blocks_(SwingBlocks(times_.t_s)),
       keep_(times_.size(), false),
       grid_(segmentation_.windows.size()),
-      features_(segmentation_.windows.size()),
+      features_(stream.keep_samples ? segmentation_.windows.size() : 0),
       walking_(blocks_.size(), 0) {
   grid_options_.Validate();
 }
@@ -35,7 +35,9 @@ void WindowStream::Add(const std::vector<Eigen::Vector3f>& gyro_f32_rad_s) {
                      first + static_cast<std::ptrdiff_t>(gyro_f32_rad_s.size()));
   buffer_.gyro_f32_rad_s.insert(buffer_.gyro_f32_rad_s.end(), gyro_f32_rad_s.begin(),
                                 gyro_f32_rad_s.end());
-  for (const Eigen::Vector3f& rate : gyro_f32_rad_s) saturation_.Add(rate);
+  if (stream_.keep_samples) {
+    for (const Eigen::Vector3f& rate : gyro_f32_rad_s) saturation_.Add(rate);
+  }
   ProcessReady();
   DropProcessed();
 }
@@ -61,11 +63,13 @@ void WindowStream::ProcessReady() {
       ready.windows.push_back(window);
     }
     const std::vector<GridWindowResult> grid = RunGridSearch(buffer_, ready, grid_options_);
-    ParallelForBlocks(ready.windows.size(), options_.threads, [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) {
-        features_[next_window_ + i] = ComputeWindowFeature(buffer_, ready.windows[i]);
-      }
-    });
+    if (stream_.keep_samples) {
+      ParallelForBlocks(ready.windows.size(), options_.threads, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+          features_[next_window_ + i] = ComputeWindowFeature(buffer_, ready.windows[i]);
+        }
+      });
+    }
     for (std::size_t i = 0; i < ready.windows.size(); ++i) {
       const std::size_t w = next_window_ + i;
       grid_[w] = grid[i];
@@ -124,7 +128,6 @@ ReducedRecording WindowStream::Finish() {
   ProcessReady();
   DropProcessed();
   ReducedRecording out;
-  const std::vector<bool> saturated = saturation_.SaturatedWindows(segmentation_);
   out.recording.t_origin_ns = times_.t_origin_ns;
   out.recording.source = times_.source;
   // The kept times are the times' front (DropProcessed), the rates in pieces: each goes
@@ -163,7 +166,10 @@ ReducedRecording WindowStream::Finish() {
   }
   std::vector<bool>().swap(keep_);
   out.swing_skewness_about_z = stream_.swing_about_z ? swing_about_z_.Skewness() : 0.0;
-  out.classes = ClassesFromFeatures(std::move(features_), saturated, grid_, options_);
+  if (stream_.keep_samples) {
+    out.classes = ClassesFromFeatures(std::move(features_),
+                                      saturation_.SaturatedWindows(segmentation_), grid_, options_);
+  }
   out.grid = std::move(grid_);
   return out;
 }

@@ -21,8 +21,9 @@
 namespace shankcal::internal {
 
 struct WindowStreamOptions {
-  // Whether to keep the samples that the calibration reads again (`calibrate`); `grid`
-  // needs none. Default: true.
+  // Whether to classify the windows (features, saturation) and keep the samples that the
+  // calibration reads again (`calibrate`); `grid` needs neither, and without them the
+  // reduced recording has no samples and no classes. Default: true.
   bool keep_samples = true;
   // Whether to sum the swing's skewness about S.z (SwingSkewnessAboutZ: `grid`'s
   // half-turn warning). Default: false.
@@ -37,7 +38,7 @@ struct ReducedRecording {
   // whose samples are not kept (rest, uninformative) is empty (first_step == end_step).
   Segmentation segmentation;
   std::vector<GridWindowResult> grid;  // one per window
-  WindowClasses classes;               // as ClassifyWindows gives them
+  WindowClasses classes;               // as ClassifyWindows gives them (keep_samples)
   // The swing's walking 1 s blocks (SwingAboutFlexionAxis), indices into `recording`.
   std::vector<SampleRange> swing_blocks;
   // SwingSkewnessAboutZ of the whole recording (WindowStreamOptions::swing_about_z; else 0).
