@@ -56,12 +56,14 @@ struct CalibrationOptions {
   double consistency_max_deg = 3.0;
 
   // Re-seat step detection, in the pauses between walking bouts (gaps of 5 s or more
-  // between informative windows): the smallest step, deg (default 2.5; 1.5 found 3 false steps of
-  // 1.8-2.2 deg on 3 synthetic 2 h days), judged on the
+  // between informative windows): the smallest step, deg (default 2.25: a 3 deg re-seat
+  // sized within the 0.75 deg that issue 11 allows must stand, and 2.5 once dropped one
+  // measured at 2.45; 1.5 found 3 false steps of 1.8-2.2 deg on 3 synthetic 2 h days
+  // before only sustained swinging was evidence), judged on the
   // medians of up to step_window_count informative windows next to the pause on each side
   // (at least 10; default 60) against their noise, with a BIC-like penalty.
   bool detect_steps = true;
-  double min_step_deg = 2.5;
+  double min_step_deg = 2.25;
   int step_window_count = 60;
 
   // Estimate one recording-wide tilt of the band about the sensor's x (leg_frame.h)

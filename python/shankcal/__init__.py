@@ -166,7 +166,7 @@ def calibrate(t_s, gyro_rad_s=None, accel_m_s2=None, *, sampling_rate_hz=None, g
         bias_model ("spline" or "constant"), bias_knot_spacing_s (s, 3600),
         bias_random_walk_deg_s_sqrt_h (deg/s per sqrt(h), 0.05), bias_prior_deg_s
         (deg/s, 1), smoothing_deg_s (deg/s, 1), outlier_threshold (4.685), detect_steps
-        (True), min_step_deg (deg, 2.5), estimate_tilt (False: the band's tilt about the
+        (True), min_step_deg (deg, 2.25), estimate_tilt (False: the band's tilt about the
         sensor's x jointly with the offset, used by apply), window_s (s, 1), ..., threads (2; the result is
         the same for any count) and verbose (False: Ceres' log on stdout).
 

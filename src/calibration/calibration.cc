@@ -65,7 +65,7 @@ using internal::WindowClasses;
 
 // Convergence: the largest knot change in one reweighting, deg (bias: deg/s).
 constexpr double kFirstFitToleranceDeg = 1e-2;
-// The first fit only proposes steps (of at least --min-step, 2.5 degrees) and warm-starts
+// The first fit only proposes steps (of at least --min-step, 2.25 degrees) and warm-starts
 // the final one, which converges to kFinalToleranceDeg on its own. Where stairs pull it
 // (windows with broad minima, which the final fit's gate rejects), it converges slowly
 // (each step 0.8 of the last, seen on 24 h days: 24 reweightings, half of the solve); ten

@@ -36,9 +36,10 @@ struct StepDetectionOptions {
   double max_side_span_s = 600.0;
   // A step is accepted when z^2 = (size / sigma)^2 exceeds
   // log(n) + 2 log(candidates) + penalty_margin (n the windows of both sides: a BIC for one
-  // more parameter, chosen among the candidates) and |size| >= min_step_deg.
+  // more parameter, chosen among the candidates) and |size| >= min_step_deg (the
+  // calibration passes CalibrationOptions::min_step_deg, which says why 2.25).
   double penalty_margin = 4.0;
-  double min_step_deg = 2.5;
+  double min_step_deg = 2.25;
   // After the refit, a step stands when its size between the pieces' edges is at least
   // min_step_deg and at least this many of its own sigma (StepStands): a jump that its
   // sigma does not tell from zero is the two sides' scatter as likely as a re-seat. On the

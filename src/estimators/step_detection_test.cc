@@ -85,6 +85,26 @@ TEST(DetectSteps, FindsAThreeDegreeStepInsideItsPause) {
   EXPECT_DOUBLE_EQ(steps[0].t_s, 36.0);
 }
 
+TEST(DetectSteps, FindsAThreeDegreeStepMeasuredSixTenthsOfADegreeSmall) {
+  // Issue 11 counts a 3 deg re-seat as found when its size is within 0.75 deg, and the
+  // recording's own level moves across pauses by about a degree: 2.4 deg must stand.
+  // Deterministic evidence, +-0.5 deg about each side's level, alternating.
+  std::vector<StepEvidence> evidence;
+  for (int i = 0; i < 120; ++i) {
+    StepEvidence e;
+    e.t_start_s = i < 60 ? i : i + 12.0;
+    e.t_end_s = e.t_start_s + 1.0;
+    const double level_deg = i < 60 ? 10.0 : 12.4;
+    e.theta_star_rad = (level_deg + (i % 2 == 0 ? 0.5 : -0.5)) * kDegToRad;
+    e.theta_fit_rad = 11.2 * kDegToRad;
+    evidence.push_back(e);
+  }
+  const auto steps = DetectSteps(evidence, StepDetectionOptions{});
+  ASSERT_EQ(steps.size(), 1u);
+  EXPECT_DOUBLE_EQ(steps[0].t_s, 66.0);
+  EXPECT_NEAR(steps[0].size_rad * kRadToDeg, 2.4, 1e-9);
+}
+
 TEST(DetectSteps, EstimatesTheStepSizeWithinThreeQuartersOfADegreeInMostRecords) {
   // The difference of two medians of 30 windows of 2 degrees scatter has a sigma of 0.65
   // degrees: 75 % of records within 0.75 degrees. (The calibration's refit of the pieces
@@ -228,15 +248,19 @@ TEST(DetectSteps, FindsTwoStepsInTwoPauses) {
 }
 
 TEST(StepStands, NeedsTheMinimumSizeAndThreeOfItsSigmas) {
-  const StepDetectionOptions options;  // 2.5 deg, 3 sigmas
+  const StepDetectionOptions options;  // 2.25 deg, 3 sigmas
   // The refitted jump that a spliced pause without a re-seat once gave on a real foot
   // recording: +3.0 +- 1.3 deg is 2.4 sigmas, no step.
   EXPECT_FALSE(StepStands(3.0 * kDegToRad, 1.3 * kDegToRad, options));
   EXPECT_TRUE(StepStands(3.0 * kDegToRad, 0.9 * kDegToRad, options));
   EXPECT_TRUE(StepStands(-3.0 * kDegToRad, 0.9 * kDegToRad, options));  // either way
   // However sure, a jump below --min-step is no re-seat.
-  EXPECT_FALSE(StepStands(2.4 * kDegToRad, 0.01 * kDegToRad, options));
-  EXPECT_TRUE(StepStands(2.5 * kDegToRad, 0.5 * kDegToRad, options));  // both bounds count
+  EXPECT_FALSE(StepStands(2.2 * kDegToRad, 0.01 * kDegToRad, options));
+  EXPECT_TRUE(StepStands(2.25 * kDegToRad, 0.5 * kDegToRad, options));  // both bounds count
+  // A 3 deg re-seat measured 0.7 deg small is within the size error that issue 11 allows
+  // (0.75 deg), so it stands: a real one on NCSU s003_02 came out at 2.45 +- 0.49.
+  EXPECT_TRUE(StepStands(2.3 * kDegToRad, 0.5 * kDegToRad, options));
+  EXPECT_TRUE(StepStands(-2.3 * kDegToRad, 0.5 * kDegToRad, options));
 }
 
 }  // namespace
