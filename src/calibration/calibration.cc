@@ -104,6 +104,7 @@ internal::StepDetectionOptions StepDetection(const CalibrationOptions& options) 
 // by fidget windows once turned a 1-degree change into a 3.6-degree step.
 std::vector<internal::DetectedStep> ProposeSteps(const Recording& recording,
                                                  const Segmentation& segmentation,
+                                                 const WindowClasses& classes,
                                                  const std::vector<GridWindowResult>& grid,
                                                  const PiecewiseSolve& solve,
                                                  const CalibrationOptions& options) {
@@ -118,7 +119,8 @@ std::vector<internal::DetectedStep> ProposeSteps(const Recording& recording,
           recording, window, grid[links[i].window].grid_deg * kDegToRad,
           solve.layout().BiasAt(links[i]), epsilon_rad_s, 4, solve.layout().tilt_rad);
       evidence[i] = {window.t_start_s, window.t_end_s,
-                     fit_rad + WrapHalfTurnRad(own_rad - fit_rad), fit_rad};
+                     fit_rad + WrapHalfTurnRad(own_rad - fit_rad), fit_rad,
+                     classes.features[links[i].window].spread_rad_s};
     }
   });
   return internal::DetectSteps(evidence, StepDetection(options));
@@ -295,7 +297,7 @@ CalibrationResult CalibrateClassified(const Recording& recording,
   solve->Run(nullptr, kFirstFitToleranceDeg,
              std::min(options.max_reweightings, kFirstFitMaxReweightings));
   std::vector<internal::DetectedStep> steps;
-  if (options.detect_steps) steps = ProposeSteps(recording, segmentation, grid, *solve, options);
+  if (options.detect_steps) steps = ProposeSteps(recording, segmentation, classes, grid, *solve, options);
   // Final fit: broken at the steps (the middle of each pause), with the consistency gate.
   // The medians only propose steps: one that does not stand in the refit (smaller than
   // min_step_deg between the pieces' data edges next to the pause, or within 3 of its own

@@ -141,18 +141,30 @@ bool TestPause(const std::vector<StepEvidence>& w, std::size_t j, std::size_t fl
   return persists(after.far, m_before, sign) && persists(before.far, m_after, -sign);
 }
 
-// The windows in runs of at least min_run_windows, and each one's index in `all`.
+double MedianSwing(const std::vector<StepEvidence>& w, std::size_t begin, std::size_t end) {
+  std::vector<double> swing;
+  swing.reserve(end - begin);
+  for (std::size_t k = begin; k < end; ++k) swing.push_back(w[k].swing_rad_s);
+  return Median(std::move(swing));
+}
+
+// The windows in runs of at least min_run_windows that swing like the recording's
+// walking, and each one's index in `all`.
 std::vector<StepEvidence> SustainedWindows(const std::vector<StepEvidence>& all,
                                            const StepDetectionOptions& options,
                                            std::vector<std::size_t>& index_in_all) {
   std::vector<StepEvidence> kept;
   index_in_all.clear();
+  if (all.empty()) return kept;
+  const double min_swing_rad_s =
+      options.min_run_swing_fraction * MedianSwing(all, 0, all.size());
   std::size_t run_begin = 0;
   for (std::size_t k = 1; k <= all.size(); ++k) {
     const bool run_ends =
         k == all.size() || all[k].t_start_s - all[k - 1].t_end_s > options.max_run_gap_s;
     if (!run_ends) continue;
-    if (k - run_begin >= static_cast<std::size_t>(options.min_run_windows)) {
+    if (k - run_begin >= static_cast<std::size_t>(options.min_run_windows) &&
+        MedianSwing(all, run_begin, k) >= min_swing_rad_s) {
       for (std::size_t i = run_begin; i < k; ++i) {
         kept.push_back(all[i]);
         index_in_all.push_back(i);

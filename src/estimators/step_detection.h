@@ -13,6 +13,9 @@ struct StepEvidence {
   double t_start_s = 0.0, t_end_s = 0.0;
   double theta_star_rad = 0.0;
   double theta_fit_rad = 0.0;
+  // How hard the leg swings in it: the rms deviation of the rate about its mean
+  // (WindowFeature::spread_rad_s), rad/s.
+  double swing_rad_s = 0.0;
 };
 
 struct StepDetectionOptions {
@@ -27,6 +30,16 @@ struct StepDetectionOptions {
   // clipped walking, with every other window saturated, is no pause.
   int min_run_windows = 5;
   double max_run_gap_s = 1.0;
+  // ... and whose median swing is at least this fraction of the median over all the
+  // informative windows. Fidgeting while seated swings at about a quarter of walking's
+  // rate, in runs as long as 29 windows, whose optima agree off the axis: on gait model
+  // B seed 9 a run of 27 (0.22 of the median) made a false +55.6 deg step 57 s before
+  // the end of a step-free day. Over the 50 synthetic days of benchmarks/README.md the
+  // fidget runs swing at 0.19-0.33 of their day's median; over the 18 shared real
+  // recordings every run swings at 0.40 or more (NCSU s002_04's slow walking; the
+  // others 0.58 or more), and at 0.5 that slow walking was lost as evidence. The margin
+  // to real walking is thin: a slower stroll than s002_04's is not evidence.
+  double min_run_swing_fraction = 0.35;
   // Each side's location is the median of up to this many windows next to the pause ...
   int side_windows = 60;
   // ... and at least this many; fewer on either side: the pause is not tested.

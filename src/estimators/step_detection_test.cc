@@ -203,6 +203,27 @@ TEST(DetectSteps, TakesNoEvidenceFromScatteredFidgetWindows) {
   EXPECT_EQ(DetectSteps(evidence, short_runs).size(), 1u);
 }
 
+// Evidence whose windows swing at `swing_rad_s(t)` (t the window's centre, s).
+void SetSwing(std::vector<StepEvidence>& evidence, const std::function<double(double)>& swing_rad_s) {
+  for (StepEvidence& e : evidence) e.swing_rad_s = swing_rad_s(0.5 * (e.t_start_s + e.t_end_s));
+}
+
+TEST(DetectSteps, TakesNoEvidenceFromASustainedRunThatSwingsLikeFidgeting) {
+  // Walking (2.7 rad/s of swing), then a pause and, to the end of the recording, a run of
+  // 27 windows swinging at a fifth of that, whose optima agree 55 degrees off the axis
+  // (gait model B seed 9's seated fidgeting): no step.
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  const std::vector<Bout> bouts = {{300, 10.0}, {27, 0.0}};
+  const auto fidget = [](double t) { return t > 305.0 ? 55.0 : 0.0; };
+  auto evidence = MakeEvidence(bouts, fidget, 1.0, rng);
+  SetSwing(evidence, [](double t) { return t > 305.0 ? 0.55 : 2.7; });
+  EXPECT_TRUE(DetectSteps(evidence, StepDetectionOptions{}).empty());
+  // Swinging at 0.40 of the median, as the slowest walking on the shared real
+  // recordings does, the run is evidence: the step is found.
+  SetSwing(evidence, [](double t) { return t > 305.0 ? 1.08 : 2.7; });
+  EXPECT_EQ(DetectSteps(evidence, StepDetectionOptions{}).size(), 1u);
+}
+
 TEST(DetectSteps, ChecksAShortIsolatedBoutAgainstTheWalkingBeyondIt) {
   // A 40-window bout 12 degrees off (a stairs flight), 10 minutes of rest on either side
   // of it, level walking beyond: the near windows of the pauses reach no further than the
