@@ -138,6 +138,25 @@ bool TestPause(const std::vector<StepEvidence>& w, std::size_t j, std::size_t fl
     return sign * (MedianOf(w, far) - other) >= 0.5 * std::abs(step.size_rad);
   };
   const double sign = step.size_rad >= 0.0 ? 1.0 : -1.0;
+  // Stability, where a side has no block beyond its near windows to test persistence
+  // on (the recording's edge, or another step): its near windows hold one level. Their
+  // nearer and farther halves, where both have min_side_windows, must not differ by half
+  // the step or more and by 3 sigmas of that difference or more (the step's sigma, for
+  // the halves' counts); a side that mixes a stairs flight with level walking does.
+  const auto stable = [&](const Side& side) {
+    if (side.far.size() >= min_n) return true;
+    const std::size_t half = side.near.size() / 2;
+    if (half < min_n) return true;
+    const std::vector<std::size_t> nearer(side.near.begin(), side.near.begin() + half);
+    const std::vector<std::size_t> farther(side.near.begin() + half, side.near.end());
+    const double difference = std::abs(MedianOf(w, nearer) - MedianOf(w, farther));
+    const double sigma = step.sigma_rad *
+                         std::sqrt((1.0 / static_cast<double>(nearer.size()) +
+                                    1.0 / static_cast<double>(farther.size())) /
+                                   (1.0 / n_b + 1.0 / n_a));
+    return difference < 0.5 * std::abs(step.size_rad) || difference < 3.0 * sigma;
+  };
+  if (!stable(before) || !stable(after)) return false;
   return persists(after.far, m_before, sign) && persists(before.far, m_after, -sign);
 }
 

@@ -224,6 +224,35 @@ TEST(DetectSteps, TakesNoEvidenceFromASustainedRunThatSwingsLikeFidgeting) {
   EXPECT_EQ(DetectSteps(evidence, StepDetectionOptions{}).size(), 1u);
 }
 
+TEST(DetectSteps, FindsNoStepWhereTheSideAtTheStartMixesStairsWithLevelWalking) {
+  // Gait model B seed 12: the recording starts with 25 stairs windows 14 degrees off and
+  // 15 of level walking, then a minute's pause and level walking to the end. The first
+  // side's median is the stairs', and it has no block beyond it to test persistence on:
+  // its two halves disagree, so it holds no level.
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  const std::vector<Bout> bouts = {{40, 60.0}, {300, 0.0}};
+  const auto stairs_first = [](double t) { return t < 25.0 ? 20.0 : 6.0; };
+  const auto evidence = MakeEvidence(bouts, stairs_first, 1.0, rng);
+  EXPECT_TRUE(DetectSteps(evidence, StepDetectionOptions{}).empty());
+}
+
+TEST(DetectSteps, FindsAThreeDegreeStepBetweenTheRecordsEdgesInNineteenOfTwentyRecords) {
+  // 60 windows, a pause, 60 windows: neither side has a block beyond its near windows, so
+  // both halves of each are tested for one level. Their medians of 30 windows of 2
+  // degrees scatter differ by about 0.7 degrees (1 sigma): rarely by both half the step
+  // and 3 sigmas (200 of 200 found with this seed). The size tests' smallest step, so
+  // that --min-step cuts no record.
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  const std::vector<Bout> bouts = {{60, 12.0}, {60, 0.0}};
+  int found = 0;
+  for (int record = 0; record < 200; ++record) {
+    const auto evidence =
+        MakeEvidence(bouts, [](double t) { return t > 66.0 ? 13.0 : 10.0; }, 2.0, rng);
+    found += DetectSteps(evidence, SizeOptions()).size() == 1 ? 1 : 0;
+  }
+  EXPECT_GE(found, 190) << found << " of 200";
+}
+
 TEST(DetectSteps, ChecksAShortIsolatedBoutAgainstTheWalkingBeyondIt) {
   // A 40-window bout 12 degrees off (a stairs flight), 10 minutes of rest on either side
   // of it, level walking beyond: the near windows of the pauses reach no further than the
