@@ -11,7 +11,8 @@
 # check on days that nothing was chosen on). --with-14h adds the 14 h
 # day of each model (seed 1). The recordings are simulated once into the scratch dir
 # (default /tmp/shankcal-days) and reused. Prints a Markdown table, one row per day, then
-# how many days have RMS(error / sigma) within 0.6-1.4 (issue 11's target).
+# how many days have RMS(error / sigma) within 0.6-1.4 (issue 11's target), then the
+# re-seat steps against the truth (synthetic_steps.py).
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -84,6 +85,10 @@ print()
 print(f"RMS(error / sigma) within 0.6-1.4 on {honest} of {len(names)} days.")
 PY
 )
+steps_table=$(python3 "$here/synthetic_steps.py" "$scratch" "${days[@]}")
+table="$table
+
+$steps_table"
 echo "$table"
 [[ -n "$out_md" ]] && echo "$table" >"$out_md"
 exit 0
