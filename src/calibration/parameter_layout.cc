@@ -147,7 +147,23 @@ void ParameterLayout::InitialisePieceFromGrid(std::size_t p, const Segmentation&
 void ParameterLayout::InitialiseFromGrid(const Segmentation& segmentation,
                                          const std::vector<GridWindowResult>& grid,
                                          const WindowClasses& classes) {
-  for (std::size_t p = 0; p < pieces.size(); ++p) InitialisePieceFromGrid(p, segmentation, grid, {});
+  // From the windows that swing like walking (kWalkingSwingFraction): the knots are
+  // unwrapped along the spline, each near the last, and a pause of fidget windows 90
+  // degrees off the axis once carried them onto the other half-turn branch (a simulated
+  // week's first fit then turned through 180 degrees across 40 minutes of walking).
+  std::vector<char> swinging(links.size(), 1);
+  if (!classes.features.empty() && !links.empty()) {
+    std::vector<double> spread;
+    spread.reserve(links.size());
+    for (const WindowLink& link : links) spread.push_back(classes.features[link.window].spread_rad_s);
+    const double min_spread_rad_s = kWalkingSwingFraction * Median(spread);
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      swinging[i] = classes.features[links[i].window].spread_rad_s >= min_spread_rad_s ? 1 : 0;
+    }
+  }
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    InitialisePieceFromGrid(p, segmentation, grid, swinging);
+  }
   Eigen::Vector3d rest_mean = Eigen::Vector3d::Zero();
   if (!classes.rest.empty()) {
     std::vector<double> x, y, z;

@@ -64,8 +64,9 @@ class ParameterLayout {
   ParameterLayout(const Segmentation& segmentation, const std::vector<std::size_t>& informative,
                   const std::vector<double>& step_times_s, const CalibrationOptions& options);
 
-  // Offset: a half-turn median of the grid minimisers near each knot, unwrapped along the
-  // knots so that the spline never jumps by 180 degrees. Bias: the rest windows' median
+  // Offset: a half-turn median of the grid minimisers near each knot (of the windows that
+  // swing like walking), unwrapped along the knots so that the spline never jumps by 180
+  // degrees. Bias: the rest windows' median
   // mean rate, or zero.
   void InitialiseFromGrid(const Segmentation& segmentation,
                           const std::vector<GridWindowResult>& grid, const WindowClasses& classes);

@@ -107,5 +107,35 @@ TEST(ParameterLayout, PiecesAtANewStepStartFromTheirTrustedGridWindowsNotTheSmea
   EXPECT_NEAR(untrusted.pieces[1].OffsetRadAt(610.0), 15.0 * kDegToRad, 1e-12);
 }
 
+TEST(ParameterLayout, TheGridStartStaysOnItsHalfTurnBranchThroughAPauseOfFidgetWindows) {
+  // Walking at 17 degrees, then 10 minutes of seated fidgeting whose grid minimisers move
+  // from 77 to 97 degrees off (-60 to -80), then walking at 17 again: a simulated week's
+  // pause. Unwrapped knot by knot through the fidget windows, the start went
+  // 17 -> -61 -> -74 -> -78 -> -163 (17 on the other branch), and the first fit turned
+  // through 180 degrees to follow it. The windows that swing like walking keep it at 17.
+  const OneSecondWindows f(3600.0);
+  CalibrationOptions options;
+  options.bias_model = BiasModel::kConstant;
+  std::vector<GridWindowResult> grid(f.segmentation.windows.size());
+  WindowClasses classes;
+  classes.features.resize(f.segmentation.windows.size());
+  for (std::size_t w = 0; w < grid.size(); ++w) {
+    const double t = f.segmentation.windows[w].t_center_s();
+    const bool fidget = t > 1500.0 && t < 2100.0;
+    grid[w].grid_deg = fidget ? -60.0 - 20.0 * (t - 1500.0) / 600.0 : 17.0;
+    classes.features[w].spread_rad_s = (fidget ? 40.0 : 150.0) * kDegToRad;
+  }
+  ParameterLayout layout(f.segmentation, f.informative, {}, options);
+  layout.InitialiseFromGrid(f.segmentation, grid, classes);
+  for (const auto& knot : layout.pieces[0].spline.knots()) {
+    EXPECT_NEAR(knot[0], 17.0 * kDegToRad, 1e-12);
+  }
+  // Without the windows' swing (no features), every window counts, and the fidget ones
+  // carry the knots off: what the swing rule is for.
+  ParameterLayout unweighted(f.segmentation, f.informative, {}, options);
+  unweighted.InitialiseFromGrid(f.segmentation, grid, WindowClasses{});
+  EXPECT_NEAR(unweighted.pieces[0].OffsetRadAt(3000.0), -163.0 * kDegToRad, 1e-12);
+}
+
 }  // namespace
 }  // namespace shankcal::internal

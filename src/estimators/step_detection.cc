@@ -194,12 +194,35 @@ std::vector<StepEvidence> SustainedWindows(const std::vector<StepEvidence>& all,
   return kept;
 }
 
+// Each window's optimum on the half-turn branch nearest the median of the (up to 5)
+// windows before it, the first window's as given: theta and theta + pi are the same
+// axis, and a caller's branch (next to a first fit) flips where that fit turns through
+// half a turn. A simulated week's first fit once did, across a pause of fidget windows
+// (ParameterLayout::InitialiseFromGrid says why it no longer does), and the medians on
+// either side differed by -179.65 degrees for a 0.35 degree change: a step proposed,
+// refitted and dropped again, 12 reweightings.
+std::vector<StepEvidence> OnOneBranch(std::vector<StepEvidence> windows) {
+  constexpr std::size_t kReferenceWindows = 5;
+  for (std::size_t k = 1; k < windows.size(); ++k) {
+    const std::size_t begin = k > kReferenceWindows ? k - kReferenceWindows : 0;
+    std::vector<double> previous;
+    for (std::size_t i = begin; i < k; ++i) previous.push_back(windows[i].theta_star_rad);
+    const double reference_rad = Median(std::move(previous));
+    windows[k].theta_star_rad =
+        reference_rad + WrapHalfTurnRad(windows[k].theta_star_rad - reference_rad);
+  }
+  return windows;
+}
+
 }  // namespace
 
 std::vector<DetectedStep> DetectSteps(const std::vector<StepEvidence>& all_windows,
                                       const StepDetectionOptions& options) {
   std::vector<std::size_t> index_in_all;
-  const std::vector<StepEvidence> windows = SustainedWindows(all_windows, options, index_in_all);
+  // On one branch among the sustained windows only: fidget windows sit off the axis, up
+  // to 90 degrees, and would carry the reference with them.
+  const std::vector<StepEvidence> windows =
+      OnOneBranch(SustainedWindows(all_windows, options, index_in_all));
   // The candidates are the pauses between any informative windows (a fidget window is not
   // evidence, but it does show the leg was not still); each is tested between the sustained
   // windows around it. Pauses with no sustained window between them are one candidate, in

@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "estimators/window_classification.h"
+
 namespace shankcal::internal {
 
 // One informative window, in time order: its span, its own optimum theta*_w and the
@@ -31,15 +33,11 @@ struct StepDetectionOptions {
   int min_run_windows = 5;
   double max_run_gap_s = 1.0;
   // ... and whose median swing is at least this fraction of the median over all the
-  // informative windows. Fidgeting while seated swings at about a quarter of walking's
-  // rate, in runs as long as 29 windows, whose optima agree off the axis: on gait model
-  // B seed 9 a run of 27 (0.22 of the median) made a false +55.6 deg step 57 s before
-  // the end of a step-free day. Over the 50 synthetic days of benchmarks/README.md the
-  // fidget runs swing at 0.19-0.33 of their day's median; over the 18 shared real
-  // recordings every run swings at 0.40 or more (NCSU s002_04's slow walking; the
-  // others 0.58 or more), and at 0.5 that slow walking was lost as evidence. The margin
-  // to real walking is thin: a slower stroll than s002_04's is not evidence.
-  double min_run_swing_fraction = 0.35;
+  // informative windows (kWalkingSwingFraction, which has the figures). Fidget runs are
+  // as long as 29 windows: on gait model B seed 9 one of 27 (0.22 of the median) made a
+  // false +55.6 deg step 57 s before the end of a step-free day. At 0.5, NCSU s002_04's
+  // slow walking was lost as evidence.
+  double min_run_swing_fraction = kWalkingSwingFraction;
   // Each side's location is the median of up to this many windows next to the pause ...
   int side_windows = 60;
   // ... and at least this many; fewer on either side: the pause is not tested.

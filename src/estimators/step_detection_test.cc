@@ -253,6 +253,24 @@ TEST(DetectSteps, FindsAThreeDegreeStepBetweenTheRecordsEdgesInNineteenOfTwentyR
   EXPECT_GE(found, 190) << found << " of 200";
 }
 
+TEST(DetectSteps, ReadsTheOptimaOnOneHalfTurnBranch) {
+  // theta and theta + 180 degrees are the same axis. The windows after the pause come
+  // on the other branch (a first fit that turned through half a turn in the pause): a
+  // 3 degree step is found as +3, and a branch change alone is no step.
+  std::mt19937_64 rng(testing::SeedFromTestName());
+  auto with_step = MakeEvidence(kOnePause, StepAfterThePause, 0.5, rng);
+  auto branch_only = MakeEvidence(kOnePause, [](double) { return 10.0; }, 0.5, rng);
+  for (auto* evidence : {&with_step, &branch_only}) {
+    for (StepEvidence& e : *evidence) {
+      if (e.t_start_s > 36.0) e.theta_star_rad -= kPi;
+    }
+  }
+  const auto steps = DetectSteps(with_step, StepDetectionOptions{});
+  ASSERT_EQ(steps.size(), 1u);
+  EXPECT_NEAR(steps[0].size_rad * kRadToDeg, kStepDeg, 0.75);
+  EXPECT_TRUE(DetectSteps(branch_only, StepDetectionOptions{}).empty());
+}
+
 TEST(DetectSteps, ChecksAShortIsolatedBoutAgainstTheWalkingBeyondIt) {
   // A 40-window bout 12 degrees off (a stairs flight), 10 minutes of rest on either side
   // of it, level walking beyond: the near windows of the pauses reach no further than the

@@ -58,6 +58,16 @@ class SaturationStream {
   std::vector<Run> candidates_;
 };
 
+// A window swings like the recording's walking when its rate spread
+// (WindowFeature::spread_rad_s) is at least this fraction of the median over the
+// informative windows. Seated fidgeting gives informative windows too, whose optima agree
+// with each other up to 90 degrees off the axis, at about a quarter of walking's swing:
+// over the 50 synthetic days of benchmarks/README.md ("Re-seat steps on the synthetic
+// days") fidget runs swing at 0.19-0.33 of their day's median; over the 18 shared real
+// recordings every walking run at 0.40 or more (NCSU s002_04's slow walking; the others
+// 0.58 or more). The margin to real walking is thin: a slower stroll is not walking here.
+inline constexpr double kWalkingSwingFraction = 0.35;
+
 struct WindowClasses {
   std::vector<WindowRole> roles;          // one per window
   std::vector<WindowFeature> features;    // one per window
