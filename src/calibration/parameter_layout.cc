@@ -108,6 +108,13 @@ ParameterLayout::ParameterLayout(const Segmentation& segmentation,
   }
 }
 
+// A knot's grid start is the median of at least this many windows near it, else the last
+// knot's value: each median is unwrapped near the last, and one window 89 degrees off
+// (a turn, a transition) once moved that reference by 89 degrees and the next walking
+// onto the other half-turn branch, which a simulated week's first fit then turned
+// through 180 degrees to reach. Ten windows: ten seconds of walking.
+constexpr std::size_t kMinKnotStartWindows = 10;
+
 void ParameterLayout::InitialisePieceFromGrid(std::size_t p, const Segmentation& segmentation,
                                               const std::vector<GridWindowResult>& grid,
                                               const std::vector<char>& trusted) {
@@ -134,7 +141,7 @@ void ParameterLayout::InitialisePieceFromGrid(std::size_t p, const Segmentation&
     while (first < t_s.size() && t_s[first] < knot_t - half_span_s) ++first;
     last = std::max(last, first);
     while (last < t_s.size() && t_s[last] <= knot_t + half_span_s) ++last;
-    if (last > first) {
+    if (last - first >= kMinKnotStartWindows) {
       previous = HalfTurnMedianRad(
           std::vector<double>(angles_rad.begin() + static_cast<std::ptrdiff_t>(first),
                               angles_rad.begin() + static_cast<std::ptrdiff_t>(last)),

@@ -137,5 +137,38 @@ TEST(ParameterLayout, TheGridStartStaysOnItsHalfTurnBranchThroughAPauseOfFidgetW
   EXPECT_NEAR(unweighted.pieces[0].OffsetRadAt(3000.0), -163.0 * kDegToRad, 1e-12);
 }
 
+TEST(ParameterLayout, AKnotWithFewerThanTenWindowsNearItKeepsTheLastKnotsStart) {
+  // Walking at 17 degrees, a pause with one window at -74 (91 degrees off, 89 on the
+  // other branch), then walking at 12, as on a simulated week. Knot by knot, each median
+  // unwrapped near the last, the one window took its knot to 106 and the walking after
+  // it went to 192 (12 on the other branch): a start 180 degrees off. With fewer than 10
+  // windows near it, a knot keeps the last one's start.
+  Segmentation segmentation;
+  std::vector<std::size_t> informative;
+  std::vector<GridWindowResult> grid;
+  const auto add = [&](double t_start_s, double grid_deg) {
+    Window w;
+    w.t_start_s = t_start_s;
+    w.t_end_s = t_start_s + 1.0;
+    segmentation.windows.push_back(w);
+    informative.push_back(informative.size());
+    GridWindowResult g;
+    g.grid_deg = grid_deg;
+    grid.push_back(g);
+  };
+  for (int k = 0; k < 1500; ++k) add(k, 17.0);
+  add(1800.0, -74.0);
+  for (int k = 2100; k < 3600; ++k) add(k, 12.0);
+  CalibrationOptions options;
+  options.bias_model = BiasModel::kConstant;
+  ParameterLayout layout(segmentation, informative, {}, options);
+  layout.InitialiseFromGrid(segmentation, grid, WindowClasses{});
+  for (const auto& knot : layout.pieces[0].spline.knots()) {
+    EXPECT_GT(knot[0], 11.9 * kDegToRad);
+    EXPECT_LT(knot[0], 17.1 * kDegToRad);
+  }
+  EXPECT_NEAR(layout.pieces[0].OffsetRadAt(3000.0), 12.0 * kDegToRad, 1e-12);
+}
+
 }  // namespace
 }  // namespace shankcal::internal
