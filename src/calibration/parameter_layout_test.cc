@@ -10,16 +10,17 @@
 namespace shankcal::internal {
 namespace {
 
-// One-second windows over [0, duration_s), all informative.
+// One-second windows over [0, duration_s), all informative; more with Add.
 struct OneSecondWindows {
-  explicit OneSecondWindows(double duration_s) {
-    for (double t = 0.0; t + 1.0 <= duration_s; t += 1.0) {
-      Window w;
-      w.t_start_s = t;
-      w.t_end_s = t + 1.0;
-      segmentation.windows.push_back(w);
-      informative.push_back(informative.size());
-    }
+  explicit OneSecondWindows(double duration_s = 0.0) {
+    for (double t = 0.0; t + 1.0 <= duration_s; t += 1.0) Add(t);
+  }
+  void Add(double t_start_s) {
+    Window w;
+    w.t_start_s = t_start_s;
+    w.t_end_s = t_start_s + 1.0;
+    segmentation.windows.push_back(w);
+    informative.push_back(informative.size());
   }
   Segmentation segmentation;
   std::vector<std::size_t> informative;
@@ -143,26 +144,19 @@ TEST(ParameterLayout, AKnotWithFewerThanTenWindowsNearItKeepsTheLastKnotsStart) 
   // unwrapped near the last, the one window took its knot to 106 and the walking after
   // it went to 192 (12 on the other branch): a start 180 degrees off. With fewer than 10
   // windows near it, a knot keeps the last one's start.
-  Segmentation segmentation;
-  std::vector<std::size_t> informative;
+  OneSecondWindows f;
   std::vector<GridWindowResult> grid;
   const auto add = [&](double t_start_s, double grid_deg) {
-    Window w;
-    w.t_start_s = t_start_s;
-    w.t_end_s = t_start_s + 1.0;
-    segmentation.windows.push_back(w);
-    informative.push_back(informative.size());
-    GridWindowResult g;
-    g.grid_deg = grid_deg;
-    grid.push_back(g);
+    f.Add(t_start_s);
+    grid.emplace_back().grid_deg = grid_deg;
   };
   for (int k = 0; k < 1500; ++k) add(k, 17.0);
   add(1800.0, -74.0);
   for (int k = 2100; k < 3600; ++k) add(k, 12.0);
   CalibrationOptions options;
   options.bias_model = BiasModel::kConstant;
-  ParameterLayout layout(segmentation, informative, {}, options);
-  layout.InitialiseFromGrid(segmentation, grid, WindowClasses{});
+  ParameterLayout layout(f.segmentation, f.informative, {}, options);
+  layout.InitialiseFromGrid(f.segmentation, grid, WindowClasses{});
   for (const auto& knot : layout.pieces[0].spline.knots()) {
     EXPECT_GT(knot[0], 11.9 * kDegToRad);
     EXPECT_LT(knot[0], 17.1 * kDegToRad);
