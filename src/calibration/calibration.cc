@@ -68,9 +68,16 @@ constexpr double kFirstFitToleranceDeg = 1e-2;
 // The first fit only proposes steps (of at least --min-step, 2.25 degrees) and warm-starts
 // the final one, which converges to kFinalToleranceDeg on its own. Where stairs pull it
 // (windows with broad minima, which the final fit's gate rejects), it converges slowly
-// (each step 0.8 of the last, seen on 24 h days: 24 reweightings, half of the solve); ten
-// leave it within a fraction of a degree.
-constexpr int kFirstFitMaxReweightings = 10;
+// (each step 0.7-0.8 of the last). Nothing downstream needs it closer than a degree there:
+// the steps are read from the windows' own optima (the fit only picks their half-turn
+// branch), the final fit's gate then takes the stairs out (its first reweightings move
+// those knots by up to 9 degrees whatever the first fit did), and the rest of the fit has
+// converged within 0.01 deg by then. So four: on the 7-day week the first fit's largest
+// knot change is still 1.2 deg (a stairs flight) after four and 0.18 deg after ten, and
+// the final fit took 12 reweightings after either; the 50 synthetic days, 16 held-out
+// days and 115 real-gait runs give the same steps, the same used windows and offsets
+// within 0.0002 deg as with ten, in 571 reweightings instead of 631 (week 22 -> 16).
+constexpr int kFirstFitMaxReweightings = 4;
 constexpr double kFinalToleranceDeg = 1e-4;
 
 // A prior whose sigma squares to zero or infinity makes no problem Ceres can solve (a
