@@ -1,12 +1,15 @@
-// shankcal_parse_only IN.csv [--repeat N] [--threads N] [--as-calibrate]: reads a
-// recording CSV with ReadRecordingCsv (on 2 threads by default, as the CLI does) and prints
-// its rows, its size and the parse throughput. run_scaling.sh uses it to measure the parse
-// on the same files that `shankcal grid` and `shankcal calibrate` read.
+// shankcal_parse_only IN.csv [--repeat N] [--threads N] [--as-calibrate | --times-alone |
+// --times-checked]: reads a recording CSV with ReadRecordingCsv (on 2 threads by default,
+// as the CLI does) and prints its rows, its size and the parse throughput. run_scaling.sh
+// uses it to measure the parse on the same files that `shankcal grid` and `shankcal
+// calibrate` read.
 //
 // Output (one line, space-separated key=value, for scripts):
 //   rows=5040000 bytes=231234567 threads=2 seconds=0.412 mb_per_s=561.2
 // --as-calibrate reads it as `grid` and `calibrate` do: the gyro in float32, the
-// accelerometer's columns checked but not kept.
+// accelerometer's columns checked but not kept. --times-alone reads it as the first of
+// `--low-memory`'s two reads does: each line's t alone (CsvReadOptions::check_rates false);
+// --times-checked keeps the times alone but checks every field, as that read did before.
 // With --repeat N the file is read N times and the median time is reported (the first read
 // also warms the page cache, so a single read includes whatever I/O the cache misses).
 #include <algorithm>
@@ -25,7 +28,8 @@
 
 int main(int argc, char** argv) {
   const char* usage =
-      "usage: shankcal_parse_only IN.csv [--repeat N] [--threads N] [--as-calibrate]\n";
+      "usage: shankcal_parse_only IN.csv [--repeat N] [--threads N] [--as-calibrate | "
+      "--times-alone | --times-checked]\n";
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
     std::fprintf(stderr, "%s", usage);
     return 1;
@@ -35,6 +39,14 @@ int main(int argc, char** argv) {
   shankcal::CsvReadOptions options;
   options.threads = 2;
   for (int i = 2; i < argc; i += 2) {
+    if (std::strcmp(argv[i], "--times-alone") == 0 ||
+        std::strcmp(argv[i], "--times-checked") == 0) {
+      options.keep_gyro = false;
+      options.keep_accel = false;
+      options.check_rates = std::strcmp(argv[i], "--times-checked") == 0;
+      --i;  // a flag without a value
+      continue;
+    }
     if (std::strcmp(argv[i], "--as-calibrate") == 0) {
       options.float32_gyro = true;
       options.keep_accel = false;

@@ -8,6 +8,10 @@
 // contract: either an InputError whose line lies inside the file, or a recording whose
 // times are strictly increasing and finite, whose rates are finite and plausible, and
 // whose accelerometer rows are all present or all absent. Anything else aborts.
+// With --nonfinite refuse, the read of the times alone (CsvReadOptions::check_rates false,
+// `--low-memory`'s first read) is checked against the whole read: the same times where
+// the whole read succeeds; where it fails, either the same message or a recording (the
+// problem lay in the fields it skips, which the rates' read then reports).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -51,6 +55,32 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   std::size_t lines = 1;
   for (const char c : text) lines += c == '\n';
+
+  if (options.nonfinite == shankcal::NonFinitePolicy::kRefuse) {
+    shankcal::CsvReadOptions times = options;
+    times.keep_gyro = false;
+    times.keep_accel = false;
+    shankcal::CsvReadOptions quick = times;
+    quick.check_rates = false;
+    std::string whole_error, quick_error;
+    shankcal::Recording whole, alone;
+    try {
+      whole = shankcal::ParseRecordingCsv(text, "fuzz.csv", times);
+    } catch (const shankcal::InputError& error) {
+      whole_error = error.what();
+    }
+    try {
+      alone = shankcal::ParseRecordingCsv(text, "fuzz.csv", quick);
+    } catch (const shankcal::InputError& error) {
+      quick_error = error.what();
+    }
+    if (whole_error.empty()) {
+      Check(quick_error.empty());
+      Check(alone.t_s == whole.t_s && alone.t_origin_ns == whole.t_origin_ns);
+    } else {
+      Check(quick_error.empty() || quick_error == whole_error);
+    }
+  }
 
   try {
     const shankcal::Recording recording = shankcal::ParseRecordingCsv(text, "fuzz.csv", options);

@@ -99,6 +99,15 @@ struct CsvReadOptions {
   // alone), and its rates afterwards in blocks (README, "A week in bounded memory").
   // Default: true.
   bool keep_gyro = true;
+  // Whether the rate and accelerometer fields are checked in this read. false: each
+  // line's t field alone is read and checked, and the rest of the line is skipped unread
+  // (a third of the parse's work), for a read that a second one checks
+  // (`calibrate --low-memory`'s rates, read in blocks, which also checks the gyro's
+  // plausibility). Any problem the quick read meets is reported as the whole read
+  // reports it: the file is then read again, checked, for the first problem in file
+  // order. Needs keep_gyro and keep_accel false and NonFinitePolicy::kRefuse (a row that
+  // --nonfinite drop would drop cannot be told without its rates). Default: true.
+  bool check_rates = true;
 
   // Throws UsageError naming the flag (--rate) for a value the reader cannot use.
   void Validate() const;

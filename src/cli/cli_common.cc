@@ -119,6 +119,7 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
     if (!recording.has_accel()) {
       CsvReadOptions slice_read = read;
       slice_read.keep_gyro = true;  // still or walking: the rates tell
+      slice_read.check_rates = true;
       internal::ForEachRecordingSlice(input.path, slice_read, [&](const Recording& slice) {
         out.gravity.Add(internal::SumGravity(slice));
         return slice.has_accel();  // a file without an accelerometer: one slice tells
@@ -231,6 +232,7 @@ internal::ReducedRecording ReadRatesAgain(const std::string& path, Recording tim
   };
   CsvReadOptions rates = read;
   rates.keep_gyro = true;
+  rates.check_rates = true;  // the first read may have read the times alone
   rates.float32_gyro = true;
   internal::ForEachRecordingBlock(path, rates, [&](const Recording& block) {
     if (stream.samples_added() + block.size() > samples) changed("more");

@@ -4,6 +4,9 @@
 #include "cli/cli_test_support.h"
 
 #include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
 
 namespace shankcal::cli_test {
 namespace {
@@ -236,6 +239,50 @@ TEST_F(CliTest, GridWithLowMemoryWritesAndWarnsAsReadingTheWholeFile) {
   EXPECT_EQ(runs[1].out, std::regex_replace(runs[0].out, std::regex("grid0"), "grid1"));
   ExpectRefused("grid", dir_ / "walk.csv", kUsage, {"--low-memory", "--sweep-csv"},
                 {"--low-memory", "--sweep-csv", dir_ / "sweep.csv"});
+}
+
+// --low-memory's first read checks the times alone (a third of the parse), and its rates'
+// read the rest: a bad row is reported as reading the whole file reports it, nothing
+// written, whichever read meets it.
+TEST_F(CliTest, LowMemoryReportsABadRowAsReadingTheWholeFile) {
+  SimulateWalk(dir_ / "walk.csv");
+  const std::string text = ReadFile(dir_ / "walk.csv");
+  ASSERT_EQ(text.substr(0, text.find('\n')), "t,gx,gy,gz,ax,ay,az");
+  // Line 20001's fields, then each broken in turn: a rate, the accelerometer, a gyro no
+  // body-worn sensor reads (deg/s read as rad/s), a short row, and a bad time.
+  std::size_t begin = 0;
+  for (int line = 1; line < 20001; ++line) begin = text.find('\n', begin) + 1;
+  const std::size_t end = text.find('\n', begin);
+  std::vector<std::string> fields;
+  std::stringstream row(text.substr(begin, end - begin));
+  for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+  ASSERT_EQ(fields.size(), 7u);
+  const auto with = [&](int column, const std::string& value) {
+    std::vector<std::string> changed = fields;
+    changed[column] = value;
+    std::string joined;
+    for (const std::string& field : changed) joined += (joined.empty() ? "" : ",") + field;
+    return text.substr(0, begin) + joined + text.substr(end);
+  };
+  const struct {
+    std::string text, needle;
+  } broken[] = {
+      {with(2, "abc"), "bad.csv:20001: column 'gy': 'abc' is not a number"},
+      {with(5, "oops"), "bad.csv:20001: column 'ay'"},
+      {with(3, "60"), "bad.csv:20001: column 'gz'"},
+      {text.substr(0, begin) + "1,2" + text.substr(end), "bad.csv:20001"},
+      {with(0, "12.3.4"), "bad.csv:20001: column 't'"},
+  };
+  for (const auto& file : broken) {
+    WriteFile(dir_ / "bad.csv", file.text);
+    for (const char* command : {"calibrate", "grid"}) {
+      const RunResult whole = ExpectRefused(command, dir_ / "bad.csv", kBadInput, {file.needle},
+                                            {"--no-low-memory"});
+      const RunResult low =
+          ExpectRefused(command, dir_ / "bad.csv", kBadInput, {file.needle}, {"--low-memory"});
+      EXPECT_EQ(low.err, whole.err) << command;
+    }
+  }
 }
 
 TEST_F(CliTest, LowMemoryRefusesWhatNeedsEverySample) {

@@ -15,6 +15,7 @@
 #include <exception>
 #include <limits>
 #include <new>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -188,6 +189,24 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   return recording;
 }
 
+// Parse, and with CsvReadOptions::check_rates false, any problem reported as the checked
+// read reports it: the quick read skipped fields that may hold an earlier one (or, for a
+// row it cannot split, a more telling one), so the checked read names the first in file
+// order.
+Recording ParseReportingAsChecked(std::string_view text, const std::string& name,
+                                  const CsvReadOptions& options, const CsvFile* file,
+                                  CsvReadReport* report) {
+  if (options.check_rates) return Parse(text, name, options, file, report);
+  try {
+    return Parse(text, name, options, file, report);
+  } catch (const InputError&) {
+    CsvReadOptions checked = options;
+    checked.check_rates = true;
+    Parse(text, name, checked, file, report);
+    throw;  // the checked read found nothing: the quick read's own message, then
+  }
+}
+
 }  // namespace
 
 GyroUnit ParseGyroUnit(std::string_view text) {
@@ -198,6 +217,12 @@ GyroUnit ParseGyroUnit(std::string_view text) {
 }
 
 void CsvReadOptions::Validate() const {
+  if (!check_rates && (keep_gyro || keep_accel || nonfinite != NonFinitePolicy::kRefuse)) {
+    // A caller's mistake, not the user's: the quick read keeps no rate and drops no row.
+    throw std::invalid_argument(
+        "CsvReadOptions: check_rates false needs keep_gyro and keep_accel false and "
+        "--nonfinite refuse");
+  }
   // --rate: an IMU's rate (kMinSampleIntervalS, kMaxSampleIntervalS), or 0 for a t column.
   if (rate_hz != 0.0 &&
       !(rate_hz >= 1.0 / kMaxSampleIntervalS && rate_hz <= 1.0 / kMinSampleIntervalS)) {
@@ -222,7 +247,7 @@ const char* NonFinitePolicyName(NonFinitePolicy policy) {
 
 Recording ParseRecordingCsv(std::string_view text, const std::string& name,
                             const CsvReadOptions& options, CsvReadReport* report) {
-  return Parse(text, name, options, nullptr, report);
+  return ParseReportingAsChecked(text, name, options, nullptr, report);
 }
 
 namespace internal {
@@ -238,7 +263,8 @@ Recording ReadRecordingCsv(const std::string& path, const CsvReadOptions& option
                            CsvReadReport* report) {
   try {
     const CsvFile file(path);
-    return Parse(file.view(), path, options, file.mapped() ? &file : nullptr, report);
+    return ParseReportingAsChecked(file.view(), path, options, file.mapped() ? &file : nullptr,
+                                   report);
   } catch (const std::bad_alloc&) {
     // A recording larger than the memory (or the address-space limit) available: say
     // which file and how much it needs, rather than dying on the allocation. The text

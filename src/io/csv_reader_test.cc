@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -803,6 +805,92 @@ TEST(CsvReaderErrorTest, DroppingEveryRowIsRefusedNotAnEmptyRecording) {
   EXPECT_EQ(error.line(), 2u);
   EXPECT_TRUE(Contains(error.what(), "every data row has NaN or inf")) << error.what();
   EXPECT_TRUE(Contains(error.what(), "1 dropped")) << error.what();
+}
+
+
+// ---- the times alone (CsvReadOptions::check_rates false) ----------------------------------
+
+// What `calibrate --low-memory` reads first: the t field of every line, the rest unread.
+CsvReadOptions TimesAlone(bool check_rates) {
+  CsvReadOptions options;
+  options.keep_gyro = false;
+  options.keep_accel = false;
+  options.check_rates = check_rates;
+  return options;
+}
+
+TEST(CsvReaderTimesAloneTest, GivesTheTimesOfTheCheckedRead) {
+  std::string accel = "gx,t,gy,note,gz,ax,ay,az\n";  // t second, an ignored column
+  for (int i = 0; i < 300; ++i) {
+    accel += "0.1," + std::to_string(1700000000.0 + 0.01 * i) + ",-0.2,walk,0.3,1,9.8,0\n";
+  }
+  CsvReadOptions no_header_options = TimesAlone(false);
+  no_header_options.header = false;
+  no_header_options.columns = CsvColumnChoice::Parse("t=1,gx=2,gy=3,gz=4");
+  CsvReadOptions rate_options = TimesAlone(false);
+  rate_options.rate_hz = 50.0;
+  const struct {
+    std::string text;
+    CsvReadOptions options;
+  } files[] = {
+      {GoodRows(500), TimesAlone(false)},
+      {accel, TimesAlone(false)},
+      {"t,gx,gy,gz\r\n0,1,2,3\r\n0.01,4,5,6\r\n0.025,7,8,9", TimesAlone(false)},
+      {"0,1,2,3\n0.01,4,5,6\n0.02,7,8,9\n", no_header_options},
+      {"gx,gy,gz\n1,2,3\n4,5,6\n7,8,9\n\n\n", rate_options},
+  };
+  for (const auto& file : files) {
+    CsvReadOptions checked = file.options;
+    checked.check_rates = true;
+    const Recording quick = ParseRecordingCsv(file.text, "test.csv", file.options);
+    const Recording whole = ParseRecordingCsv(file.text, "test.csv", checked);
+    ASSERT_GT(whole.size(), 0u);
+    EXPECT_EQ(quick.t_s, whole.t_s) << file.text.substr(0, 60);
+    EXPECT_EQ(quick.t_origin_ns, whole.t_origin_ns);
+    EXPECT_TRUE(quick.gyro_rad_s.empty() && quick.gyro_f32_rad_s.empty());
+  }
+}
+
+TEST(CsvReaderTimesAloneTest, ReportsWhatItMeetsAsTheCheckedRead) {
+  const std::string good = GoodRows(60);  // lines 2-61
+  const std::string broken[] = {
+      good + "0.6x,0.1,0.2,0.3\n",                        // a time that is no number
+      good + "0.10,0.1,0.2,0.3\n",                        // t going back
+      good + "0.60,0.1,x,0.3\n0.6x,0.1,0.2,0.3\n",       // a bad rate before a bad time
+      good + "0.60,0.1,0.2,0.3\n\n0.70,0.1,0.2,0.3\n",  // an empty line inside the data
+      "gx,gy,gz,t\n1,2,3,0\n1,2\n1,2,3,0.02\n",         // a row that ends before its t
+  };
+  for (const std::string& text : broken) {
+    const InputError whole = ParseExpectingError(text, TimesAlone(true));
+    const InputError quick = ParseExpectingError(text, TimesAlone(false));
+    SCOPED_TRACE(whole.what());
+    EXPECT_EQ(std::string(quick.what()), std::string(whole.what()));
+    EXPECT_EQ(quick.line(), whole.line());
+    EXPECT_EQ(quick.column(), whole.column());
+  }
+}
+
+// The rates' read checks them (recording_blocks_test.cc: it reports each of these as the
+// checked read does).
+TEST(CsvReaderTimesAloneTest, LeavesTheFieldsAfterTheTimeToTheRatesRead) {
+  const std::string good = GoodRows(60);
+  for (const std::string& row : {"0.60,0.1,abc,0.3\n", "0.60,0.1,0.2\n", "0.60,0.1,0.2,0.3,0.4\n",
+                                 "0.60,nan,0.2,0.3\n", "0.60,0.1,0.2,60\n"}) {
+    EXPECT_THROW(ParseRecordingCsv(good + row, "test.csv", TimesAlone(true)), InputError) << row;
+    EXPECT_EQ(ParseRecordingCsv(good + row, "test.csv", TimesAlone(false)).size(), 61u) << row;
+  }
+}
+
+TEST(CsvReaderTimesAloneTest, IsRefusedWhereItCouldNotTellTheRowsKept) {
+  for (const auto& change : std::vector<void (*)(CsvReadOptions&)>{
+           [](CsvReadOptions& o) { o.keep_gyro = true; },
+           [](CsvReadOptions& o) { o.keep_accel = true; },
+           [](CsvReadOptions& o) { o.nonfinite = NonFinitePolicy::kDrop; }}) {
+    CsvReadOptions options = TimesAlone(false);
+    change(options);
+    EXPECT_THROW(options.Validate(), std::invalid_argument);
+  }
+  EXPECT_NO_THROW(TimesAlone(false).Validate());
 }
 
 }  // namespace

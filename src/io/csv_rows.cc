@@ -6,6 +6,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <system_error>
 
 #include "io/csv_text.h"
@@ -102,7 +103,10 @@ RowParser::RowParser(std::string_view text, const std::string& name, const CsvCo
       origin_ns_(origin_ns),
       rate_hz_(options.rate_hz),
       first_data_line_(first_data_line),
-      drop_nonfinite_(options.nonfinite == NonFinitePolicy::kDrop) {}
+      drop_nonfinite_(options.nonfinite == NonFinitePolicy::kDrop),
+      times_only_(!options.check_rates),
+      t_column_(static_cast<std::size_t>(
+          std::find(columns.roles.begin(), columns.roles.end(), kT) - columns.roles.begin())) {}
 
 template <typename FailField>
 const char* RowParser::ParseTime(const char* field, const char* end, std::size_t line,
@@ -205,38 +209,56 @@ bool RowParser::ParseLines(const char* block, const char* block_end, std::size_t
     }
 
     const char* p = line_start;
-    for (std::size_t column = 0; column < column_count; ++column) {
-      if (column > 0) {
-        if (p == end || *p != ',') FailRowLength(line, column);
-        ++p;
-      }
-      const Role role = roles[column];
-      if (role == kIgnored) {
-        while (p != end && *p != ',' && *p != '\n' && *p != '\r') ++p;
-      } else if (role == kT) {
+    if (times_only_) {
+      // The fields before t, t, and the rest of the line unread (memchr, not a loop).
+      // Any problem here throws; the caller then reads the file checked (csv_reader.cc).
+      if (t_column_ < column_count) {  // else --rate: no field is read
+        for (std::size_t column = 0; column < t_column_; ++column) {
+          while (p != end && *p != ',' && *p != '\n') ++p;
+          if (p == end || *p != ',') FailRowLength(line, column + 1);
+          ++p;
+        }
         p = ParseTime(
             p, end, line, &row[kT],
-            [&](const std::string& what) { Fail(line, columns_.names[column], what); },
-            nonfinite_out);
-      } else if (!keep_accel && (role == kAx || role == kAy || role == kAz)) {
-        p = ParseNumber<false>(
-            p, end, &row[role],
-            [&](const std::string& what) { Fail(line, columns_.names[column], what); },
-            nonfinite_out);
-      } else {
-        p = ParseNumber<true>(
-            p, end, &row[role],
-            [&](const std::string& what) { Fail(line, columns_.names[column], what); },
-            nonfinite_out);
+            [&](const std::string& what) { Fail(line, columns_.names[t_column_], what); },
+            nullptr);
       }
-    }
-    if (p != end && *p == ',') FailRowLength(line, CountFields(line_start, end));
-    if (p != end && *p == '\r') ++p;
-    if (p != end) {
-      if (*p != '\n') {
-        Fail(line, "", "stray carriage return inside the row (old Mac line ends?)");
+      const void* line_end = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
+      p = line_end != nullptr ? static_cast<const char*>(line_end) + 1 : end;
+    } else {
+      for (std::size_t column = 0; column < column_count; ++column) {
+        if (column > 0) {
+          if (p == end || *p != ',') FailRowLength(line, column);
+          ++p;
+        }
+        const Role role = roles[column];
+        if (role == kIgnored) {
+          while (p != end && *p != ',' && *p != '\n' && *p != '\r') ++p;
+        } else if (role == kT) {
+          p = ParseTime(
+              p, end, line, &row[kT],
+              [&](const std::string& what) { Fail(line, columns_.names[column], what); },
+              nonfinite_out);
+        } else if (!keep_accel && (role == kAx || role == kAy || role == kAz)) {
+          p = ParseNumber<false>(
+              p, end, &row[role],
+              [&](const std::string& what) { Fail(line, columns_.names[column], what); },
+              nonfinite_out);
+        } else {
+          p = ParseNumber<true>(
+              p, end, &row[role],
+              [&](const std::string& what) { Fail(line, columns_.names[column], what); },
+              nonfinite_out);
+        }
       }
-      ++p;
+      if (p != end && *p == ',') FailRowLength(line, CountFields(line_start, end));
+      if (p != end && *p == '\r') ++p;
+      if (p != end) {
+        if (*p != '\n') {
+          Fail(line, "", "stray carriage return inside the row (old Mac line ends?)");
+        }
+        ++p;
+      }
     }
 
     if (nonfinite) {  // dropped: counted, and a gap in t

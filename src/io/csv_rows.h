@@ -99,6 +99,9 @@ class RowParser {
   const double rate_hz_;  // 0: t comes from the t column
   const std::size_t first_data_line_;
   const bool drop_nonfinite_;
+  // CsvReadOptions::check_rates false: t alone, the rest of each line skipped.
+  const bool times_only_;
+  const std::size_t t_column_;  // the t column's index; the column count with --rate
 };
 
 // No body-worn gyro measures more than this (about 2900 deg/s); a larger value almost

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/parallel_for.h"
+#include "io/csv_rows.h"
 #include "shankcal/errors.h"
 
 namespace shankcal::internal {
@@ -18,6 +19,19 @@ namespace {
   throw InputError(path, 0, "",
                    "the file changed while it was read (its second read, for the rates, "
                    "found: " + what + ")");
+}
+
+// Reads the whole file again, checked (CsvReadOptions::check_rates), keeping nothing:
+// throws its first problem, named by the file's line and column, as a read of the whole
+// file reports it. The first read may have checked the times alone (calibrate
+// --low-memory), so the blocks' read is the first to parse the rates; their messages
+// would count lines from each block.
+void ReadCheckedAgain(const std::string& path, const CsvReadOptions& options) {
+  CsvReadOptions checked = options;
+  checked.keep_gyro = false;
+  checked.keep_accel = false;
+  checked.check_rates = true;
+  ReadRecordingCsv(path, checked);
 }
 
 // Cuts the `size` bytes at `text` into up to `count` pieces of whole lines of about
@@ -47,6 +61,18 @@ std::vector<std::size_t> CutLines(const char* text, std::size_t size, std::size_
   return bounds;
 }
 
+// The largest |rate| of any axis in the block, rad/s (the gyro as the block keeps it).
+float LargestAbsRate(const Recording& block) {
+  float largest = 0.0f;
+  for (const Eigen::Vector3f& w : block.gyro_f32_rad_s) {
+    largest = std::max(largest, w.cwiseAbs().maxCoeff());
+  }
+  for (const Eigen::Vector3d& w : block.gyro_rad_s) {
+    largest = std::max(largest, static_cast<float>(w.cwiseAbs().maxCoeff()));
+  }
+  return largest;
+}
+
 }  // namespace
 
 std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions& options,
@@ -69,6 +95,7 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
   // whose resize would zero every batch's bytes before the read overwrites them.
   std::vector<char> text;
   std::size_t have = 0, rows = 0;
+  float largest_rad_s = 0.0f;  // the largest |rate| of any axis, for the plausibility check
   bool at_end = false;
   // A batch is parsed, then visited: parsing the next batch while the caller visits this
   // one was measured slower (a week: the rates' read 7.5 s -> 8.1-8.5 s on 2 cores, both
@@ -91,6 +118,7 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
     }
     std::vector<Recording> blocks(pieces);
     std::vector<std::exception_ptr> errors(pieces);
+    std::vector<float> largest(pieces, 0.0f);
     ParallelForBlocks(pieces, static_cast<int>(pieces), [&](std::size_t first, std::size_t last) {
       for (std::size_t p = first; p < last; ++p) {
         try {
@@ -98,6 +126,7 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
           piece.reserve(header.size() + bounds[p + 1] - bounds[p]);
           piece.append(header).append(text.data() + bounds[p], bounds[p + 1] - bounds[p]);
           blocks[p] = ParseCheckedBlockCsv(piece, path, read);
+          largest[p] = LargestAbsRate(blocks[p]);
         } catch (...) {
           errors[p] = std::current_exception();
         }
@@ -108,16 +137,24 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
         try {
           std::rethrow_exception(errors[p]);
         } catch (const InputError& error) {
-          FailChanged(path, error.what());
+          ReadCheckedAgain(path, options);
+          FailChanged(path, error.what());  // the whole file reads: it changed since
         }
       }
       rows += blocks[p].size();
+      largest_rad_s = std::max(largest_rad_s, largest[p]);
       visit(blocks[p]);
     }
     std::copy(text.begin() + static_cast<std::ptrdiff_t>(bounds.back()),
               text.begin() + static_cast<std::ptrdiff_t>(have), text.begin());
     have -= bounds.back();
     if (at_end && have > 0) at_end = false;  // cut short by the batch: go on
+  }
+  // The whole read's gyro check (csv_rows.h), which a first read of the times alone
+  // left to this one: near or past the limit (float32 rounds by 6e-8), the checked read
+  // decides, and names the reading's line and column.
+  if (static_cast<double>(largest_rad_s) > csv::kMaxPlausibleGyroRadS * (1.0 - 1e-6)) {
+    ReadCheckedAgain(path, options);
   }
   return rows;
 }

@@ -19,9 +19,11 @@ namespace shankcal::internal {
 // options.threads blocks at once) and calls visit(block) on each in file order, on the
 // calling thread. The blocks' rows, in order, are the whole file's rows (the same rows
 // dropped with --nonfinite drop); their times count from each block's first row. Returns
-// the number of rows visited. Throws InputError naming `path` when it cannot be read, or
-// when a block does not parse: the whole file's read has checked every row, so the file
-// changed since.
+// the number of rows visited. Throws InputError naming `path` when it cannot be read. A
+// block that does not parse, or a gyro reading that no body-worn gyro makes, is reported
+// as the whole file's read reports it (its first problem, by the file's line and column):
+// the first read may have checked the times alone (CsvReadOptions::check_rates false).
+// When the whole file then reads, it changed since, and the error says so.
 std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions& options,
                                   const std::function<void(const Recording&)>& visit,
                                   std::size_t block_bytes = std::size_t{8} << 20);

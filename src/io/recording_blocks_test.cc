@@ -115,22 +115,39 @@ TEST(ForEachRecordingBlock, KeepsEachBlocksTimesAsTheFileSpacesThem) {
   for (double dt_s : blocks.intervals_s) EXPECT_NEAR(dt_s, 0.01, 1e-9);
 }
 
-TEST(ForEachRecordingBlock, RefusesAFileThatNoLongerParsesNamingIt) {
+// The first read of `calibrate --low-memory` checks the times alone, so a problem in the
+// rates or the accelerometer, or a gyro no body-worn sensor has, first meets the blocks'
+// read: it is reported as the whole file's read reports it, by the file's line and column
+// (a block's own parse would count lines from the block).
+TEST(ForEachRecordingBlock, ReportsAProblemInTheRatesAsTheWholeFilesRead) {
   testing::TestDirectory dir;
   const std::string path = (dir / "rec.csv").string();
-  // As if rewritten after the first read: row 300's time is no number now.
-  std::string text = RowsCsv(600, "t,gx,gy,gz", "\n", false);
-  const std::string row_300 = "\n3.00,";
-  text.replace(text.find(row_300), row_300.size(), "\n3.0x,");
-  testing::WriteFile(path, text);
-  try {
-    ReadInBlocks(path, Float32(1), 1000);
-    FAIL() << "no error";
-  } catch (const InputError& error) {
-    const std::string what = error.what();
-    EXPECT_NE(what.find(path), std::string::npos) << what;
-    EXPECT_NE(what.find("the file changed while it was read"), std::string::npos) << what;
+  const std::string good = RowsCsv(600, "t,gx,gy,gz", "\n", false);
+  const std::string broken_rows[] = {
+      "6.00,0.1,abc,0.3\n", "6.00,0.1,0.2\n", "6.00,0.1,0.2,0.3,0.4\n",
+      "6.00,0.1\r,0.2,0.3\n", "6.00,nan,0.2,0.3\n", "6.00,0.1,0.2,60\n",
+      "6.00,0.1,0.2,-50.001\n"};
+  for (const std::string& row : broken_rows) {
+    testing::WriteFile(path, good + row + "6.01,0.1,0.2,0.3\n");
+    std::string whole;
+    try {
+      ReadRecordingCsv(path, Float32(1));
+    } catch (const InputError& error) {
+      whole = error.what();
+    }
+    ASSERT_NE(whole.find("rec.csv:602: "), std::string::npos) << whole;
+    for (const std::size_t block_bytes : {std::size_t{1000}, std::size_t{1} << 20}) {
+      try {
+        ReadInBlocks(path, Float32(2), block_bytes);
+        ADD_FAILURE() << "no error for " << row;
+      } catch (const InputError& error) {
+        EXPECT_EQ(std::string(error.what()), whole);
+      }
+    }
   }
+  // Just inside the limit (50 rad/s) is a reading, not a unit mistake.
+  testing::WriteFile(path, good + "6.00,0.1,0.2,49.9999\n");
+  EXPECT_EQ(ReadInBlocks(path, Float32(1), 1000).rows, 601u);
 }
 
 }  // namespace
