@@ -79,28 +79,34 @@ enum class TextIs { kWholeFile, kCheckedBlock };
 // rows are then read with pread rather than through the mapping; null for text in memory.
 // A checked block skips the checks that need the whole file (a block may hold no rows,
 // only walking, or only still samples) and may come out empty.
+// `block_header`: for a checked block (TextIs::kCheckedBlock) with a header, the file's
+// header line, so that `text` holds the block's lines alone and is parsed where it lies.
 Recording Parse(std::string_view text, const std::string& name, const CsvReadOptions& options,
                 const CsvFile* file, CsvReadReport* report,
-                TextIs text_is = TextIs::kWholeFile) {
+                TextIs text_is = TextIs::kWholeFile, std::string_view block_header = {}) {
   const bool whole_file = text_is == TextIs::kWholeFile;
+  const bool header_apart = !whole_file && options.header;
   const auto fail = [&name](const std::string& what) { throw InputError(name, 0, "", what); };
   options.Validate();
-  if (text.empty()) fail("empty file");
+  if (text.empty() && !header_apart) fail("empty file");
 
   ChunkPlan plan = PlanChunks(text, options.threads, file);
   RefuseNonText(text, plan.has_nul(), name);
-  const std::size_t header_begin = Utf8BomLength(text);
-  if (OnlyBlankLinesFrom(text, header_begin)) fail("empty file");
+  const std::size_t header_begin = header_apart ? 0 : Utf8BomLength(text);
+  if (!header_apart && OnlyBlankLinesFrom(text, header_begin)) fail("empty file");
 
   // Line 1: the header, or (--no-header) the first data row, whose fields are counted.
-  const std::size_t header_end = std::min(text.find('\n', header_begin), text.size());
-  std::string_view header = text.substr(header_begin, header_end - header_begin);
+  std::string_view line_1 = header_apart ? block_header.substr(Utf8BomLength(block_header)) : text;
+  const std::size_t line_1_begin = header_apart ? 0 : header_begin;
+  const std::size_t header_end = std::min(line_1.find('\n', line_1_begin), line_1.size());
+  std::string_view header = line_1.substr(line_1_begin, header_end - line_1_begin);
   if (!header.empty() && header.back() == '\r') header.remove_suffix(1);
   if (options.header) CheckHeaderIsText(header, name);
   const CsvColumns columns = ParseColumns(header, name, options);
-  const std::size_t first_data_line = options.header ? 2 : 1;
-  const std::size_t data_begin =
-      !options.header ? header_begin : header_end == text.size() ? header_end : header_end + 1;
+  const std::size_t first_data_line = options.header && !header_apart ? 2 : 1;
+  const std::size_t data_begin = header_apart || !options.header ? header_begin
+                                 : header_end == text.size()     ? header_end
+                                                                 : header_end + 1;
   if (OnlyBlankLinesFrom(text, data_begin)) {
     if (!whole_file) return Recording{};
     fail("no data rows (the file holds only a header)");
@@ -252,9 +258,9 @@ Recording ParseRecordingCsv(std::string_view text, const std::string& name,
 
 namespace internal {
 
-Recording ParseCheckedBlockCsv(std::string_view text, const std::string& name,
-                               const CsvReadOptions& options) {
-  return Parse(text, name, options, nullptr, nullptr, TextIs::kCheckedBlock);
+Recording ParseCheckedBlockCsv(std::string_view header, std::string_view lines,
+                               const std::string& name, const CsvReadOptions& options) {
+  return Parse(lines, name, options, nullptr, nullptr, TextIs::kCheckedBlock, header);
 }
 
 }  // namespace internal

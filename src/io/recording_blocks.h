@@ -28,11 +28,12 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
                                   const std::function<void(const Recording&)>& visit,
                                   std::size_t block_bytes = std::size_t{8} << 20);
 
-// The reader's parse of `text`, a block of a file's lines that the whole file's read has
-// already checked (its header line first, when it has one): without the checks that need
-// the whole file (the gyro's and the sample interval's plausibility, rows left); empty
-// when the block holds no row. Defined by the reader (csv_reader.cc).
-Recording ParseCheckedBlockCsv(std::string_view text, const std::string& name,
-                               const CsvReadOptions& options);
+// The reader's parse of `lines`, a block of a file's data lines that the whole file's
+// read has already checked, read with `header` (the file's header line; empty with
+// --no-header) where they lie: without the checks that need the whole file (the gyro's
+// and the sample interval's plausibility, rows left); empty when the block holds no row.
+// Its lines count from 1 (messages name them so). Defined by the reader (csv_reader.cc).
+Recording ParseCheckedBlockCsv(std::string_view header, std::string_view lines,
+                               const std::string& name, const CsvReadOptions& options);
 
 }  // namespace shankcal::internal
