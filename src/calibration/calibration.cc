@@ -304,7 +304,9 @@ CalibrationResult CalibrateClassified(const Recording& recording,
   solve->Run(nullptr, kFirstFitToleranceDeg,
              std::min(options.max_reweightings, kFirstFitMaxReweightings));
   std::vector<internal::DetectedStep> steps;
-  if (options.detect_steps) steps = ProposeSteps(recording, segmentation, classes, grid, *solve, options);
+  if (options.detect_steps) {
+    steps = ProposeSteps(recording, segmentation, classes, grid, *solve, options);
+  }
   // Final fit: broken at the steps (the middle of each pause), with the consistency gate.
   // The medians only propose steps: one that does not stand in the refit (smaller than
   // min_step_deg between the pieces' data edges next to the pause, or within 3 of its own

@@ -217,6 +217,11 @@ bool LowMemoryFlags::ReadTwice(const InputOptions& input,
   return true;
 }
 
+void ReadTimesFirst(CsvReadOptions& read) {
+  read.keep_gyro = false;
+  read.check_rates = read.nonfinite == NonFinitePolicy::kDrop;
+}
+
 internal::ReducedRecording ReadRatesAgain(const std::string& path, Recording times,
                                           Segmentation segmentation, const CsvReadOptions& read,
                                           const GridOptions& grid_options,

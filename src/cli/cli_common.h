@@ -99,6 +99,11 @@ struct LowMemoryFlags {
                  std::vector<std::string> needing_every_sample) const;
 };
 
+// The first of --low-memory's two reads: the times, without the rates, and checking the
+// t field alone (CsvReadOptions::check_rates: a third of the work), since ReadRatesAgain
+// checks the rest; every field with --nonfinite drop, whose dropped rows the rates tell.
+void ReadTimesFirst(CsvReadOptions& read);
+
 // --low-memory's second read: the windows of `times` (the file's times, read without
 // rates), classified from the file's rates read again in blocks with `read`
 // (estimators/window_stream.h). Throws InputError naming the file when the second read

@@ -156,12 +156,7 @@ struct CalibrateCommand {
     CsvReadReport read_report;
     Warnings warnings;
     InputFound found;
-    if (read_twice) {
-      read_options.keep_gyro = false;  // the times first ...
-      // ... and only they: the rates' read checks the rest (a third of the first read's
-      // work). A row that --nonfinite drop drops is told by its rates.
-      read_options.check_rates = read_options.nonfinite == NonFinitePolicy::kDrop;
-    }
+    if (read_twice) ReadTimesFirst(read_options);
     // No half-turn warning: the leg frame below resolves it.
     Recording recording =
         ReadInput(input, read_options, &read_report, quiet, warnings, &found, false);

@@ -67,12 +67,7 @@ struct GridCommand {
       needing_every_sample.push_back("write --sweep-csv, which sums every window's STL curve");
     }
     const bool read_twice = memory.ReadTwice(input, needing_every_sample);
-    if (read_twice) {
-      read_options.keep_gyro = false;  // the times first ...
-      // ... and only they: the rates' read checks the rest (a third of the first read's
-      // work). A row that --nonfinite drop drops is told by its rates.
-      read_options.check_rates = read_options.nonfinite == NonFinitePolicy::kDrop;
-    }
+    if (read_twice) ReadTimesFirst(read_options);
     CsvReadReport read_report;
     Warnings warnings;
     // Read twice, the swing about -z is warned of from the rates' read.

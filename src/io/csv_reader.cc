@@ -77,8 +77,8 @@ enum class TextIs { kWholeFile, kCheckedBlock };
 
 // Reads the recording that `text` holds. `file`: the mapped file that `text` views, whose
 // rows are then read with pread rather than through the mapping; null for text in memory.
-// A checked block skips the checks that need the whole file (a block may hold no rows,
-// only walking, or only still samples) and may come out empty.
+// A checked block skips the checks that need the whole file's times or rows (a block may
+// hold no rows, only walking, or only still samples) and may come out empty.
 // `block_header`: for a checked block (TextIs::kCheckedBlock) with a header, the file's
 // header line, so that `text` holds the block's lines alone and is parsed where it lies.
 Recording Parse(std::string_view text, const std::string& name, const CsvReadOptions& options,
@@ -95,18 +95,20 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   const std::size_t header_begin = header_apart ? 0 : Utf8BomLength(text);
   if (!header_apart && OnlyBlankLinesFrom(text, header_begin)) fail("empty file");
 
-  // Line 1: the header, or (--no-header) the first data row, whose fields are counted.
-  std::string_view line_1 = header_apart ? block_header.substr(Utf8BomLength(block_header)) : text;
-  const std::size_t line_1_begin = header_apart ? 0 : header_begin;
-  const std::size_t header_end = std::min(line_1.find('\n', line_1_begin), line_1.size());
-  std::string_view header = line_1.substr(line_1_begin, header_end - line_1_begin);
+  // Line 1: the header (or the block's header line), or (--no-header) the first data row,
+  // whose fields are counted; the data start after the header.
+  const std::string_view line_1_text = header_apart ? block_header : text;
+  const std::size_t line_1_begin = Utf8BomLength(line_1_text);
+  const std::size_t header_end =
+      std::min(line_1_text.find('\n', line_1_begin), line_1_text.size());
+  std::string_view header = line_1_text.substr(line_1_begin, header_end - line_1_begin);
   if (!header.empty() && header.back() == '\r') header.remove_suffix(1);
   if (options.header) CheckHeaderIsText(header, name);
   const CsvColumns columns = ParseColumns(header, name, options);
-  const std::size_t first_data_line = options.header && !header_apart ? 2 : 1;
-  const std::size_t data_begin = header_apart || !options.header ? header_begin
-                                 : header_end == text.size()     ? header_end
-                                                                 : header_end + 1;
+  const bool header_in_text = options.header && !header_apart;
+  const std::size_t first_data_line = header_in_text ? 2 : 1;
+  const std::size_t data_begin =
+      !header_in_text ? header_begin : std::min(header_end + 1, text.size());
   if (OnlyBlankLinesFrom(text, data_begin)) {
     if (!whole_file) return Recording{};
     fail("no data rows (the file holds only a header)");
@@ -184,7 +186,9 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
                          std::to_string(found.nonfinite_rows_dropped) +
                          " dropped by --nonfinite drop): no samples are left");
   }
-  if (whole_file) CheckGyroPlausible(name, options.gyro_unit, largest);
+  // A checked block too: its largest reading above the limit is the file's, and the
+  // blocks' read is the first to parse the rates when the first read took the times alone.
+  CheckGyroPlausible(name, options.gyro_unit, largest);
   recording.t_s.resize(row_count);
   if (whole_file && options.rate_hz == 0.0) {
     CheckSampleIntervalPlausible(name, options.time_unit, recording.t_s);

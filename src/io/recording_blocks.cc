@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "core/parallel_for.h"
-#include "io/csv_rows.h"
 #include "shankcal/errors.h"
 
 namespace shankcal::internal {
@@ -61,18 +60,6 @@ std::vector<std::size_t> CutLines(const char* text, std::size_t size, std::size_
   return bounds;
 }
 
-// The largest |rate| of any axis in the block, rad/s (the gyro as the block keeps it).
-float LargestAbsRate(const Recording& block) {
-  float largest = 0.0f;
-  for (const Eigen::Vector3f& w : block.gyro_f32_rad_s) {
-    largest = std::max(largest, w.cwiseAbs().maxCoeff());
-  }
-  for (const Eigen::Vector3d& w : block.gyro_rad_s) {
-    largest = std::max(largest, static_cast<float>(w.cwiseAbs().maxCoeff()));
-  }
-  return largest;
-}
-
 }  // namespace
 
 std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions& options,
@@ -95,7 +82,6 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
   // whose resize would zero every batch's bytes before the read overwrites them.
   std::vector<char> text;
   std::size_t have = 0, rows = 0;
-  float largest_rad_s = 0.0f;  // the largest |rate| of any axis, for the plausibility check
   bool at_end = false;
   // A batch is parsed, then visited: parsing the next batch while the caller visits this
   // one was measured slower (a week: the rates' read 7.5 s -> 8.1-8.5 s on 2 cores, both
@@ -118,7 +104,6 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
     }
     std::vector<Recording> blocks(pieces);
     std::vector<std::exception_ptr> errors(pieces);
-    std::vector<float> largest(pieces, 0.0f);
     ParallelForBlocks(pieces, static_cast<int>(pieces), [&](std::size_t first, std::size_t last) {
       for (std::size_t p = first; p < last; ++p) {
         try {
@@ -127,7 +112,6 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
           blocks[p] = ParseCheckedBlockCsv(
               header, std::string_view(text.data() + bounds[p], bounds[p + 1] - bounds[p]),
               path, read);
-          largest[p] = LargestAbsRate(blocks[p]);
         } catch (...) {
           errors[p] = std::current_exception();
         }
@@ -143,19 +127,12 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
         }
       }
       rows += blocks[p].size();
-      largest_rad_s = std::max(largest_rad_s, largest[p]);
       visit(blocks[p]);
     }
     std::copy(text.begin() + static_cast<std::ptrdiff_t>(bounds.back()),
               text.begin() + static_cast<std::ptrdiff_t>(have), text.begin());
     have -= bounds.back();
     if (at_end && have > 0) at_end = false;  // cut short by the batch: go on
-  }
-  // The whole read's gyro check (csv_rows.h), which a first read of the times alone
-  // left to this one: near or past the limit (float32 rounds by 6e-8), the checked read
-  // decides, and names the reading's line and column.
-  if (static_cast<double>(largest_rad_s) > csv::kMaxPlausibleGyroRadS * (1.0 - 1e-6)) {
-    ReadCheckedAgain(path, options);
   }
   return rows;
 }

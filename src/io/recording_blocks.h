@@ -30,8 +30,8 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
 
 // The reader's parse of `lines`, a block of a file's data lines that the whole file's
 // read has already checked, read with `header` (the file's header line; empty with
-// --no-header) where they lie: without the checks that need the whole file (the gyro's
-// and the sample interval's plausibility, rows left); empty when the block holds no row.
+// --no-header) where they lie: without the checks that need the whole file's times or
+// rows (the sample interval's plausibility, rows left); empty when the block holds no row.
 // Its lines count from 1 (messages name them so). Defined by the reader (csv_reader.cc).
 Recording ParseCheckedBlockCsv(std::string_view header, std::string_view lines,
                                const std::string& name, const CsvReadOptions& options);
