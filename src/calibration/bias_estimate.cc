@@ -8,7 +8,6 @@
 #include <Eigen/Cholesky>
 
 #include "core/median.h"
-#include "estimators/robust_weights.h"
 #include "shankcal/angles.h"
 
 namespace shankcal::internal {
@@ -18,19 +17,33 @@ namespace {
 // postural sway is slow, so its samples are correlated over a fraction of a second (the
 // means of real still windows scatter by 0.2-0.7 deg/s on NCSU, several times what their
 // white noise predicts). So a window of T seconds counts as T / kRestCorrelationTimeS
-// independent samples of its own measured noise: a still window weighs far more than
-// one that sways.
+// independent samples of the recording's rest noise.
+//
+// Every rest second weighs the same: the bias is the plain mean rate over the rest.
+// Sway rotates the shank back and forth, so over a pause its rates integrate to the net
+// turn between the pause's ends, a degree or so, whatever the sway did in between; the
+// mean over the pause is the bias to that turn over the pause's length. Weighting the
+// windows by their own spread (as this did until stop 26), or Huber weights among them,
+// breaks that sum: they favour the windows where the shank turns slowly and steadily
+// (small spread, a mean off the bias) over those where it turns back. On the 16 shared
+// real recordings with still windows the plain mean came within 0.05 deg/s of their
+// still windows' mean on 9, the spread-weighted Huber mean on none
+// (benchmarks/README.md, "The bias with rest as the plain mean over the rest").
 constexpr double kRestCorrelationTimeS = 0.25;
-// Huber threshold on a rest window's standardised misfit (3 axes).
-constexpr double kRestHuberThreshold = 2.0;
+// The net turn of the shank between a pause's ends, per axis, 1-sigma: the accelerometer's
+// gravity direction moves by 0.34 deg (median) and 1.4 deg (RMS) between the first and
+// the last second of the 49 still pauses of 2 s or more in the shared recordings, NCSU,
+// HuGaDB, gaitmap and RealWorld alike. A pause of T s then reads the bias to 1 deg / T
+// at best: a 2 s pause to 0.5 deg/s, whatever its noise.
+constexpr double kPauseTurnDeg = 1.0;
 // Median of a chi-square variable with three degrees of freedom.
 constexpr double kChi2Median3 = 2.365974;
-constexpr int kMaxIterations = 30;
-constexpr double kToleranceDegS = 1e-6;
 
 struct RestMeasurement {
   Eigen::Vector3d mean_rate_rad_s;
   double information = 0.0;  // I_w, (rad/s)^-2
+  double duration_s = 0.0;
+  std::size_t pause = 0;     // which run of consecutive rest windows it is in
   std::vector<int> knots;
   std::vector<double> weights;
 };
@@ -56,26 +69,27 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
   }
   if (!windows.empty()) c /= static_cast<double>(windows.size());
 
+  // The spread of |g - mean| is over three axes: per axis, a third of its square.
+  const double noise_rad_s = std::max(classes.rest_noise_rad_s / std::sqrt(3.0), 1e-4 * kDegToRad);
   std::vector<RestMeasurement> rest;
+  std::size_t pause_count = 0;
   for (std::size_t w : classes.rest) {
     RestMeasurement m;
+    if (rest.empty() || classes.rest[rest.size() - 1] + 1 != w) ++pause_count;
+    m.pause = pause_count - 1;
     m.mean_rate_rad_s = classes.features[w].mean_rate_rad_s;
-    // The spread of |g - mean| is over three axes: per axis, a third of its square.
-    const double noise_rad_s =
-        std::max(classes.features[w].spread_rad_s / std::sqrt(3.0), 1e-4 * kDegToRad);
-    const double independent =
-        std::min(static_cast<double>(classes.features[w].steps),
-                 (windows[w].t_end_s - windows[w].t_start_s) / kRestCorrelationTimeS);
+    m.duration_s = windows[w].t_end_s - windows[w].t_start_s;
+    const double independent = std::min(static_cast<double>(classes.features[w].steps),
+                                        m.duration_s / kRestCorrelationTimeS);
     m.information = independent / (noise_rad_s * noise_rad_s);
     bias.Link(windows[w].t_center_s(), m.knots, m.weights);
     rest.push_back(std::move(m));
   }
 
-  // The priors: the random walk between bias knots and the zero mean. They do not change
-  // between iterations.
+  // The priors: the random walk between bias knots and the zero mean.
   // Every term is a scalar times the 3x3 identity (the axes are independent and alike),
-  // so the information is kron(S, I3): S is accumulated, knot by knot, and expanded once
-  // per solve, to the same digits as accumulating the 3x3 blocks.
+  // so the information is kron(S, I3): S is accumulated, knot by knot, and expanded once,
+  // to the same digits as accumulating the 3x3 blocks.
   Eigen::MatrixXd prior_scalar = Eigen::MatrixXd::Zero(knot_count, knot_count);
   const double prior_rad_s = options.bias_prior_deg_s * kDegToRad;
   for (int a = 0; a < knot_count; ++a) {
@@ -104,59 +118,114 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     }
     return full;
   };
-  std::vector<double> robust(rest.size(), 1.0);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
-  Eigen::MatrixXd information = expand(prior_scalar);
-  double variance_factor = 1.0;
-  auto bias_at = [&](const RestMeasurement& m) {
+  auto bias_at = [&](const Eigen::VectorXd& x, const RestMeasurement& m) {
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < m.knots.size(); ++i) b += m.weights[i] * x.segment<3>(3 * m.knots[i]);
+    for (std::size_t i = 0; i < m.knots.size(); ++i) {
+      b += m.weights[i] * x.segment<3>(3 * m.knots[i]);
+    }
     return b;
   };
-  for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
-    Eigen::MatrixXd scalar = prior_scalar;
-    Eigen::VectorXd moment = Eigen::VectorXd::Zero(n);
-    for (std::size_t r = 0; r < rest.size(); ++r) {
-      const RestMeasurement& m = rest[r];
-      const double weight = robust[r] * m.information;
-      for (std::size_t a = 0; a < m.knots.size(); ++a) {
-        moment.segment<3>(3 * m.knots[a]) += weight * m.weights[a] * m.mean_rate_rad_s;
-        for (std::size_t b = 0; b < m.knots.size(); ++b) {
-          scalar(m.knots[a], m.knots[b]) += weight * m.weights[a] * m.weights[b];
-        }
+  Eigen::MatrixXd scalar = prior_scalar;
+  Eigen::VectorXd moment = Eigen::VectorXd::Zero(n);
+  for (const RestMeasurement& m : rest) {
+    for (std::size_t a = 0; a < m.knots.size(); ++a) {
+      moment.segment<3>(3 * m.knots[a]) += m.information * m.weights[a] * m.mean_rate_rad_s;
+      for (std::size_t b = 0; b < m.knots.size(); ++b) {
+        scalar(m.knots[a], m.knots[b]) += m.information * m.weights[a] * m.weights[b];
       }
     }
-    information = expand(scalar);
-    const Eigen::VectorXd previous = x;
-    x = information.ldlt().solve(moment);
-    ++estimate.iterations;
-    // Huber weights on the misfits, standardised by their own robust scale.
-    std::vector<double> z2(rest.size());
-    for (std::size_t r = 0; r < rest.size(); ++r) {
-      z2[r] = (rest[r].mean_rate_rad_s - bias_at(rest[r])).squaredNorm() * rest[r].information;
-    }
-    variance_factor = rest.size() >= 5 ? std::max(1.0, Median(z2) / kChi2Median3) : 1.0;
-    for (std::size_t r = 0; r < rest.size(); ++r) {
-      robust[r] = HuberWeight(std::sqrt(z2[r] / variance_factor), kRestHuberThreshold);
-    }
-    if ((x - previous).cwiseAbs().maxCoeff() < kToleranceDegS * kDegToRad) break;
   }
+  const Eigen::MatrixXd information = expand(scalar);
+  const Eigen::LDLT<Eigen::MatrixXd> factor = information.ldlt();
+  const Eigen::VectorXd x = factor.solve(moment);
+  estimate.iterations = 1;
+
+  // The sigma, three ways, and the largest of them:
+  //  - the model's, scaled by the windows' own scatter (the a-posteriori variance factor,
+  //    a median so that one swaying window does not set it, and at least 1);
+  //  - a sandwich over the pauses: neighbouring rest windows share their sway, so a
+  //    pause, not a window, is the independent unit. With 3 or more pauses only: fewer
+  //    cannot estimate a spread;
+  //  - each pause's net turn (kPauseTurnDeg), which no count of windows averages away
+  //    within a pause: the floor for one or two short pauses.
+  // Each pause's score touches only its own few knots, a contiguous run of them.
+  struct PauseScore {
+    int first_knot = -1;
+    Eigen::VectorXd score;   // 3 per knot from first_knot on
+    Eigen::VectorXd design;  // per knot from first_knot on: d mean / d turn, per axis
+    double duration_s = 0.0;
+  };
+  std::vector<PauseScore> pause_scores(pause_count);
+  std::vector<int> last_knot(pause_count, -1);
+  for (const RestMeasurement& m : rest) {
+    PauseScore& p = pause_scores[m.pause];
+    if (p.first_knot < 0) p.first_knot = m.knots.front();
+    for (int k : m.knots) {
+      p.first_knot = std::min(p.first_knot, k);
+      last_knot[m.pause] = std::max(last_knot[m.pause], k);
+    }
+  }
+  for (std::size_t q = 0; q < pause_count; ++q) {
+    const Eigen::Index knots_in_pause = last_knot[q] - pause_scores[q].first_knot + 1;
+    pause_scores[q].score = Eigen::VectorXd::Zero(3 * knots_in_pause);
+    pause_scores[q].design = Eigen::VectorXd::Zero(knots_in_pause);
+  }
+  std::vector<double> z2(rest.size());
+  for (std::size_t r = 0; r < rest.size(); ++r) {
+    const RestMeasurement& m = rest[r];
+    const Eigen::Vector3d misfit = m.mean_rate_rad_s - bias_at(x, m);
+    z2[r] = misfit.squaredNorm() * m.information;
+    PauseScore& p = pause_scores[m.pause];
+    for (std::size_t a = 0; a < m.knots.size(); ++a) {
+      const Eigen::Index at = m.knots[a] - p.first_knot;
+      p.score.segment<3>(3 * at) += m.information * m.weights[a] * misfit;
+      p.design[at] += m.information * m.weights[a];
+    }
+    p.duration_s += m.duration_s;
+  }
+  const double variance_factor = rest.size() >= 5 ? std::max(1.0, Median(z2) / kChi2Median3) : 1.0;
+  const Eigen::MatrixXd inverse = factor.solve(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::MatrixXd model_covariance = variance_factor * inverse;
+  Eigen::MatrixXd pause_covariance = Eigen::MatrixXd::Zero(n, n);
+  if (pause_count >= 3) {
+    Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(n, n);
+    for (const PauseScore& p : pause_scores) {
+      const Eigen::Index at = 3 * p.first_knot, size = p.score.size();
+      meat.block(at, at, size, size) += p.score * p.score.transpose();
+    }
+    const double pauses = static_cast<double>(pause_count);
+    const double small_sample = pauses / (pauses - 1.0);
+    pause_covariance = small_sample * inverse * meat * inverse;
+  }
+
+  // Each pause's net turn errs its mean by turn / T, the same in all its windows.
+  Eigen::MatrixXd turn_scalar = Eigen::MatrixXd::Zero(knot_count, knot_count);
+  const double turn_rad = kPauseTurnDeg * kDegToRad;
+  for (const PauseScore& p : pause_scores) {
+    const Eigen::Index size = p.design.size();
+    const Eigen::VectorXd scaled = p.design * (turn_rad / p.duration_s);
+    turn_scalar.block(p.first_knot, p.first_knot, size, size) += scaled * scaled.transpose();
+  }
+  const Eigen::MatrixXd turn_covariance = inverse * expand(turn_scalar) * inverse;
 
   for (int j = 0; j < knot_count; ++j) {
     double* block = bias.Block(j);
     for (int d = 0; d < 3; ++d) block[d] = x[3 * j + d];
   }
-  const Eigen::MatrixXd covariance =
-      variance_factor * information.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
   for (int axis = 0; axis < 3; ++axis) {
     Eigen::VectorXd selector = Eigen::VectorXd::Zero(n);
     for (int j = 0; j < knot_count; ++j) selector[3 * j + axis] = c[j];
     estimate.mean_rad_s[axis] = selector.dot(x);
-    const double variance = selector.dot(covariance * selector);
+    const double model_variance = selector.dot(model_covariance * selector);
+    const double variance =
+        std::max({model_variance, selector.dot(pause_covariance * selector),
+                  selector.dot(turn_covariance * selector)});
     estimate.sigma_rad_s[axis] = std::sqrt(std::max(0.0, variance));
     // Rest carries at least 90 % of the information about the mean: the posterior
     // variance is at most a tenth of the prior's.
-    if (!rest.empty() && variance <= 0.1 * prior_rad_s * prior_rad_s) estimate.source[axis] = "rest";
+    if (!rest.empty() && model_variance <= 0.1 * prior_rad_s * prior_rad_s) {
+      estimate.source[axis] = "rest";
+    }
   }
   return estimate;
 }

@@ -6,21 +6,24 @@
 // out 2-9 deg/s wrong. So the STL does not inform the bias at all: the offset is fit
 // at the bias (each window's bound is evaluated at it), but its pull on the bias is cut.
 // The bias comes from:
-//  - rest windows, each weighted by its own measured noise: a window of T seconds with
-//    per-axis noise sigma_w measures the bias to sigma_w^2 tau / T (tau, the correlation
-//    time of sway, kRestCorrelationTimeS), with Huber weights among the rest windows;
+//  - rest windows, every rest second weighted alike (the plain mean rate over the rest:
+//    sway that turns back integrates out over a pause, bias_estimate.cc); a window of T
+//    seconds counts as T / tau samples of the recording's rest noise (tau, the
+//    correlation time of sway, kRestCorrelationTimeS);
 //  - the zero-mean prior on the recording's mean bias (bias_prior_deg_s), and the bias
 //    spline's random walk.
 // These terms do not depend on theta, so the bias is one linear least-squares problem
-// (3 unknowns per bias knot), solved before the offset by iteratively reweighted least
-// squares, with its covariance in closed form.
+// (3 unknowns per bias knot), solved once, before the offset, with its covariance in
+// closed form.
 //
-//   minimise  sum_w rho_w I_w |m_w - b(t_w)|^2 + sum_j |b_{j+1} - b_j|^2 / s_step^2
-//             + |mean_t b(t)|^2 / s_prior^2,     I_w = min(n_w, T_w / tau) / sigma_w^2.
+//   minimise  sum_w I_w |m_w - b(t_w)|^2 + sum_j |b_{j+1} - b_j|^2 / s_step^2
+//             + |mean_t b(t)|^2 / s_prior^2,     I_w = min(n_w, T_w / tau) / sigma^2.
 //
-// The covariance of the mean bias is scaled by the a-posteriori variance factor of the
-// rest windows (at least 1), so real rest, which sways more than white noise, reports
-// the spread it shows.
+// The sigma of the mean bias is the largest of three: the model's, scaled by the rest
+// windows' a-posteriori variance factor (at least 1), so real rest, which sways more than
+// white noise, reports the spread it shows; a sandwich over the pauses (runs of
+// consecutive rest windows), whose windows share their sway; and each pause's net turn,
+// about 1 deg (kPauseTurnDeg), over its length.
 #pragma once
 
 #include <array>
@@ -43,7 +46,7 @@ struct BiasEstimate {
   // Per axis, what decided the mean: "rest" when the rest windows carry at least 90 % of
   // the information about it, else "prior".
   std::array<std::string, 3> source = {"prior", "prior", "prior"};
-  int iterations = 0;
+  int iterations = 0;  // solves: 1 (a linear problem)
 };
 
 BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses& classes,

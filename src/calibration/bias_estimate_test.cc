@@ -2,6 +2,7 @@
 // (src/calibration/bias_estimate.h).
 #include "calibration/bias_estimate.h"
 
+#include <algorithm>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -13,7 +14,8 @@ namespace shankcal::internal {
 namespace {
 
 // `count` one-second windows of 100 samples; the windows in `rest` are rest windows with
-// mean rate `bias` plus `scatter_deg_s` of sway and per-axis noise `noise_deg_s`.
+// mean rate `bias` plus `scatter_deg_s` of sway and per-axis noise `noise_deg_s` (the
+// recording's rest noise too).
 struct Fixture {
   Fixture(std::size_t count, const std::vector<std::size_t>& rest_windows,
           const Eigen::Vector3d& bias_rad_s, double scatter_deg_s, double noise_deg_s,
@@ -37,6 +39,7 @@ struct Fixture {
       classes.features[w].spread_rad_s = std::sqrt(3.0) * noise_deg_s * kDegToRad;
       classes.features[w].steps = segmentation.windows[w].step_count();
     }
+    classes.rest_noise_rad_s = std::sqrt(3.0) * noise_deg_s * kDegToRad;
   }
   Segmentation segmentation;
   WindowClasses classes;
@@ -45,16 +48,23 @@ struct Fixture {
 const Eigen::Vector3d kBias = Eigen::Vector3d(0.3, -0.2, 0.5) * kDegToRad;
 
 TEST(EstimateBias, AFewSecondsOfRestGiveTheBiasWhateverTheWalkingAround) {
-  // 4 rest windows among 3600: the STL of the walking windows plays no part. Each window
-  // counts as 4 independent samples (0.25 s correlation) of its 0.2 deg/s noise, so the
-  // four together measure the bias to 0.2 / sqrt(16) = 0.05 deg/s per axis.
-  const Fixture f(3600, {100, 101, 2000, 2001}, kBias, 0.01, 0.2, testing::SeedFromTestName());
+  // Two pauses of 10 s among an hour of walking: the STL of the walking windows plays no
+  // part. Their 20 windows of 0.2 deg/s noise would measure the bias to 0.02 deg/s, but
+  // each pause may end with the shank turned by its 1 deg: sqrt(2) deg over 20 s is the
+  // sigma, 0.07 deg/s per axis.
+  std::vector<std::size_t> rest;
+  for (std::size_t w = 0; w < 10; ++w) {
+    rest.push_back(100 + w);
+    rest.push_back(2000 + w);
+  }
+  std::sort(rest.begin(), rest.end());
+  const Fixture f(3600, rest, kBias, 0.01, 0.2, testing::SeedFromTestName());
   const BiasEstimate estimate = EstimateBias(f.segmentation, f.classes, CalibrationOptions{});
-  const double expected_sigma = 0.05 * kDegToRad;
+  const double expected_sigma = std::sqrt(2.0) / 20.0 * kDegToRad;
   for (int axis = 0; axis < 3; ++axis) {
     EXPECT_EQ(estimate.source[axis], "rest");
     EXPECT_NEAR(estimate.sigma_rad_s[axis], expected_sigma, 0.1 * expected_sigma);
-    EXPECT_LT(std::abs(estimate.mean_rad_s[axis] - kBias[axis]), 3.0 * expected_sigma);
+    EXPECT_LT(std::abs(estimate.mean_rad_s[axis] - kBias[axis]), 0.02 * kDegToRad);
   }
 }
 
@@ -73,31 +83,71 @@ TEST(EstimateBias, WithoutRestTheMeanIsThePriorsZeroWithThePriorsSigma) {
 }
 
 TEST(EstimateBias, TheSigmaShowsTheRestWindowsScatter) {
-  // Rest that sways by 0.2 deg/s between windows, ten times the floor: the variance
-  // factor scales the sigma to what the windows show, about 0.2 / sqrt(200).
+  // Ten pauses of 20 s whose windows sway by 0.5 deg/s each, independently: the variance
+  // factor scales the sigma to what the windows show, about 0.5 / sqrt(200), above the
+  // pauses' turns (sqrt(10) deg over 200 s).
   std::vector<std::size_t> rest;
-  for (std::size_t w = 0; w < 200; ++w) rest.push_back(10 * w);
-  const Fixture f(2000, rest, kBias, 0.2, 0.2, testing::SeedFromTestName());
+  for (std::size_t p = 0; p < 10; ++p) {
+    for (std::size_t w = 0; w < 20; ++w) rest.push_back(100 * p + w);
+  }
+  const Fixture f(1000, rest, kBias, 0.5, 0.2, testing::SeedFromTestName());
   CalibrationOptions options;
   options.bias_model = BiasModel::kConstant;
   const BiasEstimate estimate = EstimateBias(f.segmentation, f.classes, options);
+  const double expected_sigma = 0.5 / std::sqrt(200.0) * kDegToRad;
   for (int axis = 0; axis < 3; ++axis) {
-    EXPECT_GT(estimate.sigma_rad_s[axis], 0.5 * 0.2 / std::sqrt(200.0) * kDegToRad);
-    EXPECT_LT(estimate.sigma_rad_s[axis], 2.0 * 0.2 / std::sqrt(200.0) * kDegToRad);
+    EXPECT_GT(estimate.sigma_rad_s[axis], 0.5 * expected_sigma);
+    EXPECT_LT(estimate.sigma_rad_s[axis], 2.0 * expected_sigma);
     EXPECT_LT(std::abs(estimate.mean_rad_s[axis] - kBias[axis]), 4.0 * estimate.sigma_rad_s[axis]);
   }
 }
 
-TEST(EstimateBias, AMisreadRestWindowPullsLittle) {
-  // 20 rest windows, one of which is slow motion read as rest (3 deg/s off).
+TEST(EstimateBias, SwayThatTurnsBackLeavesThePlainMeanOverThePauseAtTheBias) {
+  // One 20 s pause in which the shank turns slowly and steadily by 2 deg (10 quiet
+  // windows at +0.2 deg/s) and back again (10 swaying windows at -0.2 deg/s, three times
+  // the spread): its rates integrate to the bias. Weighting the windows by their own
+  // spread would favour the quiet half and read 0.16 deg/s too much.
   std::vector<std::size_t> rest;
-  for (std::size_t w = 0; w < 20; ++w) rest.push_back(50 * w);
-  Fixture f(1000, rest, kBias, 0.01, 0.2, testing::SeedFromTestName());
-  f.classes.features[rest[7]].mean_rate_rad_s += Eigen::Vector3d(3.0, 0.0, 0.0) * kDegToRad;
+  for (std::size_t w = 100; w < 120; ++w) rest.push_back(w);
+  Fixture f(1000, rest, kBias, 0.0, 0.2, testing::SeedFromTestName());
+  for (std::size_t i = 0; i < rest.size(); ++i) {
+    const bool turning_back = i >= 10;
+    f.classes.features[rest[i]].mean_rate_rad_s +=
+        Eigen::Vector3d((turning_back ? -0.2 : 0.2) * kDegToRad, 0.0, 0.0);
+    f.classes.features[rest[i]].spread_rad_s *= turning_back ? 3.0 : 1.0;
+  }
   CalibrationOptions options;
   options.bias_model = BiasModel::kConstant;
   const BiasEstimate estimate = EstimateBias(f.segmentation, f.classes, options);
-  EXPECT_LT(std::abs(estimate.mean_rad_s.x() - kBias.x()), 0.05 * kDegToRad);
+  EXPECT_NEAR(estimate.mean_rad_s.x(), kBias.x(), 0.002 * kDegToRad);
+}
+
+TEST(EstimateBias, ThePausesNotTheWindowsSetTheSigmaWhenTheirMeansDisagree) {
+  // Eight pauses of 10 windows each. Within a pause the windows agree to 0.01 deg/s, but
+  // each pause's mean is off the bias by its own 0.3 deg/s (sway that leaves the shank
+  // turned): the sigma is that of 8 samples, about 0.3 / sqrt(8), not of 80 windows.
+  std::vector<std::size_t> rest;
+  for (std::size_t p = 0; p < 8; ++p) {
+    for (std::size_t w = 0; w < 10; ++w) rest.push_back(100 * p + w);
+  }
+  Fixture f(800, rest, kBias, 0.01, 0.2, testing::SeedFromTestName());
+  std::mt19937_64 rng(testing::SeedFromTestName() + 1);
+  std::normal_distribution<double> pause_offset(0.0, 0.3 * kDegToRad);
+  for (std::size_t p = 0; p < 8; ++p) {
+    const Eigen::Vector3d offset(pause_offset(rng), pause_offset(rng), pause_offset(rng));
+    for (std::size_t w = 0; w < 10; ++w) {
+      f.classes.features[rest[10 * p + w]].mean_rate_rad_s += offset;
+    }
+  }
+  CalibrationOptions options;
+  options.bias_model = BiasModel::kConstant;
+  const BiasEstimate estimate = EstimateBias(f.segmentation, f.classes, options);
+  const double expected_sigma = 0.3 / std::sqrt(8.0) * kDegToRad;
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_GT(estimate.sigma_rad_s[axis], 0.6 * expected_sigma);
+    EXPECT_LT(estimate.sigma_rad_s[axis], 2.0 * expected_sigma);
+    EXPECT_LT(std::abs(estimate.mean_rad_s[axis] - kBias[axis]), 4.0 * estimate.sigma_rad_s[axis]);
+  }
 }
 
 }  // namespace

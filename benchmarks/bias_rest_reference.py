@@ -1,0 +1,138 @@
+#!/usr/bin/python3
+"""How firm the still-window reference of the bias is, and how far a pause's shank turns.
+
+usage: bias_rest_reference.py SHANKCAL [--realdata DIR] [--out TABLE.md]
+
+Issue 11's first target compares the JSON `bias_rad_s` with the mean rate of the
+recording's still windows. That mean depends on which windows count as still, because
+still windows sway: so, per recording (mapped onto the sensor frame S as in
+realdata_benchmark.py), this prints
+
+ - the calibrated bias's error, largest axis (deg/s), against the still-window mean for
+   four per-axis std thresholds of a still 1 s cell (0.75, 1.0, 1.5 and 2.0 deg/s; mean
+   rate below 5 deg/s; realdata_benchmark.py uses 1.5), and how far each of these
+   references lies from the 1.5 one;
+ - the JSON `bias_sigma_rad_s` (largest axis);
+ - the net turn of the shank across each still pause of 2 s or more (runs of still cells
+   at 1.5 deg/s): the angle between the accelerometer's mean in the pause's first and
+   last cell (recordings with ax, ay, az), in degrees. It bounds how well a pause of T s
+   can give the bias (turn / T), whatever its noise (src/calibration/bias_estimate.cc,
+   kPauseTurnDeg).
+
+Needs numpy (Debian: /usr/bin/python3 with python3-numpy).
+"""
+import argparse
+import math
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import realdata_benchmark as rb  # noqa: E402
+
+THRESHOLDS_DEG_S = (0.75, 1.0, 1.5, 2.0)
+REFERENCE_THRESHOLD_DEG_S = 1.5
+MIN_PAUSE_CELLS = 2
+
+
+def still_mean(rec, std_deg_s):
+    """(cell ids, cell of each sample, mean rate in rad/s or None) at this threshold."""
+    kept = rb.STILL_STD_DEG_S
+    rb.STILL_STD_DEG_S = std_deg_s
+    try:
+        return rb.still_cells(rec)
+    finally:
+        rb.STILL_STD_DEG_S = kept
+
+
+def pause_turns_deg(rec):
+    """Net turn across each run of >= MIN_PAUSE_CELLS still cells, from the accelerometer."""
+    if rec.a is None:
+        return []
+    ids, cells, _ = still_mean(rec, REFERENCE_THRESHOLD_DEG_S)
+    if len(ids) == 0:
+        return []
+    runs, start = [], ids[0]
+    for prev, cell in zip(ids[:-1], ids[1:]):
+        if cell != prev + 1:
+            runs.append((start, prev))
+            start = cell
+    runs.append((start, ids[-1]))
+    turns = []
+    for first, last in runs:
+        if last - first + 1 < MIN_PAUSE_CELLS:
+            continue
+        a0, a1 = rec.a[cells == first].mean(0), rec.a[cells == last].mean(0)
+        cos = a0 @ a1 / (np.linalg.norm(a0) * np.linalg.norm(a1))
+        turns.append(math.degrees(math.acos(min(1.0, max(-1.0, cos)))))
+    return turns
+
+
+def main(argv):
+    repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("shankcal", help="the shankcal binary to measure")
+    p.add_argument("--realdata", default=os.path.join(repo, "..", "shared", "realdata"))
+    p.add_argument("--out", help="also write the Markdown table here")
+    args = p.parse_args(argv)
+    exe = os.path.abspath(args.shankcal)
+
+    head = ["recording"] + [f"err vs {s} (ref - 1.5 ref)" for s in THRESHOLDS_DEG_S] + [
+        "sigma", "pause turns (deg)"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    met = {s: [0, 0] for s in THRESHOLDS_DEG_S}
+    all_turns = []
+    for f in sorted(os.listdir(args.realdata)):
+        if not f.endswith(".csv") or f.endswith(".labels.csv"):
+            continue
+        kind_row = next(((ax, k) for pre, ax, k in rb.RECORDING_KINDS if f.startswith(pre)), None)
+        if kind_row is None:
+            continue
+        rec = rb.load_recording(os.path.join(args.realdata, f), kind_row[1], kind_row[0])
+        refs = {s: still_mean(rec, s)[2] for s in THRESHOLDS_DEG_S}
+        if refs[REFERENCE_THRESHOLD_DEG_S] is None:
+            continue
+        turns = pause_turns_deg(rec)
+        all_turns += turns
+        with tempfile.TemporaryDirectory(prefix="shankcal-rest-") as d:
+            try:
+                cal = rb.Shankcal(exe, d).calibrate(rec, "full")
+            except rb.Failure as e:
+                lines.append(f"| {rec.name} | {e} |")
+                continue
+        bias = np.array(cal.json["bias_rad_s"])
+        sigma = np.array(cal.json["bias_sigma_rad_s"])
+        cells = []
+        for s in THRESHOLDS_DEG_S:
+            ref = refs[s]
+            if ref is None:
+                cells.append("n/a")
+                continue
+            err = np.degrees(np.abs(bias - ref)).max()
+            apart = np.degrees(np.abs(ref - refs[REFERENCE_THRESHOLD_DEG_S])).max()
+            met[s][0] += err <= 0.05
+            met[s][1] += 1
+            cells.append(f"{err:.3f} ({apart:.3f})")
+        lines.append(f"| {rec.name} | " + " | ".join(cells) +
+                     f" | {np.degrees(sigma).max():.3f} | " +
+                     (" ".join(f"{x:.2f}" for x in turns) or "-") + " |")
+    lines.append("")
+    lines.append("Within 0.05 deg/s of the still-window mean: " + "; ".join(
+        f"{m}/{n} at {s} deg/s" for s, (m, n) in met.items()) + ".")
+    if all_turns:
+        t = np.array(all_turns)
+        lines.append(f"Net turn across {len(t)} still pauses of {MIN_PAUSE_CELLS} s or more: "
+                     f"median {np.median(t):.2f} deg, RMS {np.sqrt(np.mean(t ** 2)):.2f} deg, "
+                     f"largest {t.max():.2f} deg.")
+    text = "\n".join(lines) + "\n"
+    sys.stdout.write(text)
+    if args.out:
+        with open(args.out, "w") as f:
+            f.write(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
