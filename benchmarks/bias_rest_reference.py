@@ -126,11 +126,7 @@ def main(argv):
         lines.append(f"Net turn across {len(t)} still pauses of {MIN_PAUSE_CELLS} s or more: "
                      f"median {np.median(t):.2f} deg, RMS {np.sqrt(np.mean(t ** 2)):.2f} deg, "
                      f"largest {t.max():.2f} deg.")
-    text = "\n".join(lines) + "\n"
-    sys.stdout.write(text)
-    if args.out:
-        with open(args.out, "w") as f:
-            f.write(text)
+    rb.emit("\n".join(lines) + "\n", args.out)
     return 0
 
 

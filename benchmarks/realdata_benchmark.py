@@ -608,6 +608,14 @@ def summary(rows):
     return "\n".join(lines)
 
 
+def emit(text, out_path):
+    """Prints the tables, and writes them to out_path too when it is given."""
+    sys.stdout.write(text)
+    if out_path:
+        with open(out_path, "w") as f:
+            f.write(text)
+
+
 def main(argv):
     repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -665,11 +673,7 @@ def main(argv):
         out += ["", "Skipped: " + "; ".join(f"`{f}` ({why})" for f, why in skipped) + "."]
     out += ["", f"{len(rows)} recordings, {runs} shankcal runs ({run_s:.0f} s), "
             f"{time.monotonic() - start:.0f} s in all."]
-    text = "\n".join(out) + "\n"
-    sys.stdout.write(text)
-    if args.out:
-        with open(args.out, "w") as f:
-            f.write(text)
+    emit("\n".join(out) + "\n", args.out)
     return 0
 
 
