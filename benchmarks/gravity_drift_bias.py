@@ -1,7 +1,8 @@
 """Can the accelerometer measure the gyro bias in motion on a shank? A measurement, not a
 part of shankcal: it decided that `calibrate` does not take the bias from gravity in motion.
 
-usage: gravity_drift_bias.py SHANKCAL [--realdata DIR] [--span 8] [--only NAME ...]
+usage: gravity_drift_bias.py SHANKCAL [--realdata DIR] [--span 8 | --mid-stance DEG_S]
+                             [--only NAME ...]
 
 The idea (issue 11, item 1; VQF's motion bias estimation works on the same principle):
 integrate the gyro, minus a bias b, into an orientation chain, and use gravity as the
@@ -26,7 +27,19 @@ error would halve: the real chain drifts by more than any constant bias explains
 scale and g-sensitivity, the integration of 40 Hz swings; trapezoidal rates with a coning
 term changed nothing). RealWorld's irregular timing leaves no span pairs. That is worse
 than the zero-mean prior's error on these recordings (z: 0.01-0.29 deg/s on NCSU), so
-shankcal does not use it. Prints one line per recording. Needs numpy.
+shankcal does not use it.
+
+--mid-stance DEG_S takes gravity at quasi-static instants instead of span means, as issue 11
+suggests: each local minimum of |w| over +-0.3 s below DEG_S whose specific force (5
+samples) is within 15 % of 1 g, paired with the next such instant up to 2.5 s later. At
+stop 26, at 25 deg/s: the simulated straight walk's pair misfits are 4.3 and 3.2 deg (gait
+models a and b; 0.45-0.53 with 8 s spans), its x error -0.05 and 0.75 deg/s; on the real
+recordings with the rest cut out the misfits are 2.8-7.3 deg on NCSU (90-190 pairs) and
+0.6-11.8 on HuGaDB, the x error 0.1-2.9 deg/s on NCSU and 0.2-5.5 on HuGaDB. At 60 deg/s
+(580-1010 pairs on NCSU) the NCSU misfits are 5.5-14.9 deg and the x error up to 11 deg/s.
+Worse than the spans, and than the prior: a shank at mid-stance turns over the ankle, so
+its specific force is not gravity alone, even in the simulator.
+Prints one line per recording. Needs numpy.
 """
 import argparse
 import math
@@ -123,17 +136,62 @@ def estimate(t, gyro_rad_s, accel_m_s2, gravity_m_s2, span_s, iterations=3, hube
             jacobian.append(r_ij @ skew(gj) @ a_ij)
         if len(misfit) < 2:
             return None
-        r, jac = np.array(misfit), np.array(jacobian)
-        weights = np.ones(len(r))
-        for _ in range(10):
-            information = np.einsum("n,nji,njk->ik", weights, jac, jac) + 1e-9 * np.eye(3)
-            step = np.linalg.solve(information, np.einsum("n,nji,nj->i", weights, jac, r))
-            norm = np.linalg.norm(r - np.einsum("nij,j->ni", jac, step), axis=1)
-            scale = np.median(norm) / 1.1774  # the median of a 2-D Rayleigh variable
-            weights = np.minimum(1.0, huber * scale / np.maximum(norm, 1e-12))
+        step, information, scale, pairs = solve_huber(np.array(misfit), np.array(jacobian), huber)
         bias = bias + step
     sigma = np.sqrt(np.diag(np.linalg.inv(information))) * scale
-    return bias, sigma, len(r), scale
+    return bias, sigma, pairs, scale
+
+
+def quasi_static_instants(t, gyro_rad_s, accel_m_s2, gravity_m_s2, max_rate_deg_s,
+                          half_s=0.3, tolerance=0.15):
+    """(sample, specific force) at each local minimum of |w| over +-half_s below
+    max_rate_deg_s, whose 5-sample mean specific force is within `tolerance` of 1 g."""
+    rate = np.linalg.norm(gyro_rad_s, axis=1)
+    half = max(1, int(round(half_s / np.median(np.diff(t)))))
+    padded = np.pad(rate, (half, half), constant_values=np.inf)
+    neighbourhood = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1).min(1)
+    found = []
+    for k in np.flatnonzero((rate <= neighbourhood) & (rate < math.radians(max_rate_deg_s))):
+        force = accel_m_s2[max(0, k - 2):k + 3].mean(0)
+        if abs(np.linalg.norm(force) - gravity_m_s2) < tolerance * gravity_m_s2:
+            found.append((k, force))
+    return found
+
+
+def estimate_mid_stance(t, gyro_rad_s, accel_m_s2, gravity_m_s2, max_rate_deg_s,
+                        max_pair_s=2.5, iterations=3, huber=2.5):
+    """As estimate(), with gravity from consecutive quasi-static instants."""
+    bias = np.zeros(3)
+    found = quasi_static_instants(t, gyro_rad_s, accel_m_s2, gravity_m_s2, max_rate_deg_s)
+    for _ in range(iterations):
+        chain_from_sample, running, chain = integrate(t, gyro_rad_s, bias)
+        misfit, jacobian = [], []
+        for (i, fi), (j, fj) in zip(found[:-1], found[1:]):
+            if chain[i] != chain[j] or t[j] - t[i] > max_pair_s:
+                continue
+            gi, gj = fi / np.linalg.norm(fi), fj / np.linalg.norm(fj)
+            r_ij = chain_from_sample[i].T @ chain_from_sample[j]
+            misfit.append(gi - r_ij @ gj)
+            jacobian.append(r_ij @ skew(gj) @ chain_from_sample[j].T @ (running[j] - running[i]))
+        if len(misfit) < 5:
+            return None
+        step, information, scale, pairs = solve_huber(np.array(misfit), np.array(jacobian), huber)
+        bias = bias + step
+    sigma = np.sqrt(np.diag(np.linalg.inv(information))) * scale
+    return bias, sigma, pairs, scale
+
+
+def solve_huber(r, jac, huber):
+    """The Huber-weighted least-squares step of the pairs: (step, information, misfit
+    scale, pairs)."""
+    weights = np.ones(len(r))
+    for _ in range(10):
+        information = np.einsum("n,nji,njk->ik", weights, jac, jac) + 1e-9 * np.eye(3)
+        step = np.linalg.solve(information, np.einsum("n,nji,nj->i", weights, jac, r))
+        norm = np.linalg.norm(r - np.einsum("nij,j->ni", jac, step), axis=1)
+        scale = np.median(norm) / 1.1774  # the median of a 2-D Rayleigh variable
+        weights = np.minimum(1.0, huber * scale / np.maximum(norm, 1e-12))
+    return step, information, scale, len(r)
 
 
 def report(name, reference_rad_s, result):
@@ -154,8 +212,15 @@ def main(argv):
     here = os.path.dirname(os.path.abspath(__file__))
     parser.add_argument("--realdata", default=os.path.join(here, "..", "..", "shared", "realdata"))
     parser.add_argument("--span", type=float, default=8.0, help="span length, s")
+    parser.add_argument("--mid-stance", type=float, metavar="DEG_S",
+                        help="gravity at quasi-static instants below this rate, not span means")
     parser.add_argument("--only", nargs="*")
     args = parser.parse_args(argv)
+
+    def measure(t, gyro, accel, gravity):
+        if args.mid_stance is not None:
+            return estimate_mid_stance(t, gyro, accel, gravity, args.mid_stance)
+        return estimate(t, gyro, accel, gravity, args.span)
 
     with tempfile.TemporaryDirectory() as tmp:
         for model in ("a", "b"):
@@ -167,8 +232,8 @@ def main(argv):
             d = np.genfromtxt(rec_path, delimiter=",", names=True)
             truth = np.genfromtxt(truth_path, delimiter=",", names=True)
             reference = np.array([truth["bx"].mean(), truth["by"].mean(), truth["bz"].mean()])
-            result = estimate(d["t"], np.stack([d["gx"], d["gy"], d["gz"]], 1),
-                              np.stack([d["ax"], d["ay"], d["az"]], 1), 9.81, args.span)
+            result = measure(d["t"], np.stack([d["gx"], d["gy"], d["gz"]], 1),
+                             np.stack([d["ax"], d["ay"], d["az"]], 1), 9.81)
             report(f"simulated straight walk, gait model {model}", reference, result)
 
     for path in sorted(os.listdir(args.realdata)):
@@ -189,7 +254,7 @@ def main(argv):
         gravity = float(np.median(np.linalg.norm(rec.a[np.isin(cells, still_ids)], axis=1)))
         keep = ~near
         report(rec.name, reference,
-               estimate(rec.t[keep], rec.g[keep], rec.a[keep], gravity, args.span))
+               measure(rec.t[keep], rec.g[keep], rec.a[keep], gravity))
 
 
 if __name__ == "__main__":
