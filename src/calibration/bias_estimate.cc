@@ -184,42 +184,34 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     p.duration_s += m.duration_s;
   }
   const double variance_factor = rest.size() >= 5 ? std::max(1.0, Median(z2) / kChi2Median3) : 1.0;
-  const Eigen::MatrixXd inverse = factor.solve(Eigen::MatrixXd::Identity(n, n));
-  const Eigen::MatrixXd model_covariance = variance_factor * inverse;
-  Eigen::MatrixXd pause_covariance = Eigen::MatrixXd::Zero(n, n);
-  if (pause_count >= 3) {
-    Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(n, n);
-    for (const PauseScore& p : pause_scores) {
-      const Eigen::Index at = 3 * p.first_knot, size = p.score.size();
-      meat.block(at, at, size, size) += p.score * p.score.transpose();
-    }
-    const double pauses = static_cast<double>(pause_count);
-    const double small_sample = pauses / (pauses - 1.0);
-    pause_covariance = small_sample * inverse * meat * inverse;
-  }
-
-  // Each pause's net turn errs its mean by turn / T, the same in all its windows.
-  Eigen::MatrixXd turn_scalar = Eigen::MatrixXd::Zero(knot_count, knot_count);
+  const double pauses = static_cast<double>(pause_count);
+  const double small_sample = pause_count >= 3 ? pauses / (pauses - 1.0) : 0.0;
   const double turn_rad = kPauseTurnDeg * kDegToRad;
-  for (const PauseScore& p : pause_scores) {
-    const Eigen::Index size = p.design.size();
-    const Eigen::VectorXd scaled = p.design * (turn_rad / p.duration_s);
-    turn_scalar.block(p.first_knot, p.first_knot, size, size) += scaled * scaled.transpose();
-  }
-  const Eigen::MatrixXd turn_covariance = inverse * expand(turn_scalar) * inverse;
 
   for (int j = 0; j < knot_count; ++j) {
     double* block = bias.Block(j);
     for (int d = 0; d < 3; ++d) block[d] = x[3 * j + d];
   }
+  // Only the mean's variances are wanted: each is a quadratic form in the information's
+  // inverse applied to its selector (v = H^-1 c), so no inverse is formed.
   for (int axis = 0; axis < 3; ++axis) {
     Eigen::VectorXd selector = Eigen::VectorXd::Zero(n);
     for (int j = 0; j < knot_count; ++j) selector[3 * j + axis] = c[j];
     estimate.mean_rad_s[axis] = selector.dot(x);
-    const double model_variance = selector.dot(model_covariance * selector);
-    const double variance =
-        std::max({model_variance, selector.dot(pause_covariance * selector),
-                  selector.dot(turn_covariance * selector)});
+    const Eigen::VectorXd v = factor.solve(selector);
+    const double model_variance = variance_factor * selector.dot(v);
+    double pause_variance = 0.0, turn_variance = 0.0;
+    for (const PauseScore& p : pause_scores) {
+      const double score = v.segment(3 * p.first_knot, p.score.size()).dot(p.score);
+      pause_variance += small_sample * score * score;
+      double turn = 0.0;
+      for (Eigen::Index k = 0; k < p.design.size(); ++k) {
+        turn += v[3 * (p.first_knot + k) + axis] * p.design[k];
+      }
+      turn *= turn_rad / p.duration_s;
+      turn_variance += turn * turn;
+    }
+    const double variance = std::max({model_variance, pause_variance, turn_variance});
     estimate.sigma_rad_s[axis] = std::sqrt(std::max(0.0, variance));
     // Rest carries at least 90 % of the information about the mean: the posterior
     // variance is at most a tenth of the prior's.
