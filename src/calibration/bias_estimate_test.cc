@@ -150,5 +150,38 @@ TEST(EstimateBias, ThePausesNotTheWindowsSetTheSigmaWhenTheirMeansDisagree) {
   }
 }
 
+TEST(EstimateBias, TheSplineFollowsABiasThatDriftsThroughTheDaysPauses) {
+  // Twelve pauses of 20 s, one an hour, on a bias that drifts by 0.2 deg/s over the
+  // 12 h on x: the hourly spline reads each pause's own bias, and its mean is the
+  // day's mean bias, within the sigma it reports.
+  const std::size_t hours = 12;
+  std::vector<std::size_t> rest;
+  for (std::size_t h = 0; h < hours; ++h) {
+    for (std::size_t w = 0; w < 20; ++w) rest.push_back(3600 * h + 1800 + w);
+  }
+  Fixture f(3600 * hours, rest, kBias, 0.01, 0.2, testing::SeedFromTestName());
+  const double drift_rad_s_per_s = 0.2 / (3600.0 * hours) * kDegToRad;
+  const double middle_s = 1800.0 * hours;
+  for (std::size_t w : rest) {
+    f.classes.features[w].mean_rate_rad_s.x() +=
+        drift_rad_s_per_s * (f.segmentation.windows[w].t_center_s() - middle_s);
+  }
+  const BiasEstimate estimate = EstimateBias(f.segmentation, f.classes, CalibrationOptions{});
+  std::vector<int> knots;
+  std::vector<double> weights;
+  for (std::size_t h = 0; h < hours; ++h) {
+    const double t_s = 3600.0 * static_cast<double>(h) + 1810.0;
+    estimate.bias.Link(t_s, knots, weights);
+    const double expected_x = kBias.x() + drift_rad_s_per_s * (t_s - middle_s);
+    EXPECT_NEAR(estimate.bias.At(knots, weights).x(), expected_x, 0.01 * kDegToRad) << h;
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_EQ(estimate.source[axis], "rest");
+    EXPECT_LT(std::abs(estimate.mean_rad_s[axis] - kBias[axis]), 3.0 * estimate.sigma_rad_s[axis]);
+    // 12 pauses of 20 s: their turns give the floor, sqrt(12) deg over 240 s.
+    EXPECT_GT(estimate.sigma_rad_s[axis], 0.9 * std::sqrt(12.0) / 240.0 * kDegToRad);
+  }
+}
+
 }  // namespace
 }  // namespace shankcal::internal
