@@ -31,9 +31,10 @@ namespace {
 // (benchmarks/README.md, "The bias with rest as the plain mean over the rest").
 constexpr double kRestCorrelationTimeS = 0.25;
 // The net turn of the shank between a pause's ends, per axis, 1-sigma: the accelerometer's
-// gravity direction moves by 0.34 deg (median) and 1.4 deg (RMS) between the first and
-// the last second of the 49 still pauses of 2 s or more in the shared recordings, NCSU,
-// HuGaDB, gaitmap and RealWorld alike. A pause of T s then reads the bias to 1 deg / T
+// gravity direction turns by 0.34 deg (median) and 1.37 deg (RMS, an angle over two axes,
+// so about 1 deg on each) between the first and the last second of the 49 still pauses
+// of 2 s or more in the shared recordings, NCSU, HuGaDB, gaitmap and RealWorld alike
+// (benchmarks/bias_rest_reference.py). A pause of T s then reads the bias to 1 deg / T
 // at best: a 2 s pause to 0.5 deg/s, whatever its noise.
 constexpr double kPauseTurnDeg = 1.0;
 // Median of a chi-square variable with three degrees of freedom.
