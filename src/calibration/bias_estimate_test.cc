@@ -47,6 +47,16 @@ struct Fixture {
 
 const Eigen::Vector3d kBias = Eigen::Vector3d(0.3, -0.2, 0.5) * kDegToRad;
 
+// Per axis: the sigma between lower_fraction and twice expected_sigma, and the mean
+// within 4 of it from the bias.
+void ExpectSigmaNear(const BiasEstimate& estimate, double expected_sigma, double lower_fraction) {
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_GT(estimate.sigma_rad_s[axis], lower_fraction * expected_sigma);
+    EXPECT_LT(estimate.sigma_rad_s[axis], 2.0 * expected_sigma);
+    EXPECT_LT(std::abs(estimate.mean_rad_s[axis] - kBias[axis]), 4.0 * estimate.sigma_rad_s[axis]);
+  }
+}
+
 TEST(EstimateBias, AFewSecondsOfRestGiveTheBiasWhateverTheWalkingAround) {
   // Two pauses of 10 s among an hour of walking: the STL of the walking windows plays no
   // part. Their 20 windows of 0.2 deg/s noise would measure the bias to 0.02 deg/s, but
@@ -94,12 +104,7 @@ TEST(EstimateBias, TheSigmaShowsTheRestWindowsScatter) {
   CalibrationOptions options;
   options.bias_model = BiasModel::kConstant;
   const BiasEstimate estimate = EstimateBias(f.segmentation, f.classes, options);
-  const double expected_sigma = 0.5 / std::sqrt(200.0) * kDegToRad;
-  for (int axis = 0; axis < 3; ++axis) {
-    EXPECT_GT(estimate.sigma_rad_s[axis], 0.5 * expected_sigma);
-    EXPECT_LT(estimate.sigma_rad_s[axis], 2.0 * expected_sigma);
-    EXPECT_LT(std::abs(estimate.mean_rad_s[axis] - kBias[axis]), 4.0 * estimate.sigma_rad_s[axis]);
-  }
+  ExpectSigmaNear(estimate, 0.5 / std::sqrt(200.0) * kDegToRad, 0.5);
 }
 
 TEST(EstimateBias, SwayThatTurnsBackLeavesThePlainMeanOverThePauseAtTheBias) {
@@ -142,12 +147,7 @@ TEST(EstimateBias, ThePausesNotTheWindowsSetTheSigmaWhenTheirMeansDisagree) {
   CalibrationOptions options;
   options.bias_model = BiasModel::kConstant;
   const BiasEstimate estimate = EstimateBias(f.segmentation, f.classes, options);
-  const double expected_sigma = 0.3 / std::sqrt(8.0) * kDegToRad;
-  for (int axis = 0; axis < 3; ++axis) {
-    EXPECT_GT(estimate.sigma_rad_s[axis], 0.6 * expected_sigma);
-    EXPECT_LT(estimate.sigma_rad_s[axis], 2.0 * expected_sigma);
-    EXPECT_LT(std::abs(estimate.mean_rad_s[axis] - kBias[axis]), 4.0 * estimate.sigma_rad_s[axis]);
-  }
+  ExpectSigmaNear(estimate, 0.3 / std::sqrt(8.0) * kDegToRad, 0.6);
 }
 
 TEST(EstimateBias, TheSplineFollowsABiasThatDriftsThroughTheDaysPauses) {
