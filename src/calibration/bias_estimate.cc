@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -139,7 +140,6 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
   const Eigen::MatrixXd information = expand(scalar);
   const Eigen::LDLT<Eigen::MatrixXd> factor = information.ldlt();
   const Eigen::VectorXd x = factor.solve(moment);
-  estimate.iterations = 1;
 
   // The sigma, three ways, and the largest of them:
   //  - the model's, scaled by the windows' own scatter (the a-posteriori variance factor,
@@ -151,25 +151,24 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
   //    within a pause: the floor for one or two short pauses.
   // Each pause's score touches only its own few knots, a contiguous run of them.
   struct PauseScore {
-    int first_knot = -1;
+    int first_knot = std::numeric_limits<int>::max();
+    int last_knot = -1;
     Eigen::VectorXd score;   // 3 per knot from first_knot on
     Eigen::VectorXd design;  // per knot from first_knot on: d mean / d turn, per axis
     double duration_s = 0.0;
   };
   std::vector<PauseScore> pause_scores(pause_count);
-  std::vector<int> last_knot(pause_count, -1);
   for (const RestMeasurement& m : rest) {
     PauseScore& p = pause_scores[m.pause];
-    if (p.first_knot < 0) p.first_knot = m.knots.front();
     for (int k : m.knots) {
       p.first_knot = std::min(p.first_knot, k);
-      last_knot[m.pause] = std::max(last_knot[m.pause], k);
+      p.last_knot = std::max(p.last_knot, k);
     }
   }
-  for (std::size_t q = 0; q < pause_count; ++q) {
-    const Eigen::Index knots_in_pause = last_knot[q] - pause_scores[q].first_knot + 1;
-    pause_scores[q].score = Eigen::VectorXd::Zero(3 * knots_in_pause);
-    pause_scores[q].design = Eigen::VectorXd::Zero(knots_in_pause);
+  for (PauseScore& p : pause_scores) {
+    const Eigen::Index knots_in_pause = p.last_knot - p.first_knot + 1;
+    p.score = Eigen::VectorXd::Zero(3 * knots_in_pause);
+    p.design = Eigen::VectorXd::Zero(knots_in_pause);
   }
   std::vector<double> z2(rest.size());
   for (std::size_t r = 0; r < rest.size(); ++r) {

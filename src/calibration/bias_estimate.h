@@ -46,7 +46,6 @@ struct BiasEstimate {
   // Per axis, what decided the mean: "rest" when the rest windows carry at least 90 % of
   // the information about it, else "prior".
   std::array<std::string, 3> source = {"prior", "prior", "prior"};
-  int iterations = 0;  // solves: 1 (a linear problem)
 };
 
 BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses& classes,
