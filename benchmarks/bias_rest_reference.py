@@ -37,32 +37,17 @@ REFERENCE_THRESHOLD_DEG_S = 1.5
 MIN_PAUSE_CELLS = 2
 
 
-def still_mean(rec, std_deg_s):
-    """(cell ids, cell of each sample, mean rate in rad/s or None) at this threshold."""
-    kept = rb.STILL_STD_DEG_S
-    rb.STILL_STD_DEG_S = std_deg_s
-    try:
-        return rb.still_cells(rec)
-    finally:
-        rb.STILL_STD_DEG_S = kept
-
-
 def pause_turns_deg(rec):
     """Net turn across each run of >= MIN_PAUSE_CELLS still cells, from the accelerometer."""
     if rec.a is None:
         return []
-    ids, cells, _ = still_mean(rec, REFERENCE_THRESHOLD_DEG_S)
+    ids, cells, _ = rb.still_cells(rec, REFERENCE_THRESHOLD_DEG_S)
     if len(ids) == 0:
         return []
-    runs, start = [], ids[0]
-    for prev, cell in zip(ids[:-1], ids[1:]):
-        if cell != prev + 1:
-            runs.append((start, prev))
-            start = cell
-    runs.append((start, ids[-1]))
     turns = []
-    for first, last in runs:
-        if last - first + 1 < MIN_PAUSE_CELLS:
+    for first, end in zip(*rb.still_runs(ids)):
+        last = end - 1
+        if end - first < MIN_PAUSE_CELLS:
             continue
         a0, a1 = rec.a[cells == first].mean(0), rec.a[cells == last].mean(0)
         cos = a0 @ a1 / (np.linalg.norm(a0) * np.linalg.norm(a1))
@@ -91,7 +76,7 @@ def main(argv):
         if kind_row is None:
             continue
         rec = rb.load_recording(os.path.join(args.realdata, f), kind_row[1], kind_row[0])
-        refs = {s: still_mean(rec, s)[2] for s in THRESHOLDS_DEG_S}
+        refs = {s: rb.still_cells(rec, s)[2] for s in THRESHOLDS_DEG_S}
         if refs[REFERENCE_THRESHOLD_DEG_S] is None:
             continue
         turns = pause_turns_deg(rec)

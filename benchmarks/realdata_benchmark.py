@@ -168,10 +168,10 @@ def cell_index(t, t0):
     return np.floor(t - t0 + 1e-9).astype(int)
 
 
-def still_cells(rec):
-    """Still 1 s cells: every gyro axis std < 1.5 deg/s, mean rate norm < 5 deg/s, and
-    enough samples (>= 5 and half a window). Returns (sorted cell ids, cell of each sample,
-    reference bias in rad/s or None)."""
+def still_cells(rec, std_deg_s=STILL_STD_DEG_S):
+    """Still 1 s cells: every gyro axis std < std_deg_s (1.5 deg/s), mean rate norm < 5
+    deg/s, and enough samples (>= 5 and half a window). Returns (sorted cell ids, cell of
+    each sample, reference bias in rad/s or None)."""
     cells = cell_index(rec.t, rec.t[0])
     n_cells = cells[-1] + 1
     count = np.bincount(cells, minlength=n_cells).astype(float)
@@ -182,7 +182,7 @@ def still_cells(rec):
         std = np.sqrt(np.maximum(sq / count[:, None] - mean ** 2, 0.0))
     dt_med = float(np.median(np.diff(rec.t)))
     enough = count >= max(5.0, 0.5 / dt_med)
-    still = (enough & (std.max(1) < math.radians(STILL_STD_DEG_S))
+    still = (enough & (std.max(1) < math.radians(std_deg_s))
              & (np.linalg.norm(mean, axis=1) < math.radians(STILL_MEAN_DEG_S)))
     ids = np.flatnonzero(still)
     if len(ids) == 0:
@@ -368,14 +368,20 @@ def part_no_rest(row, sc, rec, full, still_ids, cells, ref_bias_deg):
     row.measure("shift_norest", "shift_norest", shift, f"{shift:+.2f}")
 
 
+def still_runs(still_ids):
+    """The runs of consecutive still cells: (first cells, ends), the ends exclusive."""
+    breaks = np.flatnonzero(np.diff(still_ids) != 1)
+    starts = np.concatenate([[still_ids[0]], still_ids[breaks + 1]])
+    ends = np.concatenate([still_ids[breaks], [still_ids[-1]]]) + 1
+    return starts, ends
+
+
 def find_pause(rec, still_ids):
     """A >= 12 s run of still cells whose middle lies in the middle half of the recording
     (the one nearest the middle), or None."""
     if len(still_ids) == 0:
         return None
-    breaks = np.flatnonzero(np.diff(still_ids) != 1)
-    starts = np.concatenate([[still_ids[0]], still_ids[breaks + 1]])
-    ends = np.concatenate([still_ids[breaks], [still_ids[-1]]]) + 1  # exclusive
+    starts, ends = still_runs(still_ids)
     t0, t1 = rec.t[0], rec.t[-1]
     mid = 0.5 * (t0 + t1)
     best = None
