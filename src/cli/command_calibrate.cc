@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <future>
 #include <memory>
 #include <string>
@@ -150,9 +151,13 @@ struct CalibrateCommand {
     // --verbose prints Ceres' log on stdout, which a progress line would garble.
     Progress progress(quiet || options.verbose);
     progress.Step(0, 4, "reading " + input.path);
-    // The input's digest, for OUT.json (apply checks it), read alongside the parse.
-    std::future<std::string> sha256 =
-        std::async(std::launch::async, [path = input.path] { return Sha256OfFile(path); });
+    // The input's digest, for OUT.json (apply checks it), read once the solve starts: the
+    // solve leaves a core idle part of the time, while the parse and the grid use both
+    // (README, "Issue 15, the digest at the solve").
+    std::future<std::string> sha256;
+    const auto start_digest = [&] {
+      sha256 = std::async(std::launch::async, [path = input.path] { return Sha256OfFile(path); });
+    };
     CsvReadReport read_report;
     Warnings warnings;
     InputFound found;
@@ -169,10 +174,12 @@ struct CalibrateCommand {
     CalibrationResult result;
     if (read_twice) {
       progress.Step(2, 4, "grid search and solving");
-      result = CalibrateReadingRatesAgain(std::move(recording), read_options, grid_options);
+      result = CalibrateReadingRatesAgain(std::move(recording), read_options, grid_options,
+                                          start_digest);
     } else {
       gridded = GridRecording(input.path, recording, options.windows, grid_options);
       progress.Step(2, 4, "solving");
+      start_digest();
       result = Calibrate(recording, gridded.segmentation, gridded.grid, options);
     }
     if (result.offset_observable && !has_accel) {
@@ -209,13 +216,16 @@ struct CalibrateCommand {
   // --low-memory: `times`, the file's times (read without rates), cut into windows; the
   // rates read again in blocks, each window classified and its samples kept only when the
   // solve reads them again (estimators/window_stream.h).
+  // `before_solve` is called between the rates' read and the solve.
   CalibrationResult CalibrateReadingRatesAgain(Recording times, const CsvReadOptions& read,
-                                               const GridOptions& grid_options) const {
+                                               const GridOptions& grid_options,
+                                               const std::function<void()>& before_solve) const {
     Segmentation segmentation = SegmentIntoWindows(times.t_s, options.windows);
     RequireAtLeastOneWindow(input.path, times.t_s, segmentation, options.windows.length_s);
     const internal::ReducedRecording reduced =
         ReadRatesAgain(input.path, std::move(times), std::move(segmentation), read, grid_options,
                        options, {});
+    before_solve();
     return internal::CalibrateClassified(reduced.recording, reduced.segmentation, reduced.grid,
                                          reduced.classes, &reduced.swing_blocks, options);
   }
