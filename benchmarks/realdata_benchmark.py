@@ -28,10 +28,13 @@ Per recording (one Markdown table row):
     yes), its size error vs 3 deg (target <= 0.75), the RMS over the original's informative
     windows of (injected - original - d(t)), all and within 5 min of the step (targets
     <= 0.3 deg), and the bias error norm vs the original's bias (rotated) + the injected one.
+    Also, not targets: the base's own jump across the pause (3b: the medians of the base's
+    grid minimisers over up to 60 walking windows on either side), and the step's size
+    error against 3 deg plus that jump (3c), since the step comes on top of it.
  4. Stairs (labelled recordings): the median spline offset over stairs windows minus the
     median over level-walking windows within +-60 s of them, the same for the raw grid,
     and the shift of the level offset when the stairs samples are cut out of the file.
-Then a summary: per target, how many recordings meet it.
+Then a summary: per target, how many recordings meet it, and the diagnostic 3c.
 
 A calibrate that exits non-zero gives `fail (exit N)` in its cells. Needs numpy
 (Debian: /usr/bin/python3 with python3-numpy).
@@ -83,6 +86,12 @@ TARGETS = [  # key, description, test on the measured value
     ("rms_near", "3. injection RMS, within 5 min of the step <= 0.3 deg", lambda v: v <= 0.3),
 ]
 TARGET_TEST = {key: test for key, _, test in TARGETS}
+# Not the targets: what explains their misses.
+DIAGNOSTICS = [
+    ("step_size_own", "3c. step size within 0.75 deg of 3 deg plus the base's own jump (3b), "
+     "of the steps found", lambda v: v <= 0.75),
+]
+DIAGNOSTIC_TEST = {key: test for key, _, test in DIAGNOSTICS}
 
 
 # ----------------------------------------------------------------------------- helpers
@@ -288,6 +297,7 @@ class Row:
         self.name = name
         self.cells = {}
         self.met = {}      # target key -> True / False (measured); absent = does not apply
+        self.diagnosed = {}  # diagnostic key -> True / False, where measured
         self.notes = []
 
     def put(self, column, text):
@@ -296,6 +306,10 @@ class Row:
     def measure(self, key, column, value, text):
         self.met[key] = bool(TARGET_TEST[key](value))
         self.cells[column] = mark(key, value, text)
+
+    def diagnose(self, key, column, value, text):
+        self.diagnosed[key] = bool(DIAGNOSTIC_TEST[key](value))
+        self.cells[column] = f"{text} {'✓' if self.diagnosed[key] else '✗'}"
 
     def fail(self, keys, columns, text):
         for k in keys:
@@ -317,6 +331,7 @@ COLUMNS = [
     ("step", "3. step found (t s, size deg)"),
     ("step_err", "3. step size err (deg)"),
     ("own_jump", "3b. the base's own jump across the pause (grid medians, deg)"),
+    ("step_err_own", "3c. step size err vs 3 deg + 3b (deg)"),
     ("rms_all", "3. RMS all (deg)"),
     ("rms_near", "3. RMS +-5 min (deg)"),
     ("b_inj", "3. bias err (deg/s)"),
@@ -427,7 +442,8 @@ def splice_pause(rec, full, still_ids, cells):
 
 
 def part_step(row, sc, rec, full, still_ids, cells):
-    cols = ["pause", "grid_check", "step", "step_err", "own_jump", "rms_all", "rms_near", "b_inj"]
+    cols = ["pause", "grid_check", "step", "step_err", "own_jump", "step_err_own", "rms_all",
+            "rms_near", "b_inj"]
     keys = ["step_found", "step_size", "rms_all", "rms_near"]
     try:
         if isinstance(full, Failure):
@@ -477,8 +493,10 @@ def part_step(row, sc, rec, full, still_ids, cells):
     base_walk = np.isin(tg0, tw) & np.isfinite(g0)
     g_before = g0[base_walk & (tg0 < t_step)][-SIDE_WINDOWS:]
     g_after = g0[base_walk & (tg0 > t_step)][:SIDE_WINDOWS]
+    own_jump = None
     if len(g_before) and len(g_after):
-        row.put("own_jump", f"{float(np.median(g_after) - np.median(g_before)):+.1f}")
+        own_jump = float(np.median(g_after) - np.median(g_before))
+        row.put("own_jump", f"{own_jump:+.1f}")
     else:
         row.put("own_jump", "n/a")
     steps = inj_cal.json.get("steps", [])
@@ -491,9 +509,15 @@ def part_step(row, sc, rec, full, still_ids, cells):
                     f"{nearest['size_deg']:+.2f}{extra})")
         size_err = abs(nearest["size_deg"] - STEP_DEG)
         row.measure("step_size", "step_err", size_err, f"{size_err:.2f}")
+        if own_jump is None:
+            row.put("step_err_own", "n/a")
+        else:
+            err_own = abs(nearest["size_deg"] - STEP_DEG - own_jump)
+            row.diagnose("step_size_own", "step_err_own", err_own, f"{err_own:.2f}")
     else:
         row.measure("step_found", "step", False, "no")
         row.fail(["step_size"], ["step_err"], "n/a (no step)")
+        row.put("step_err_own", "n/a (no step)")
 
     resid = wrap_half_turn(inj_cal.offset_at(tw) - base_cal.offset[walk] - d_of(tw))
     rms = float(np.sqrt(np.mean(resid ** 2)))
@@ -611,6 +635,10 @@ def summary(rows):
         why = [f"{no_field} without bias_sigma_rad_s"] if no_field else []
         why += [f"{no_apply} not applicable"] if no_apply else []
         lines.append(f"| {text} | {sum(measured)} | {len(measured)} | {', '.join(why) or '-'} |")
+    lines += ["", "| diagnostic (not a target) | yes | of |", "|---|---|---|"]
+    for key, text, _ in DIAGNOSTICS:
+        measured = [r.diagnosed[key] for r in rows if key in r.diagnosed]
+        lines.append(f"| {text} | {sum(measured)} | {len(measured)} |")
     return "\n".join(lines)
 
 
