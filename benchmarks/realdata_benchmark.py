@@ -287,9 +287,9 @@ class Shankcal:
 
 # ----------------------------------------------------------------------------- cells
 
-def mark(key, value, text):
-    """Cell text with a tick or cross for a target."""
-    return f"{text} {'✓' if TARGET_TEST[key](value) else '✗'}"
+def mark(passed, text):
+    """Cell text with a tick or a cross."""
+    return f"{text} {'✓' if passed else '✗'}"
 
 
 class Row:
@@ -305,11 +305,11 @@ class Row:
 
     def measure(self, key, column, value, text):
         self.met[key] = bool(TARGET_TEST[key](value))
-        self.cells[column] = mark(key, value, text)
+        self.cells[column] = mark(self.met[key], text)
 
     def diagnose(self, key, column, value, text):
         self.diagnosed[key] = bool(DIAGNOSTIC_TEST[key](value))
-        self.cells[column] = f"{text} {'✓' if self.diagnosed[key] else '✗'}"
+        self.cells[column] = mark(self.diagnosed[key], text)
 
     def fail(self, keys, columns, text):
         for k in keys:
