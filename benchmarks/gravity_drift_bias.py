@@ -103,13 +103,34 @@ def integrate(t, gyro_rad_s, bias_rad_s):
     return chain_from_sample, running, chain
 
 
-def estimate(t, gyro_rad_s, accel_m_s2, gravity_m_s2, span_s, iterations=3, huber=2.5):
-    """The bias (rad/s), its model 1-sigma, the number of span pairs and their misfit
-    scale (rad)."""
+def refine_bias(t, gyro_rad_s, gravity_pairs, min_pairs, iterations=3, huber=2.5):
+    """The bias (rad/s), its model 1-sigma, the number of pairs and their misfit scale
+    (rad), from pairs of gravity directions that the gyro, less the bias, must carry into
+    each other. gravity_pairs(chain_from_sample, chain) gives (i, j, g_i, g_j): samples
+    i < j of one chain and gravity in each one's frame; None when fewer than min_pairs."""
     bias = np.zeros(3)
-    n = len(t)
     for _ in range(iterations):
         chain_from_sample, running, chain = integrate(t, gyro_rad_s, bias)
+        misfit, jacobian = [], []
+        for i, j, gi, gj in gravity_pairs(chain_from_sample, chain):
+            gi, gj = gi / np.linalg.norm(gi), gj / np.linalg.norm(gj)
+            r_ij = chain_from_sample[i].T @ chain_from_sample[j]
+            a_ij = chain_from_sample[j].T @ (running[j] - running[i])
+            misfit.append(gi - r_ij @ gj)
+            jacobian.append(r_ij @ skew(gj) @ a_ij)
+        if len(misfit) < min_pairs:
+            return None
+        step, information, scale, pairs = solve_huber(np.array(misfit), np.array(jacobian), huber)
+        bias = bias + step
+    sigma = np.sqrt(np.diag(np.linalg.inv(information))) * scale
+    return bias, sigma, pairs, scale
+
+
+def estimate(t, gyro_rad_s, accel_m_s2, gravity_m_s2, span_s):
+    """refine_bias with gravity from the mean specific force of consecutive spans."""
+    n = len(t)
+
+    def span_pairs(chain_from_sample, chain):
         spans = []  # (first, last, middle sample, gravity in the middle sample's frame)
         k = 0
         while k < n:
@@ -122,24 +143,15 @@ def estimate(t, gyro_rad_s, accel_m_s2, gravity_m_s2, span_s, iterations=3, hube
                                        accel_m_s2[k:j + 1]).mean(0)
                 spans.append((k, j, m, chain_from_sample[m].T @ mean_chain))
             k = j + 1
-        misfit, jacobian = [], []
         for (_, last_i, i, gi), (first_j, _, j, gj) in zip(spans[:-1], spans[1:]):
             if first_j != last_i + 1 or chain[i] != chain[j]:
                 continue
             if max(abs(np.linalg.norm(gi) - gravity_m_s2),
                    abs(np.linalg.norm(gj) - gravity_m_s2)) > 0.1 * gravity_m_s2:
                 continue  # a span that is not near 1 g on average: not walking or standing
-            gi, gj = gi / np.linalg.norm(gi), gj / np.linalg.norm(gj)
-            r_ij = chain_from_sample[i].T @ chain_from_sample[j]
-            a_ij = chain_from_sample[j].T @ (running[j] - running[i])
-            misfit.append(gi - r_ij @ gj)
-            jacobian.append(r_ij @ skew(gj) @ a_ij)
-        if len(misfit) < 2:
-            return None
-        step, information, scale, pairs = solve_huber(np.array(misfit), np.array(jacobian), huber)
-        bias = bias + step
-    sigma = np.sqrt(np.diag(np.linalg.inv(information))) * scale
-    return bias, sigma, pairs, scale
+            yield i, j, gi, gj
+
+    return refine_bias(t, gyro_rad_s, span_pairs, min_pairs=2)
 
 
 def quasi_static_instants(t, gyro_rad_s, accel_m_s2, gravity_m_s2, max_rate_deg_s,
@@ -159,26 +171,16 @@ def quasi_static_instants(t, gyro_rad_s, accel_m_s2, gravity_m_s2, max_rate_deg_
 
 
 def estimate_mid_stance(t, gyro_rad_s, accel_m_s2, gravity_m_s2, max_rate_deg_s,
-                        max_pair_s=2.5, iterations=3, huber=2.5):
-    """As estimate(), with gravity from consecutive quasi-static instants."""
-    bias = np.zeros(3)
+                        max_pair_s=2.5):
+    """refine_bias with gravity from consecutive quasi-static instants."""
     found = quasi_static_instants(t, gyro_rad_s, accel_m_s2, gravity_m_s2, max_rate_deg_s)
-    for _ in range(iterations):
-        chain_from_sample, running, chain = integrate(t, gyro_rad_s, bias)
-        misfit, jacobian = [], []
+
+    def instant_pairs(_, chain):
         for (i, fi), (j, fj) in zip(found[:-1], found[1:]):
-            if chain[i] != chain[j] or t[j] - t[i] > max_pair_s:
-                continue
-            gi, gj = fi / np.linalg.norm(fi), fj / np.linalg.norm(fj)
-            r_ij = chain_from_sample[i].T @ chain_from_sample[j]
-            misfit.append(gi - r_ij @ gj)
-            jacobian.append(r_ij @ skew(gj) @ chain_from_sample[j].T @ (running[j] - running[i]))
-        if len(misfit) < 5:
-            return None
-        step, information, scale, pairs = solve_huber(np.array(misfit), np.array(jacobian), huber)
-        bias = bias + step
-    sigma = np.sqrt(np.diag(np.linalg.inv(information))) * scale
-    return bias, sigma, pairs, scale
+            if chain[i] == chain[j] and t[j] - t[i] <= max_pair_s:
+                yield i, j, fi, fj
+
+    return refine_bias(t, gyro_rad_s, instant_pairs, min_pairs=5)
 
 
 def solve_huber(r, jac, huber):
