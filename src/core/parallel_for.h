@@ -1,14 +1,17 @@
-// Splits [0, count) into one contiguous block per thread. Each block is processed in
-// order by one thread, so results written per index are the same for any thread count.
+// Running the indices [0, count) on threads (internal), the process's workers
+// (core/worker_pool.h).
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
-#include <thread>
-#include <vector>
+
+#include "core/worker_pool.h"
 
 namespace shankcal::internal {
 
+// Splits [0, count) into one contiguous block per thread. Each block is processed in
+// order by one thread, so results written per index, and sums taken per block, are the
+// same for any thread count.
 template <typename BlockFunction>
 void ParallelForBlocks(std::size_t count, int threads, const BlockFunction& process_block) {
   const std::size_t thread_count =
@@ -19,14 +22,10 @@ void ParallelForBlocks(std::size_t count, int threads, const BlockFunction& proc
     return;
   }
   const std::size_t block = (count + thread_count - 1) / thread_count;
-  std::vector<std::thread> workers;
-  workers.reserve(thread_count);
-  for (std::size_t t = 0; t < thread_count; ++t) {
+  RunOnThreads(thread_count, [&](std::size_t t) {
     const std::size_t begin = std::min(count, t * block);
-    const std::size_t end = std::min(count, begin + block);
-    workers.emplace_back([&process_block, begin, end] { process_block(begin, end); });
-  }
-  for (std::thread& worker : workers) worker.join();
+    process_block(begin, std::min(count, begin + block));
+  });
 }
 
 }  // namespace shankcal::internal
