@@ -2,7 +2,7 @@
 part of shankcal: it decided that `calibrate` does not take the bias from gravity in motion.
 
 usage: gravity_drift_bias.py SHANKCAL [--realdata DIR] [--span 8 | --mid-stance DEG_S]
-                             [--only NAME ...]
+                             [--only NAME ...] [--accel-lag-ms MS] [--real-only]
 
 The idea (issue 11, item 1; VQF's motion bias estimation works on the same principle):
 integrate the gyro, minus a bias b, into an orientation chain, and use gravity as the
@@ -39,6 +39,11 @@ recordings with the rest cut out the misfits are 2.8-7.3 deg on NCSU (90-190 pai
 (580-1010 pairs on NCSU) the NCSU misfits are 5.5-14.9 deg and the x error up to 11 deg/s.
 Worse than the spans, and than the prior: a shank at mid-stance turns over the ankle, so
 its specific force is not gravity alone, even in the simulator.
+--accel-lag-ms MS reads the accelerometer MS later than the gyro (interpolated), to test
+whether the two sample at different instants. At stop 28, 8 s spans, NCSU s001_01,
+s002_04 and s005_02, lags of -40, -20, 0, 20 and 40 ms: the pair misfits moved by at most
+0.6 deg (lowest at 0 to -20 ms) and the x error stayed between -0.3 and -1.2 deg/s on all
+three: a time offset does not explain the real chain's drift.
 Prints one line per recording. Needs numpy.
 """
 import argparse
@@ -217,15 +222,21 @@ def main(argv):
     parser.add_argument("--mid-stance", type=float, metavar="DEG_S",
                         help="gravity at quasi-static instants below this rate, not span means")
     parser.add_argument("--only", nargs="*")
+    parser.add_argument("--accel-lag-ms", type=float, default=0.0,
+                        help="read the accelerometer this much later than the gyro, ms")
+    parser.add_argument("--real-only", action="store_true", help="skip the simulated walks")
     args = parser.parse_args(argv)
 
     def measure(t, gyro, accel, gravity):
+        if args.accel_lag_ms != 0.0:
+            accel = np.stack([np.interp(t + args.accel_lag_ms * 1e-3, t, accel[:, i])
+                              for i in range(3)], 1)
         if args.mid_stance is not None:
             return estimate_mid_stance(t, gyro, accel, gravity, args.mid_stance)
         return estimate(t, gyro, accel, gravity, args.span)
 
     with tempfile.TemporaryDirectory() as tmp:
-        for model in ("a", "b"):
+        for model in () if args.real_only else ("a", "b"):
             rec_path, truth_path = os.path.join(tmp, "rec.csv"), os.path.join(tmp, "truth.csv")
             subprocess.run([args.shankcal, "simulate", "--scenario",
                             os.path.join(here, "..", "datasets", "straight_walk.json"),
