@@ -28,8 +28,8 @@ set(SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined
 # Eigen must allocate the way the uninstrumented Ceres does (scripts/sanitize.sh says why).
 add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 
-# What the fuzzers run, instrumented: the CSV reader, the axis mapping, and the window,
-# grid and calibration options' validation (the option fuzzer calls
+# What the fuzzers run, instrumented: the CSV reader (and the worker threads its chunks run
+# on), the axis mapping, and the window, grid and calibration options' validation (the option fuzzer calls
 # CalibrationOptions::Validate on every parsed command line).
 set(CORE_SOURCES ${SHANKCAL_ROOT}/src/io/csv_reader.cc ${SHANKCAL_ROOT}/src/io/csv_file.cc
   ${SHANKCAL_ROOT}/src/io/csv_encoding.cc ${SHANKCAL_ROOT}/src/io/csv_columns.cc
@@ -37,7 +37,7 @@ set(CORE_SOURCES ${SHANKCAL_ROOT}/src/io/csv_reader.cc ${SHANKCAL_ROOT}/src/io/c
   ${SHANKCAL_ROOT}/src/io/csv_text.cc ${SHANKCAL_ROOT}/src/io/csv_time.cc
   ${SHANKCAL_ROOT}/src/io/axis_mapping.cc
   ${SHANKCAL_ROOT}/src/core/windows.cc ${SHANKCAL_ROOT}/src/core/calibration_options.cc
-  ${SHANKCAL_ROOT}/src/estimators/grid_search.cc)
+  ${SHANKCAL_ROOT}/src/core/worker_pool.cc ${SHANKCAL_ROOT}/src/estimators/grid_search.cc)
 add_library(fuzz_core STATIC ${CORE_SOURCES})
 target_include_directories(fuzz_core PUBLIC ${SHANKCAL_ROOT}/include ${SHANKCAL_ROOT}/src)
 target_link_libraries(fuzz_core PUBLIC Eigen3::Eigen Threads::Threads)
