@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <cstdint>
 #include <cstdlib>
+#include <exception>
 
 #include <sys/stat.h>
 
+#include "core/worker_pool.h"
 #include "estimators/axis_detection.h"
 #include "io/recording_blocks.h"
 #include "io/recording_slices.h"
@@ -113,18 +115,38 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
     // The offset is a half-turn angle: --axes with x and z both negated gives the same
     // offset and a leg frame turned by 180 degrees. The swing tells which way is forward
     // (calibrate records it in OUT.json's leg_frame; grid can only warn).
-    if (warn_half_turn) WarnOfSwingAboutMinusZ(internal::SwingSkewnessAboutZ(recording), warnings);
+    double skewness = 0.0;
+    const auto swing_about_z = [&] {
+      if (warn_half_turn) skewness = internal::SwingSkewnessAboutZ(recording);
+    };
     // Gravity, from slices of the file: the recording keeps no accelerometer.
-    out.gravity = recording.has_accel() ? internal::SumGravity(recording) : internal::GravitySums{};
-    if (!recording.has_accel()) {
-      CsvReadOptions slice_read = read;
-      slice_read.keep_gyro = true;  // still or walking: the rates tell
-      slice_read.check_rates = true;
-      internal::ForEachRecordingSlice(input.path, slice_read, [&](const Recording& slice) {
-        out.gravity.Add(internal::SumGravity(slice));
-        return slice.has_accel();  // a file without an accelerometer: one slice tells
-      });
+    std::exception_ptr gravity_error;
+    const auto gravity = [&] {
+      try {
+        out.gravity =
+            recording.has_accel() ? internal::SumGravity(recording) : internal::GravitySums{};
+        if (recording.has_accel()) return;
+        CsvReadOptions slice_read = read;
+        slice_read.keep_gyro = true;  // still or walking: the rates tell
+        slice_read.check_rates = true;
+        internal::ForEachRecordingSlice(input.path, slice_read, [&](const Recording& slice) {
+          out.gravity.Add(internal::SumGravity(slice));
+          return slice.has_accel();  // a file without an accelerometer: one slice tells
+        });
+      } catch (...) {
+        gravity_error = std::current_exception();
+      }
+    };
+    // The two are independent, and the skewness is one pass on one thread (a 14 h day's
+    // `grid`: about 25 ms, beside the slices' reads).
+    if (warn_half_turn && read.threads > 1) {
+      internal::RunOnThreads(2, [&](std::size_t i) { i == 0 ? swing_about_z() : gravity(); });
+    } else {
+      swing_about_z();
+      gravity();
     }
+    if (warn_half_turn) WarnOfSwingAboutMinusZ(skewness, warnings);
+    if (gravity_error) std::rethrow_exception(gravity_error);
     std::string from;
     const Eigen::Vector3d up = out.gravity.Direction(&from);
     if (from != "none" && std::abs(up.y()) < 0.8) {
