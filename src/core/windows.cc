@@ -60,6 +60,11 @@ Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOpti
   Window open;
   bool is_open = false;
   long long open_cell = 0;
+  // A sample at or after the open window's first, less than (open_cell + 1 - 1e-6)
+  // windows after t0, is in open_cell: cell_of is non-decreasing in t, and that margin is
+  // far above cell_of's rounding and its epsilon. It saves a division per sample (the
+  // loop took 3-5 ns a sample, 15-25 ms of a 14 h day's serial work).
+  double open_cell_below_s = 0.0;
   auto close = [&]() {
     if (!is_open) return;
     open.t_end_s = t_s[open.end_step];
@@ -85,13 +90,16 @@ Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOpti
       close();
       continue;
     }
-    const long long cell = cell_of(t_s[k]);
+    const bool in_open_cell =
+        is_open && t_s[k] >= open.t_start_s && t_s[k] - t0_s < open_cell_below_s;
+    const long long cell = in_open_cell ? open_cell : cell_of(t_s[k]);
     if (is_open && cell != open_cell) close();
     if (!is_open) {
       open = Window{};
       open.first_step = k;
       open.t_start_s = t_s[k];
       open_cell = cell;
+      open_cell_below_s = (static_cast<double>(cell) + 1.0 - 1e-6) * options.length_s;
       is_open = true;
     }
     open.end_step = k + 1;

@@ -1,5 +1,10 @@
 #include "shankcal/windows.h"
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "shankcal/errors.h"
@@ -63,6 +68,81 @@ TEST(SegmentIntoWindows, HandlesBurstsAndIrregularSteps) {
   // Only the final, partial grid cell may be left out.
   EXPECT_LE(segmentation.dropped_windows, 1u);
   EXPECT_GE(covered_steps, t_s.size() - 1 - 40);
+}
+
+// The rule as DESIGN.md states it, one division per sample: a step's cell is
+// floor((t - t0) / length + 1e-9); a cell change, a dropout or the end closes a window.
+std::vector<Window> WindowsByTheRule(const std::vector<double>& t_s, const WindowOptions& options,
+                                     double gap_threshold_s) {
+  std::vector<Window> windows;
+  const auto cell_of = [&](double t) {
+    return static_cast<long long>(std::floor((t - t_s.front()) / options.length_s + 1e-9));
+  };
+  Window open;
+  bool is_open = false;
+  long long open_cell = 0;
+  const auto close = [&] {
+    if (!is_open) return;
+    open.t_end_s = t_s[open.end_step];
+    if (open.t_end_s - open.t_start_s >= options.min_fraction * options.length_s - 1e-12) {
+      windows.push_back(open);
+    }
+    is_open = false;
+  };
+  for (std::size_t k = 0; k + 1 < t_s.size(); ++k) {
+    if (t_s[k + 1] - t_s[k] > gap_threshold_s) {
+      close();
+      continue;
+    }
+    const long long cell = cell_of(t_s[k]);
+    if (is_open && cell != open_cell) close();
+    if (!is_open) {
+      open = Window{};
+      open.first_step = k;
+      open.t_start_s = t_s[k];
+      open_cell = cell;
+      is_open = true;
+    }
+    open.end_step = k + 1;
+  }
+  close();
+  return windows;
+}
+
+TEST(SegmentIntoWindows, CutsWhereTheRuleCutsEvenAtTheCellEdges) {
+  // Samples on and a hair either side of the cell edges t0 + j * length, jittered timing,
+  // a week's magnitudes, windows of 0.01-7 s, and times that step back: every window as
+  // the rule with one division per sample gives it.
+  std::mt19937_64 random(20261224);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const double length_s : {0.01, 0.25, 1.0, 7.0}) {
+    for (const double t0_s : {0.0, 123.456, 604000.0}) {
+      std::vector<double> t_s = {t0_s};
+      while (t_s.size() < 20000) {
+        const double u = unit(random);
+        double next = t_s.back() + length_s * (0.05 + 0.1 * unit(random));
+        if (u < 0.2) {  // onto an edge, or the closest doubles around it
+          const double edge = t0_s + std::ceil((next - t0_s) / length_s) * length_s;
+          next = u < 0.07 ? edge : u < 0.14 ? std::nextafter(edge, 0.0) : std::nextafter(edge, 1e9);
+        } else if (u < 0.21) {
+          next = t_s.back() + 40.0 * length_s;  // a dropout
+        } else if (u < 0.215) {
+          next = t_s.back() - length_s;  // back in time: never from a reader, but a caller's
+        }
+        t_s.push_back(next);
+      }
+      WindowOptions options;
+      options.length_s = length_s;
+      const Segmentation segmentation = SegmentIntoWindows(t_s, options);
+      const std::vector<Window> expected =
+          WindowsByTheRule(t_s, options, options.gap_factor * segmentation.median_dt_s);
+      ASSERT_EQ(segmentation.windows.size(), expected.size()) << length_s << " s, t0 " << t0_s;
+      for (std::size_t w = 0; w < expected.size(); ++w) {
+        ASSERT_EQ(segmentation.windows[w].first_step, expected[w].first_step) << w;
+        ASSERT_EQ(segmentation.windows[w].end_step, expected[w].end_step) << w;
+      }
+    }
+  }
 }
 
 TEST(SegmentIntoWindows, RejectsBadOptions) {
