@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include <sys/mman.h>
@@ -30,6 +31,7 @@
 #include "io/csv_rows.h"
 #include "io/csv_text.h"
 #include "io/csv_time.h"
+#include "core/parallel_for.h"
 #include "io/recording_blocks.h"
 #include "shankcal/errors.h"
 
@@ -43,19 +45,39 @@ using namespace internal::csv;  // NOLINT(google-build-using-namespace): the rea
 // costs as much as the parse itself on some (virtualised) machines; 2 MB pages cut the
 // fault count 512-fold. Only a hint: ignored where unsupported or disabled. Eigen's
 // vectors are left uninitialised, so their pages are first touched by the parsing threads.
+// A vector of doubles (the times) is zeroed by resize on one thread, and on a virtual
+// machine whose memory the host has not yet backed, that first touch runs at about
+// 0.5 GB/s (a test program): in 4 perf timelines of `calibrate` on a week, its 480 MB of
+// times took 0.72-1.25 s on the main thread alone, the other thread idle. So its pages are
+// first touched on `threads` threads (two: 1.3 GB/s on new memory), and resize's zeroing
+// then runs over resident pages. `shankcal_parse_only --as-calibrate`, 14 h day, 3 runs
+// each: 0.24 -> 0.15 s; on memory used before, end to end the same (0.68 / 0.67 s).
 template <typename T>
-void ResizeLarge(std::vector<T>& values, std::size_t count) {
+void ResizeLarge(std::vector<T>& values, std::size_t count, int threads) {
   values.reserve(count);
-#ifdef MADV_HUGEPAGE
-  constexpr std::uintptr_t kHugePageBytes = std::uintptr_t{2} << 20;
   const auto begin = reinterpret_cast<std::uintptr_t>(values.data());
   const std::uintptr_t end = begin + values.capacity() * sizeof(T);
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHugePageBytes = std::uintptr_t{2} << 20;
   const std::uintptr_t huge_begin = (begin + kHugePageBytes - 1) & ~(kHugePageBytes - 1);
   const std::uintptr_t huge_end = end & ~(kHugePageBytes - 1);
   if (huge_end > huge_begin) {
     ::madvise(reinterpret_cast<void*>(huge_begin), huge_end - huge_begin, MADV_HUGEPAGE);
   }
 #endif
+  constexpr std::uintptr_t kPageBytes = 4096;
+  constexpr std::uintptr_t kFaultInParallelBytes = std::uintptr_t{16} << 20;
+  if (std::is_arithmetic_v<T> && threads > 1 && end - begin >= kFaultInParallelBytes) {
+    // The capacity is allocated storage that resize overwrites: a zero byte per page.
+    const std::uintptr_t first_page = begin / kPageBytes;
+    const std::size_t pages = (end - 1) / kPageBytes - first_page + 1;
+    internal::ParallelForBlocks(pages, threads, [&](std::size_t first, std::size_t last) {
+      for (std::size_t page = first; page < last; ++page) {
+        const std::uintptr_t at = std::max(begin, (first_page + page) * kPageBytes);
+        *reinterpret_cast<volatile char*>(at) = 0;
+      }
+    });
+  }
   values.resize(count);
 }
 
@@ -120,13 +142,13 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
   const std::size_t chunk_count = plan.chunk_count();
   Recording recording;
   recording.source = name;
-  ResizeLarge(recording.t_s, row_capacity);
+  ResizeLarge(recording.t_s, row_capacity, options.threads);
   const bool keep_f32_gyro = options.keep_gyro && options.float32_gyro;
   const bool keep_f64_gyro = options.keep_gyro && !options.float32_gyro;
-  if (keep_f32_gyro) ResizeLarge(recording.gyro_f32_rad_s, row_capacity);
-  if (keep_f64_gyro) ResizeLarge(recording.gyro_rad_s, row_capacity);
+  if (keep_f32_gyro) ResizeLarge(recording.gyro_f32_rad_s, row_capacity, options.threads);
+  if (keep_f64_gyro) ResizeLarge(recording.gyro_rad_s, row_capacity, options.threads);
   const bool keep_accel = columns.has_accel && options.keep_accel;
-  if (keep_accel) ResizeLarge(recording.accel_m_s2, row_capacity);
+  if (keep_accel) ResizeLarge(recording.accel_m_s2, row_capacity, options.threads);
   const RowDestination out{recording.t_s.data(),
                            keep_f64_gyro ? recording.gyro_rad_s.data() : nullptr,
                            keep_f32_gyro ? recording.gyro_f32_rad_s.data() : nullptr,
