@@ -123,9 +123,11 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
     std::exception_ptr gravity_error;
     const auto gravity = [&] {
       try {
-        out.gravity =
-            recording.has_accel() ? internal::SumGravity(recording) : internal::GravitySums{};
-        if (recording.has_accel()) return;
+        if (recording.has_accel()) {
+          out.gravity = internal::SumGravity(recording);
+          return;
+        }
+        out.gravity = internal::GravitySums{};
         CsvReadOptions slice_read = read;
         slice_read.keep_gyro = true;  // still or walking: the rates tell
         slice_read.check_rates = true;
@@ -140,7 +142,13 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
     // The two are independent, and the skewness is one pass on one thread (a 14 h day's
     // `grid`: about 25 ms, beside the slices' reads).
     if (warn_half_turn && read.threads > 1) {
-      internal::RunOnThreads(2, [&](std::size_t i) { i == 0 ? swing_about_z() : gravity(); });
+      internal::RunOnThreads(2, [&](std::size_t i) {
+        if (i == 0) {
+          swing_about_z();
+        } else {
+          gravity();
+        }
+      });
     } else {
       swing_about_z();
       gravity();

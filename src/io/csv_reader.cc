@@ -24,6 +24,7 @@
 #include <sys/mman.h>
 #include <sys/stat.h>
 
+#include "core/parallel_for.h"
 #include "io/csv_chunks.h"
 #include "io/csv_columns.h"
 #include "io/csv_encoding.h"
@@ -31,7 +32,6 @@
 #include "io/csv_rows.h"
 #include "io/csv_text.h"
 #include "io/csv_time.h"
-#include "core/parallel_for.h"
 #include "io/recording_blocks.h"
 #include "shankcal/errors.h"
 
