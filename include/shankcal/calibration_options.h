@@ -37,9 +37,16 @@ struct CalibrationOptions {
   // sqrt(|w x u|^2 + eps^2) - eps. Default: 1 (a few times a MEMS gyro's noise).
   double smoothing_deg_s = 1.0;
 
-  // A window is rest when its rate spread is below this, deg/s, and its mean rate below
-  // rest_mean_max_deg_s. Defaults: 2 and 5.
+  // A window is rest when its rate spread (the rms deviation of the rate vector about its
+  // mean) is below rest_spread_max_deg_s, the spread of each axis alone below
+  // rest_axis_spread_max_deg_s, and its mean rate below rest_mean_max_deg_s, all deg/s.
+  // Defaults: 2, 1.5 and 5. The per-axis bound is there because standing sway turns the
+  // shank about one axis (mostly along it): windows of 1.5-1.9 deg/s on one axis and
+  // quiet on the others passed the 3-axis bound on 9 of 16 real recordings, their means
+  // 0.5-2.3 deg/s off the quiet windows' on that axis, and a rest mean is only the bias
+  // when the shank does not turn (README, "Real gait").
   double rest_spread_max_deg_s = 2.0;
+  double rest_axis_spread_max_deg_s = 1.5;
   double rest_mean_max_deg_s = 5.0;
   // A non-rest window informs the offset when the grid's single-axis score
   // 1 - STL_min / STL_mean reaches this, and its mean STL this many degrees. Defaults:

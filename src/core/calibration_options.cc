@@ -57,6 +57,7 @@ void CalibrationOptions::Validate() const {
   RequirePositive(bias_prior_deg_s, "--bias-prior");
   RequirePositive(smoothing_deg_s, "--smoothing");
   RequirePositive(rest_spread_max_deg_s, "CalibrationOptions::rest_spread_max_deg_s");
+  RequirePositive(rest_axis_spread_max_deg_s, "CalibrationOptions::rest_axis_spread_max_deg_s");
   RequirePositive(rest_mean_max_deg_s, "CalibrationOptions::rest_mean_max_deg_s");
   if (!(min_single_axis_score >= 0.0 && min_single_axis_score < 1.0)) {
     throw UsageError("CalibrationOptions::min_single_axis_score must be in [0, 1), got " +

@@ -135,6 +135,11 @@ TEST(CalibrationOptions, RestSpreadMaxIsPositive) {
                     "CalibrationOptions::rest_spread_max_deg_s");
 }
 
+TEST(CalibrationOptions, RestAxisSpreadMaxIsPositive) {
+  ExpectEachRefused(&CalibrationOptions::rest_axis_spread_max_deg_s, kNotPositive,
+                    "CalibrationOptions::rest_axis_spread_max_deg_s");
+}
+
 TEST(CalibrationOptions, RestMeanMaxIsPositive) {
   ExpectEachRefused(&CalibrationOptions::rest_mean_max_deg_s, kNotPositive,
                     "CalibrationOptions::rest_mean_max_deg_s");

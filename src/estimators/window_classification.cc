@@ -29,12 +29,13 @@ WindowFeature ComputeWindowFeature(const Recording& recording, const Window& win
     duration_s += dt_s;
   }
   feature.mean_rate_rad_s = sum / duration_s;
-  double deviation2 = 0.0;
+  Eigen::Vector3d deviation2 = Eigen::Vector3d::Zero();
   for (std::size_t k = window.first_step; k < window.end_step; ++k) {
     const double dt_s = recording.t_s[k + 1] - recording.t_s[k];
-    deviation2 += dt_s * (recording.Gyro(k) - feature.mean_rate_rad_s).squaredNorm();
+    deviation2 += dt_s * (recording.Gyro(k) - feature.mean_rate_rad_s).cwiseAbs2();
   }
-  feature.spread_rad_s = std::sqrt(deviation2 / duration_s);
+  feature.axis_spread_rad_s = (deviation2 / duration_s).cwiseSqrt();
+  feature.spread_rad_s = std::sqrt(deviation2.sum() / duration_s);
   return feature;
 }
 
@@ -155,6 +156,7 @@ bool MayInform(const WindowFeature& f, const GridWindowResult& grid,
 
 bool IsRestFeature(const WindowFeature& f, const CalibrationOptions& options) {
   return f.spread_rad_s < options.rest_spread_max_deg_s * kDegToRad &&
+         f.axis_spread_rad_s.maxCoeff() < options.rest_axis_spread_max_deg_s * kDegToRad &&
          f.mean_rate_rad_s.norm() < options.rest_mean_max_deg_s * kDegToRad;
 }
 

@@ -19,6 +19,8 @@ namespace shankcal::internal {
 struct WindowFeature {
   Eigen::Vector3d mean_rate_rad_s = Eigen::Vector3d::Zero();  // dt-weighted
   double spread_rad_s = 0.0;  // rms deviation of |g - mean| over the window
+  // The same per axis (its norm is spread_rad_s), rad/s.
+  Eigen::Vector3d axis_spread_rad_s = Eigen::Vector3d::Zero();
   // The window's integration steps (Window::step_count), for what weighs a rest window
   // without reading its samples again.
   std::size_t steps = 0;
@@ -79,8 +81,9 @@ struct WindowClasses {
   double rest_noise_rad_s = 0.0;
 };
 
-// Rest: spread below rest_spread_max_deg_s and mean rate below rest_mean_max_deg_s (by
-// spread, not magnitude: a bias shifts the magnitude, DESIGN.md). Informative: the grid's
+// Rest: spread below rest_spread_max_deg_s, each axis' below rest_axis_spread_max_deg_s
+// and mean rate below rest_mean_max_deg_s (by spread, not magnitude: a bias shifts the
+// magnitude, DESIGN.md). Informative: the grid's
 // single-axis score at least min_single_axis_score and its mean STL at least
 // min_motion_deg.
 WindowClasses ClassifyWindows(const Recording& recording, const Segmentation& segmentation,

@@ -51,6 +51,47 @@ TEST(ClassifyWindows, SwingingIsInformativeAndStandingStillIsRest) {
   EXPECT_NEAR(still.mean_rate_rad_s.x(), 0.5 * kDegToRad, 0.05 * kDegToRad);
 }
 
+// Standing sway turns the shank about one axis: 1.7 deg/s rms about y, 0.3 on x and z, is
+// 1.77 deg/s over the three axes (inside the 3-axis bound of 2) but not rest, since its
+// mean is the bias only when the shank does not turn. The same spread shared by all three
+// axes (1.0 each, 1.73 over three) is rest.
+TEST(IsRestFeature, SwayAboutOneAxisIsNotRestWhereTheSameSpreadOverThreeIs) {
+  const CalibrationOptions options;
+  WindowFeature sway;
+  sway.axis_spread_rad_s = Eigen::Vector3d(0.3, 1.7, 0.3) * kDegToRad;
+  sway.spread_rad_s = sway.axis_spread_rad_s.norm();
+  ASSERT_LT(sway.spread_rad_s, options.rest_spread_max_deg_s * kDegToRad);
+  EXPECT_FALSE(IsRestFeature(sway, options));
+
+  WindowFeature noise;
+  noise.axis_spread_rad_s = Eigen::Vector3d(1.0, 1.0, 1.0) * kDegToRad;
+  noise.spread_rad_s = noise.axis_spread_rad_s.norm();
+  EXPECT_TRUE(IsRestFeature(noise, options));
+
+  // Each bound holds alone: 1.4 on every axis is 2.42 over three.
+  WindowFeature broad;
+  broad.axis_spread_rad_s = Eigen::Vector3d(1.4, 1.4, 1.4) * kDegToRad;
+  broad.spread_rad_s = broad.axis_spread_rad_s.norm();
+  EXPECT_FALSE(IsRestFeature(broad, options));
+}
+
+// The feature's per-axis spreads are those of the samples, and their norm is the spread.
+TEST(ComputeWindowFeature, PerAxisSpreadsAreEachAxisRmsDeviation) {
+  Recording recording;
+  for (int k = 0; k <= 100; ++k) {
+    recording.t_s.push_back(0.01 * k);
+    const double sign = (k % 2 == 0) ? 1.0 : -1.0;
+    recording.gyro_rad_s.emplace_back(0.1 + 0.02 * sign, -0.2, 0.3 + 0.05 * sign);
+  }
+  const Segmentation segmentation = SegmentIntoWindows(recording.t_s, {});
+  ASSERT_GE(segmentation.windows.size(), 1u);
+  const WindowFeature f = ComputeWindowFeature(recording, segmentation.windows[0]);
+  EXPECT_NEAR(f.axis_spread_rad_s.x(), 0.02, 1e-9);
+  EXPECT_NEAR(f.axis_spread_rad_s.y(), 0.0, 1e-9);
+  EXPECT_NEAR(f.axis_spread_rad_s.z(), 0.05, 1e-9);
+  EXPECT_NEAR(f.spread_rad_s, f.axis_spread_rad_s.norm(), 1e-12);
+}
+
 TEST(FindSaturatedWindows, FlagsAWindowWhoseAxisHoldsItsRail) {
   testing::SwingOptions swing;
   swing.duration_s = 10.0;

@@ -84,6 +84,8 @@ const std::vector<RecordedOption>& RecordedOptions() {
       NumberOption("smoothing_deg_s", "--smoothing", SHANKCAL_FIELD(smoothing_deg_s)),
       NumberOption("rest_spread_max_deg_s", "CalibrationOptions::rest_spread_max_deg_s",
                    SHANKCAL_FIELD(rest_spread_max_deg_s)),
+      NumberOption("rest_axis_spread_max_deg_s", "CalibrationOptions::rest_axis_spread_max_deg_s",
+                   SHANKCAL_FIELD(rest_axis_spread_max_deg_s)),
       NumberOption("rest_mean_max_deg_s", "CalibrationOptions::rest_mean_max_deg_s",
                    SHANKCAL_FIELD(rest_mean_max_deg_s)),
       NumberOption("min_single_axis_score", "CalibrationOptions::min_single_axis_score",

@@ -29,6 +29,7 @@ CalibrationOptions EveryOptionOffItsDefault() {
   o.bias_prior_deg_s = 0.1 + 0.2;
   o.smoothing_deg_s = 0.5;
   o.rest_spread_max_deg_s = 1.5;
+  o.rest_axis_spread_max_deg_s = 1.25;
   o.rest_mean_max_deg_s = 4.0;
   o.min_single_axis_score = 0.25;
   o.min_motion_deg = 15.0;
@@ -65,6 +66,7 @@ TEST(RecordedRunJson, EveryOptionThatCanChangeAResultRoundTripsExactly) {
   EXPECT_EQ(read.bias_prior_deg_s, written.bias_prior_deg_s);
   EXPECT_EQ(read.smoothing_deg_s, written.smoothing_deg_s);
   EXPECT_EQ(read.rest_spread_max_deg_s, written.rest_spread_max_deg_s);
+  EXPECT_EQ(read.rest_axis_spread_max_deg_s, written.rest_axis_spread_max_deg_s);
   EXPECT_EQ(read.rest_mean_max_deg_s, written.rest_mean_max_deg_s);
   EXPECT_EQ(read.min_single_axis_score, written.min_single_axis_score);
   EXPECT_EQ(read.min_motion_deg, written.min_motion_deg);

@@ -101,6 +101,7 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
       // the run (src/io/options_json.cc reads them back); threads and verbose cannot.
       {"window_min_fraction", options.windows.min_fraction},
       {"rest_mean_max_deg_s", options.rest_mean_max_deg_s},
+      {"rest_axis_spread_max_deg_s", options.rest_axis_spread_max_deg_s},
       {"consistency_half_span_s", options.consistency_half_span_s},
       {"consistency_max_deg", options.consistency_max_deg},
       {"step_window_count", options.step_window_count},
