@@ -29,8 +29,8 @@ struct CalibrationOptions {
   double bias_knot_spacing_s = 3600.0;
   // Random-walk prior of the bias spline, deg/s per sqrt(h). Default: 0.05.
   double bias_random_walk_deg_s_sqrt_h = 0.05;
-  // Zero-mean prior on the bias, deg/s. It decides the bias component along the flexion
-  // axis (which STL cannot see) only when the recording has no rest. Default: 1.
+  // Zero-mean prior on the recording's mean bias, deg/s, used only when the recording has
+  // no rest (with rest, the rest decides every axis). Default: 1.
   double bias_prior_deg_s = 1.0;
 
   // Pseudo-Huber scale of the smoothed STL, deg/s: |w x u| is replaced by

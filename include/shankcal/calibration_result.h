@@ -73,8 +73,8 @@ struct TiltReport {
 // grid cross-check and the solver's report.
 struct CalibrationResult : Calibration {
   Eigen::Vector3d bias_mean_rad_s = Eigen::Vector3d::Zero();
-  // 1-sigma of bias_mean_rad_s per axis, and what decided each axis: "rest" (the rest
-  // windows carry at least 90 % of the information) or "prior" (the zero-mean prior).
+  // 1-sigma of bias_mean_rad_s per axis, and what decided each axis: "rest" (there are
+  // rest windows; they alone decide) or "prior" (none: the zero-mean prior).
   // The STL never does: gait biases it (src/calibration/bias_estimate.h).
   Eigen::Vector3d bias_sigma_rad_s = Eigen::Vector3d::Zero();
   std::array<std::string, 3> bias_source = {"prior", "prior", "prior"};

@@ -88,15 +88,22 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     rest.push_back(std::move(m));
   }
 
-  // The priors: the random walk between bias knots and the zero mean.
+  // The priors: the random walk between bias knots and, without rest, the zero mean.
+  // With rest the zero-mean prior is left out: it is there for what nothing observes, and
+  // where rest observes the bias it only pulls the rest's mean towards zero (by 9 % with a
+  // single 1 s rest window at the default 1 deg/s: 0.10 deg/s on HuGaDB various_01_10_LS,
+  // whose bias is 1.2 deg/s). The random walk ties every knot to the rest's, so the
+  // information stays positive definite with a single rest window.
   // Every term is a scalar times the 3x3 identity (the axes are independent and alike),
   // so the information is kron(S, I3): S is accumulated, knot by knot, and expanded once,
   // to the same digits as accumulating the 3x3 blocks.
   Eigen::MatrixXd prior_scalar = Eigen::MatrixXd::Zero(knot_count, knot_count);
   const double prior_rad_s = options.bias_prior_deg_s * kDegToRad;
-  for (int a = 0; a < knot_count; ++a) {
-    for (int b = 0; b < knot_count; ++b) {
-      prior_scalar(a, b) += c[a] * c[b] / (prior_rad_s * prior_rad_s);
+  if (rest.empty()) {
+    for (int a = 0; a < knot_count; ++a) {
+      for (int b = 0; b < knot_count; ++b) {
+        prior_scalar(a, b) += c[a] * c[b] / (prior_rad_s * prior_rad_s);
+      }
     }
   }
   if (bias.model == BiasModel::kSpline) {
@@ -213,11 +220,9 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     }
     const double variance = std::max({model_variance, pause_variance, turn_variance});
     estimate.sigma_rad_s[axis] = std::sqrt(std::max(0.0, variance));
-    // Rest carries at least 90 % of the information about the mean: the posterior
-    // variance is at most a tenth of the prior's.
-    if (!rest.empty() && model_variance <= 0.1 * prior_rad_s * prior_rad_s) {
-      estimate.source[axis] = "rest";
-    }
+    // With rest, the rest alone decides (the prior is left out above); its sigma says how
+    // well.
+    if (!rest.empty()) estimate.source[axis] = "rest";
   }
   return estimate;
 }

@@ -10,14 +10,14 @@
 //    sway that turns back integrates out over a pause, bias_estimate.cc); a window of T
 //    seconds counts as T / tau samples of the recording's rest noise (tau, the
 //    correlation time of sway, kRestCorrelationTimeS);
-//  - the zero-mean prior on the recording's mean bias (bias_prior_deg_s), and the bias
-//    spline's random walk.
+//  - without any rest, the zero-mean prior on the recording's mean bias
+//    (bias_prior_deg_s); and the bias spline's random walk.
 // These terms do not depend on theta, so the bias is one linear least-squares problem
 // (3 unknowns per bias knot), solved once, before the offset, with its covariance in
 // closed form.
 //
 //   minimise  sum_w I_w |m_w - b(t_w)|^2 + sum_j |b_{j+1} - b_j|^2 / s_step^2
-//             + |mean_t b(t)|^2 / s_prior^2,     I_w = min(n_w, T_w / tau) / sigma^2.
+//             [+ |mean_t b(t)|^2 / s_prior^2 without rest],  I_w = min(n_w, T_w / tau) / sigma^2.
 //
 // The sigma of the mean bias is the largest of three: the model's, scaled by the rest
 // windows' a-posteriori variance factor (at least 1), so real rest, which sways more than

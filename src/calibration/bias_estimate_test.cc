@@ -78,6 +78,25 @@ TEST(EstimateBias, AFewSecondsOfRestGiveTheBiasWhateverTheWalkingAround) {
   }
 }
 
+TEST(EstimateBias, OneRestSecondGivesItsOwnMeanNotOnePulledTowardsThePriorsZero) {
+  // A bias of 1.2 deg/s, as on HuGaDB, and a single 1 s rest window in an hour: the rest
+  // decides every axis. The zero-mean prior (1 deg/s) would have pulled the mean 9 %
+  // towards zero, 0.1 deg/s, twice what issue 11 allows.
+  const Eigen::Vector3d bias = Eigen::Vector3d(1.2, -0.5, -0.9) * kDegToRad;
+  const Fixture f(3600, {1800}, bias, 0.0, 0.3, testing::SeedFromTestName());
+  for (BiasModel model : {BiasModel::kConstant, BiasModel::kSpline}) {
+    CalibrationOptions options;
+    options.bias_model = model;
+    const BiasEstimate estimate = EstimateBias(f.segmentation, f.classes, options);
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_EQ(estimate.source[axis], "rest");
+      EXPECT_NEAR(estimate.mean_rad_s[axis], bias[axis], 1e-3 * kDegToRad) << "axis " << axis;
+      // The one pause's turn, 1 deg over its 1 s, is the sigma.
+      EXPECT_NEAR(estimate.sigma_rad_s[axis], 1.0 * kDegToRad, 0.05 * kDegToRad);
+    }
+  }
+}
+
 TEST(EstimateBias, WithoutRestTheMeanIsThePriorsZeroWithThePriorsSigma) {
   const Fixture f(3600, {}, kBias, 0.0, 0.2, testing::SeedFromTestName());
   CalibrationOptions options;
