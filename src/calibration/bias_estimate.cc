@@ -71,8 +71,9 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
   }
   if (!windows.empty()) c /= static_cast<double>(windows.size());
 
-  // The spread of |g - mean| is over three axes: per axis, a third of its square.
-  const double noise_rad_s = std::max(classes.rest_noise_rad_s / std::sqrt(3.0), 1e-4 * kDegToRad);
+  // Per axis already (WindowClasses::rest_noise_rad_s): this divided it by sqrt(3) a second
+  // time until stop 29, counting each rest window as three times the information it holds.
+  const double noise_rad_s = std::max(classes.rest_noise_rad_s, 1e-4 * kDegToRad);
   std::vector<RestMeasurement> rest;
   std::size_t pause_count = 0;
   for (std::size_t w : classes.rest) {

@@ -39,7 +39,7 @@ struct Fixture {
       classes.features[w].spread_rad_s = std::sqrt(3.0) * noise_deg_s * kDegToRad;
       classes.features[w].steps = segmentation.windows[w].step_count();
     }
-    classes.rest_noise_rad_s = std::sqrt(3.0) * noise_deg_s * kDegToRad;
+    classes.rest_noise_rad_s = noise_deg_s * kDegToRad;  // per axis, as ClassesFromFeatures
   }
   Segmentation segmentation;
   WindowClasses classes;
