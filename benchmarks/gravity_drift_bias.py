@@ -44,6 +44,12 @@ whether the two sample at different instants. At stop 28, 8 s spans, NCSU s001_0
 s002_04 and s005_02, lags of -40, -20, 0, 20 and 40 ms: the pair misfits moved by at most
 0.6 deg (lowest at 0 to -20 ms) and the x error stayed between -0.3 and -1.2 deg/s on all
 three: a time offset does not explain the real chain's drift.
+--phase-spans starts and ends each span at a stance instant (the same gait phase, so the
+sensor's velocity, which swings between about 0 and 4 m/s in a stride, is about the same at
+both ends). At stop 29: the simulated misfits fall from 0.45 / 0.53 to 0.06 / 0.08 deg, the
+real ones do not (NCSU 2.4-3.9 deg, HuGaDB 2.4-4.0; x error -1.8 to +0.5 deg/s on NCSU).
+--gyro-gain estimates a 3x3 gyro gain (scale and misalignment) with the bias: at stop 29
+the NCSU misfits stay 2.0-4.3 deg and the x error -2.5 to +0.2 deg/s.
 Prints one line per recording. Needs numpy.
 """
 import argparse
@@ -57,6 +63,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import realdata_benchmark as rb  # noqa: E402  (the recordings' axes and still windows)
+
+WITH_GAIN = False  # --gyro-gain
 
 
 def quat_mul(q, r):
@@ -85,49 +93,73 @@ def skew(v):
     return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
 
 
-def integrate(t, gyro_rad_s, bias_rad_s):
+def integrate(t, gyro_rad_s, bias_rad_s, gain=None):
     """chain_from_sample[k] (the chain frame from sample k's), the running sum of
-    chain_from_sample * dt, and the chain each sample is in (a new one after a gap)."""
+    chain_from_sample * dt, and the chain each sample is in (a new one after a gap).
+    With `gain` (3x3, the gyro's scale and misalignment: w = (I + gain) (w_meas - b)),
+    also the running sum of chain_from_sample[:, a] * w[b] * dt, for the gain's Jacobian."""
     n = len(t)
     dt = np.diff(t)
     gap_s = 3 * np.median(dt)
     chain_from_sample = np.zeros((n, 3, 3))
     running = np.zeros((n, 3, 3))
+    running_gain = np.zeros((n, 3, 3, 3)) if gain is not None else None
     chain = np.zeros(n, int)
     q, s, c = np.array([1.0, 0, 0, 0]), np.zeros((3, 3)), 0
+    s2 = np.zeros((3, 3, 3))
+    correction = np.eye(3) + (gain if gain is not None else 0.0)
     for k in range(n):
         chain_from_sample[k], running[k], chain[k] = quat_to_matrix(q), s, c
+        if gain is not None:
+            running_gain[k] = s2
         if k + 1 == n:
             break
         if dt[k] > gap_s:
             c, q, s = c + 1, np.array([1.0, 0, 0, 0]), np.zeros((3, 3))
+            s2 = np.zeros((3, 3, 3))
             continue
-        q = quat_mul(q, quat_exp((gyro_rad_s[k] - bias_rad_s) * dt[k]))
+        w = correction @ (gyro_rad_s[k] - bias_rad_s)
+        q = quat_mul(q, quat_exp(w * dt[k]))
         q /= np.linalg.norm(q)
-        s = s + quat_to_matrix(q) * dt[k]
-    return chain_from_sample, running, chain
+        r = quat_to_matrix(q)
+        s = s + r * dt[k]
+        if gain is not None:
+            s2 = s2 + r[:, :, None] * (gyro_rad_s[k] - bias_rad_s)[None, None, :] * dt[k]
+    return chain_from_sample, running, chain, running_gain
 
 
-def refine_bias(t, gyro_rad_s, gravity_pairs, min_pairs, iterations=3, huber=2.5):
+def refine_bias(t, gyro_rad_s, gravity_pairs, min_pairs, iterations=3, huber=2.5,
+                with_gain=False):
     """The bias (rad/s), its model 1-sigma, the number of pairs and their misfit scale
     (rad), from pairs of gravity directions that the gyro, less the bias, must carry into
     each other. gravity_pairs(chain_from_sample, chain) gives (i, j, g_i, g_j): samples
-    i < j of one chain and gravity in each one's frame; None when fewer than min_pairs."""
+    i < j of one chain and gravity in each one's frame; None when fewer than min_pairs.
+    with_gain: the gyro's 3x3 scale and misalignment too, jointly (12 unknowns)."""
     bias = np.zeros(3)
-    for _ in range(iterations):
-        chain_from_sample, running, chain = integrate(t, gyro_rad_s, bias)
+    gain = np.zeros((3, 3)) if with_gain else None
+    for _ in range(iterations + (3 if with_gain else 0)):
+        chain_from_sample, running, chain, running_gain = integrate(t, gyro_rad_s, bias, gain)
         misfit, jacobian = [], []
         for i, j, gi, gj in gravity_pairs(chain_from_sample, chain):
             gi, gj = gi / np.linalg.norm(gi), gj / np.linalg.norm(gj)
             r_ij = chain_from_sample[i].T @ chain_from_sample[j]
             a_ij = chain_from_sample[j].T @ (running[j] - running[i])
             misfit.append(gi - r_ij @ gj)
-            jacobian.append(r_ij @ skew(gj) @ a_ij)
+            jac = r_ij @ skew(gj) @ a_ij
+            if with_gain:
+                b_ij = np.einsum("ca,abe->cbe", chain_from_sample[j],
+                                 running_gain[j] - running_gain[i]).reshape(3, 9)
+                jac = np.hstack([jac @ (np.eye(3) + gain), -r_ij @ skew(gj) @ b_ij])
+            jacobian.append(jac)
         if len(misfit) < min_pairs:
             return None
         step, information, scale, pairs = solve_huber(np.array(misfit), np.array(jacobian), huber)
-        bias = bias + step
-    sigma = np.sqrt(np.diag(np.linalg.inv(information))) * scale
+        bias = bias + step[:3]
+        if with_gain:
+            gain = gain + step[3:].reshape(3, 3)
+    sigma = np.sqrt(np.diag(np.linalg.inv(information))[:3]) * scale
+    if with_gain:
+        print("    gain (I + G - I), per mille:", np.round(1000 * gain, 1).tolist(), flush=True)
     return bias, sigma, pairs, scale
 
 
@@ -156,7 +188,51 @@ def estimate(t, gyro_rad_s, accel_m_s2, gravity_m_s2, span_s):
                 continue  # a span that is not near 1 g on average: not walking or standing
             yield i, j, gi, gj
 
-    return refine_bias(t, gyro_rad_s, span_pairs, min_pairs=2)
+    return refine_bias(t, gyro_rad_s, span_pairs, min_pairs=2, with_gain=WITH_GAIN)
+
+
+def estimate_phase_spans(t, gyro_rad_s, accel_m_s2, gravity_m_s2, span_s, max_rate_deg_s=100.0):
+    """refine_bias with gravity from span means whose ends are at the same gait phase: each
+    span runs from one stance instant (a local minimum of |w| over +-0.3 s) to the first
+    one at least span_s later. The mean specific force over a span is gravity plus
+    (v_end - v_start) / T for the sensor's velocity v, which swings between about 0 and
+    4 m/s within a stride: ends at arbitrary phases err by up to 4 m/s / 8 s, 3 deg, while
+    ends a whole number of strides apart share their velocity to the stride's variation."""
+    rate = np.linalg.norm(gyro_rad_s, axis=1)
+    half = max(1, int(round(0.3 / np.median(np.diff(t)))))
+    padded = np.pad(rate, (half, half), constant_values=np.inf)
+    neighbourhood = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1).min(1)
+    instants = np.flatnonzero((rate <= neighbourhood) & (rate < math.radians(max_rate_deg_s)))
+
+    def span_pairs(chain_from_sample, chain):
+        spans = []  # (first, last, middle, gravity in the middle sample's frame)
+        a = 0
+        while a < len(instants):
+            k = instants[a]
+            b = a + 1
+            while b < len(instants) and t[instants[b]] - t[k] < span_s:
+                b += 1
+            if b == len(instants):
+                break
+            j = instants[b]
+            if chain[j] != chain[k] or t[j] - t[k] > 1.5 * span_s:
+                a = b
+                continue
+            dt = np.diff(t[k:j + 1])
+            world = np.einsum("nij,nj->ni", chain_from_sample[k:j], accel_m_s2[k:j])
+            mean_chain = (world * dt[:, None]).sum(0) / dt.sum()
+            m = (k + j) // 2
+            spans.append((k, j, m, chain_from_sample[m].T @ mean_chain))
+            a = b
+        for (_, last_i, i, gi), (first_j, _, j, gj) in zip(spans[:-1], spans[1:]):
+            if first_j != last_i or chain[i] != chain[j]:
+                continue
+            if max(abs(np.linalg.norm(gi) - gravity_m_s2),
+                   abs(np.linalg.norm(gj) - gravity_m_s2)) > 0.1 * gravity_m_s2:
+                continue
+            yield i, j, gi, gj
+
+    return refine_bias(t, gyro_rad_s, span_pairs, min_pairs=2, with_gain=WITH_GAIN)
 
 
 def quasi_static_instants(t, gyro_rad_s, accel_m_s2, gravity_m_s2, max_rate_deg_s,
@@ -193,7 +269,7 @@ def solve_huber(r, jac, huber):
     scale, pairs)."""
     weights = np.ones(len(r))
     for _ in range(10):
-        information = np.einsum("n,nji,njk->ik", weights, jac, jac) + 1e-9 * np.eye(3)
+        information = np.einsum("n,nji,njk->ik", weights, jac, jac) + 1e-9 * np.eye(jac.shape[2])
         step = np.linalg.solve(information, np.einsum("n,nji,nj->i", weights, jac, r))
         norm = np.linalg.norm(r - np.einsum("nij,j->ni", jac, step), axis=1)
         scale = np.median(norm) / 1.1774  # the median of a 2-D Rayleigh variable
@@ -225,7 +301,13 @@ def main(argv):
     parser.add_argument("--accel-lag-ms", type=float, default=0.0,
                         help="read the accelerometer this much later than the gyro, ms")
     parser.add_argument("--real-only", action="store_true", help="skip the simulated walks")
+    parser.add_argument("--phase-spans", action="store_true",
+                        help="spans that start and end at stance instants (the same gait phase)")
+    parser.add_argument("--gyro-gain", action="store_true",
+                        help="estimate the gyro's 3x3 scale and misalignment with the bias")
     args = parser.parse_args(argv)
+    global WITH_GAIN
+    WITH_GAIN = args.gyro_gain
 
     def measure(t, gyro, accel, gravity):
         if args.accel_lag_ms != 0.0:
@@ -233,6 +315,8 @@ def main(argv):
                               for i in range(3)], 1)
         if args.mid_stance is not None:
             return estimate_mid_stance(t, gyro, accel, gravity, args.mid_stance)
+        if args.phase_spans:
+            return estimate_phase_spans(t, gyro, accel, gravity, args.span)
         return estimate(t, gyro, accel, gravity, args.span)
 
     with tempfile.TemporaryDirectory() as tmp:
