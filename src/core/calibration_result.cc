@@ -21,8 +21,10 @@ std::string BiasSourceText(const CalibrationResult& result) {
   const auto& source = result.bias_source;
   if (source[0] == source[1] && source[1] == source[2]) {
     if (source[0] == "rest") return rest;
+    // Without rest nothing in the recording measures it: say so, and why walking cannot.
     return result.rest_windows == 0
-               ? "from the zero-mean prior: the recording has no rest windows"
+               ? "from the zero-mean prior: the recording has no rest windows, and walking "
+                 "does not show the bias (gait biases the STL; gravity in motion is not used)"
                : "from the zero-mean prior: its " + std::to_string(result.rest_windows) +
                      " rest window" + (result.rest_windows == 1 ? " says" : "s say") +
                      " too little";
