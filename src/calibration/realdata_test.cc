@@ -1,9 +1,11 @@
 // Checks on real recordings that nobody here made (../shared/realdata, see its
 // SOURCES.md). They are not part of the repository: every test skips when absent.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -152,6 +154,70 @@ TEST(RealData, NcsuStairsUpDoNotMoveTheSpline) {
     ASSERT_GE(stairs_up.size(), 10u) << stem;
     const double level_offset = Median(level);
     for (double s : stairs_up) EXPECT_LT(std::abs(s - level_offset), 3.0) << stem;
+  }
+}
+
+// The mean rate over the recording's still 1 s cells (from its first sample, as the
+// windows): enough samples, every axis' standard deviation below 1.5 deg/s and the mean
+// rate below 5 deg/s (benchmarks/realdata_benchmark.py's reference), rad/s.
+Eigen::Vector3d StillCellsMean(const Recording& recording) {
+  std::map<long, std::vector<std::size_t>> cells;
+  for (std::size_t k = 0; k < recording.size(); ++k) {
+    cells[static_cast<long>(std::floor(recording.t_s[k] - recording.t_s[0] + 1e-9))].push_back(k);
+  }
+  std::vector<double> dt;
+  for (std::size_t k = 1; k < recording.size(); ++k) {
+    dt.push_back(recording.t_s[k] - recording.t_s[k - 1]);
+  }
+  const double enough = std::max(5.0, 0.5 / Median(dt));
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double count = 0.0;
+  for (const auto& [cell, samples] : cells) {
+    if (static_cast<double>(samples.size()) < enough) continue;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero(), square = Eigen::Vector3d::Zero();
+    for (std::size_t k : samples) {
+      mean += recording.gyro_rad_s[k];
+      square += recording.gyro_rad_s[k].cwiseAbs2();
+    }
+    mean /= static_cast<double>(samples.size());
+    square /= static_cast<double>(samples.size());
+    const Eigen::Vector3d std_rad_s = (square - mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+    if (std_rad_s.maxCoeff() >= 1.5 * kDegToRad || mean.norm() >= 5.0 * kDegToRad) continue;
+    for (std::size_t k : samples) sum += recording.gyro_rad_s[k];
+    count += static_cast<double>(samples.size());
+  }
+  return sum / count;
+}
+
+// Issue 11: with rest, the bias within 0.05 deg/s of the still windows' mean, per axis.
+// On NCSU s003_02 (3 still cells) a window swaying at 1.6 deg/s about y had passed as rest
+// and put the bias 0.53 deg/s off; on HuGaDB various_01_10_LS (a single still second) that
+// and the zero-mean prior put it 0.62 deg/s off.
+TEST(RealData, TheBiasWithRestIsTheStillWindowsMean) {
+  struct Case {
+    const char* file;
+    const char* axes;
+  };
+  for (const Case& c : std::vector<Case>{{"ncsu_terrain_s001_01_shin_40hz.csv", "-z,y,x"},
+                                         {"ncsu_terrain_s003_02_shin_40hz.csv", "-z,y,x"},
+                                         {"ncsu_terrain_s005_03_shin_40hz.csv", "-z,y,x"},
+                                         {"hugadb_session01_LS.csv", "z,-x,-y"},
+                                         {"hugadb_various_01_10_LS.csv", "z,-x,-y"}}) {
+    SCOPED_TRACE(c.file);
+    const std::string path = RealDataPath(c.file);
+    SKIP_IF_ABSENT(path);
+    CsvReadOptions read;
+    read.axes = AxisMapping::Parse(c.axes);
+    const Recording recording = ReadRecordingCsv(path, read);
+    const CalibrationResult result = Calibrate(recording, {});
+    ASSERT_TRUE(result.offset_observable);
+    ASSERT_GT(result.rest_windows, 0u);
+    const Eigen::Vector3d still_mean = StillCellsMean(recording);
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_EQ(result.bias_source[axis], "rest");
+      EXPECT_NEAR(result.bias_mean_rad_s[axis], still_mean[axis], 0.05 * kDegToRad)
+          << "axis " << axis;
+    }
   }
 }
 
