@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   std::printf("| recording | ramp + step recovered, RMS deg (away from step) | step found, deg | "
               "bias difference error, rad/s (along the axis) | rest windows | stairs-up: spline vs level, max deg | "
               "stairs-up: grid vs level, median deg |\n|---|---|---|---|---|---|---|\n");
-  int failures = 0;
+  int failures = 0, measured = 0;
   for (const char* stem : {"ncsu_terrain_s001_01_shin_40hz", "ncsu_terrain_s002_04_shin_40hz",
                            "ncsu_terrain_s003_02_shin_40hz"}) {
     const std::string path = directory + "/" + stem + ".csv";
@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
       std::printf("| %s | (absent) | | | | | |\n", stem);
       continue;
     }
+    ++measured;
     CsvReadOptions read;
     read.axes = AxisMapping::Parse("-z,y,x");
     const Recording clean = ReadRecordingCsv(path, read);
@@ -114,6 +115,12 @@ int main(int argc, char** argv) {
                 steps.empty() ? "none" : steps.c_str(), bias_error, along_axis, a.rest_windows,
                 stairs_max_deg, Median(grid_deviation));
     if (rms_deg > 0.5 || bias_error > 0.001 || stairs_max_deg > 3.0) ++failures;
+  }
+  // Nothing found is no pass: say so (the default folder is relative to the working
+  // directory; pass the realdata folder as the argument).
+  if (measured == 0) {
+    std::printf("\nno recording found in %s: nothing measured\n", directory.c_str());
+    return 2;
   }
   std::printf("\n%s\n", failures == 0 ? "all targets met" : "TARGETS MISSED");
   return failures == 0 ? 0 : 1;
