@@ -49,7 +49,8 @@ sensor's velocity, which swings between about 0 and 4 m/s in a stride, is about 
 both ends). At stop 29: the simulated misfits fall from 0.45 / 0.53 to 0.06 / 0.08 deg, the
 real ones do not (NCSU 2.4-3.9 deg, HuGaDB 2.4-4.0; x error -1.8 to +0.5 deg/s on NCSU).
 --gyro-gain estimates a 3x3 gyro gain (scale and misalignment) with the bias: at stop 29
-the NCSU misfits stay 2.0-4.3 deg and the x error -2.5 to +0.2 deg/s.
+the NCSU misfits are 1.7-3.9 deg and the x error -1.2 to +0.4 deg/s, and the gain's entries
+come out at 8-16 % on the simulator too, which has no gain error: it fits the noise.
 Prints one line per recording. Needs numpy.
 """
 import argparse
@@ -147,7 +148,7 @@ def refine_bias(t, gyro_rad_s, gravity_pairs, min_pairs, iterations=3, huber=2.5
             misfit.append(gi - r_ij @ gj)
             jac = r_ij @ skew(gj) @ a_ij
             if with_gain:
-                b_ij = np.einsum("ca,abe->cbe", chain_from_sample[j],
+                b_ij = np.einsum("ac,abe->cbe", chain_from_sample[j],
                                  running_gain[j] - running_gain[i]).reshape(3, 9)
                 jac = np.hstack([jac @ (np.eye(3) + gain), -r_ij @ skew(gj) @ b_ij])
             jacobian.append(jac)
