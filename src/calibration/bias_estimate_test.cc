@@ -36,7 +36,7 @@ struct Fixture {
       classes.roles[w] = WindowRole::kRest;
       classes.rest.push_back(w);
       classes.features[w].mean_rate_rad_s = bias_rad_s + Eigen::Vector3d(sway(rng), sway(rng), sway(rng));
-      classes.features[w].spread_rad_s = std::sqrt(3.0) * noise_deg_s * kDegToRad;
+      classes.features[w].axis_spread_rad_s = Eigen::Vector3d::Constant(noise_deg_s * kDegToRad);
       classes.features[w].steps = segmentation.windows[w].step_count();
     }
     classes.rest_noise_rad_s = noise_deg_s * kDegToRad;  // per axis, as ClassesFromFeatures
@@ -138,7 +138,7 @@ TEST(EstimateBias, SwayThatTurnsBackLeavesThePlainMeanOverThePauseAtTheBias) {
     const bool turning_back = i >= 10;
     f.classes.features[rest[i]].mean_rate_rad_s +=
         Eigen::Vector3d((turning_back ? -0.2 : 0.2) * kDegToRad, 0.0, 0.0);
-    f.classes.features[rest[i]].spread_rad_s *= turning_back ? 3.0 : 1.0;
+    f.classes.features[rest[i]].axis_spread_rad_s *= turning_back ? 3.0 : 1.0;
   }
   CalibrationOptions options;
   options.bias_model = BiasModel::kConstant;

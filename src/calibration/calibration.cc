@@ -127,7 +127,7 @@ std::vector<internal::DetectedStep> ProposeSteps(const Recording& recording,
           solve.layout().BiasAt(links[i]), epsilon_rad_s, 4, solve.layout().tilt_rad);
       evidence[i] = {window.t_start_s, window.t_end_s,
                      fit_rad + WrapHalfTurnRad(own_rad - fit_rad), fit_rad,
-                     classes.features[links[i].window].spread_rad_s};
+                     classes.features[links[i].window].spread_rad_s()};
     }
   });
   return internal::DetectSteps(evidence, StepDetection(options));

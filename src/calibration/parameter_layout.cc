@@ -162,10 +162,10 @@ void ParameterLayout::InitialiseFromGrid(const Segmentation& segmentation,
   if (!classes.features.empty() && !links.empty()) {
     std::vector<double> spread;
     spread.reserve(links.size());
-    for (const WindowLink& link : links) spread.push_back(classes.features[link.window].spread_rad_s);
+    for (const WindowLink& link : links) spread.push_back(classes.features[link.window].spread_rad_s());
     const double min_spread_rad_s = kWalkingSwingFraction * Median(spread);
     for (std::size_t i = 0; i < links.size(); ++i) {
-      swinging[i] = classes.features[links[i].window].spread_rad_s >= min_spread_rad_s ? 1 : 0;
+      swinging[i] = classes.features[links[i].window].spread_rad_s() >= min_spread_rad_s ? 1 : 0;
     }
   }
   for (std::size_t p = 0; p < pieces.size(); ++p) {

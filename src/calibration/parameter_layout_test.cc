@@ -1,6 +1,7 @@
 // The parameters of one solve (src/calibration/parameter_layout.h).
 #include "calibration/parameter_layout.h"
 
+#include <cmath>
 #include <numeric>
 
 #include <gtest/gtest.h>
@@ -124,7 +125,8 @@ TEST(ParameterLayout, TheGridStartStaysOnItsHalfTurnBranchThroughAPauseOfFidgetW
     const double t = f.segmentation.windows[w].t_center_s();
     const bool fidget = t > 1500.0 && t < 2100.0;
     grid[w].grid_deg = fidget ? -60.0 - 20.0 * (t - 1500.0) / 600.0 : 17.0;
-    classes.features[w].spread_rad_s = (fidget ? 40.0 : 150.0) * kDegToRad;
+    classes.features[w].axis_spread_rad_s =
+        Eigen::Vector3d::Constant((fidget ? 40.0 : 150.0) / std::sqrt(3.0) * kDegToRad);
   }
   ParameterLayout layout(f.segmentation, f.informative, {}, options);
   layout.InitialiseFromGrid(f.segmentation, grid, classes);

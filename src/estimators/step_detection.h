@@ -16,7 +16,7 @@ struct StepEvidence {
   double theta_star_rad = 0.0;
   double theta_fit_rad = 0.0;
   // How hard the leg swings in it: the rms deviation of the rate about its mean
-  // (WindowFeature::spread_rad_s), rad/s.
+  // (WindowFeature::spread_rad_s()), rad/s.
   double swing_rad_s = 0.0;
 };
 

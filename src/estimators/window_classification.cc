@@ -35,7 +35,6 @@ WindowFeature ComputeWindowFeature(const Recording& recording, const Window& win
     deviation2 += dt_s * (recording.Gyro(k) - feature.mean_rate_rad_s).cwiseAbs2();
   }
   feature.axis_spread_rad_s = (deviation2 / duration_s).cwiseSqrt();
-  feature.spread_rad_s = std::sqrt(deviation2.sum() / duration_s);
   return feature;
 }
 
@@ -155,7 +154,7 @@ bool MayInform(const WindowFeature& f, const GridWindowResult& grid,
 }
 
 bool IsRestFeature(const WindowFeature& f, const CalibrationOptions& options) {
-  return f.spread_rad_s < options.rest_spread_max_deg_s * kDegToRad &&
+  return f.spread_rad_s() < options.rest_spread_max_deg_s * kDegToRad &&
          f.axis_spread_rad_s.maxCoeff() < options.rest_axis_spread_max_deg_s * kDegToRad &&
          f.mean_rate_rad_s.norm() < options.rest_mean_max_deg_s * kDegToRad;
 }
@@ -177,7 +176,7 @@ WindowClasses ClassesFromFeatures(std::vector<WindowFeature> features,
       classes.roles[w] = WindowRole::kRest;
       classes.rest.push_back(w);
       // The spread of |g - mean| over three axes: per axis, a third of its square.
-      rest_spreads.push_back(f.spread_rad_s / std::sqrt(3.0));
+      rest_spreads.push_back(f.spread_rad_s() / std::sqrt(3.0));
     } else if (MayInform(f, grid[w], options)) {
       classes.roles[w] = WindowRole::kInformative;
       classes.informative.push_back(w);

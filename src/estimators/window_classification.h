@@ -18,9 +18,10 @@ namespace shankcal::internal {
 
 struct WindowFeature {
   Eigen::Vector3d mean_rate_rad_s = Eigen::Vector3d::Zero();  // dt-weighted
-  double spread_rad_s = 0.0;  // rms deviation of |g - mean| over the window
-  // The same per axis (its norm is spread_rad_s), rad/s.
+  // The rms deviation of each axis' rate about its mean over the window, rad/s.
   Eigen::Vector3d axis_spread_rad_s = Eigen::Vector3d::Zero();
+  // The same of the rate vector, |g - mean|: the per-axis spreads' norm.
+  double spread_rad_s() const { return axis_spread_rad_s.norm(); }
   // The window's integration steps (Window::step_count), for what weighs a rest window
   // without reading its samples again.
   std::size_t steps = 0;
@@ -61,7 +62,7 @@ class SaturationStream {
 };
 
 // A window swings like the recording's walking when its rate spread
-// (WindowFeature::spread_rad_s) is at least this fraction of the median over the
+// (WindowFeature::spread_rad_s()) is at least this fraction of the median over the
 // informative windows. Seated fidgeting gives informative windows too, whose optima agree
 // with each other up to 90 degrees off the axis, at about a quarter of walking's swing:
 // over the 50 synthetic days of benchmarks/README.md ("Re-seat steps on the synthetic

@@ -59,23 +59,20 @@ TEST(IsRestFeature, SwayAboutOneAxisIsNotRestWhereTheSameSpreadOverThreeIs) {
   const CalibrationOptions options;
   WindowFeature sway;
   sway.axis_spread_rad_s = Eigen::Vector3d(0.3, 1.7, 0.3) * kDegToRad;
-  sway.spread_rad_s = sway.axis_spread_rad_s.norm();
-  ASSERT_LT(sway.spread_rad_s, options.rest_spread_max_deg_s * kDegToRad);
+  ASSERT_LT(sway.spread_rad_s(), options.rest_spread_max_deg_s * kDegToRad);
   EXPECT_FALSE(IsRestFeature(sway, options));
 
   WindowFeature noise;
   noise.axis_spread_rad_s = Eigen::Vector3d(1.0, 1.0, 1.0) * kDegToRad;
-  noise.spread_rad_s = noise.axis_spread_rad_s.norm();
   EXPECT_TRUE(IsRestFeature(noise, options));
 
   // Each bound holds alone: 1.4 on every axis is 2.42 over three.
   WindowFeature broad;
   broad.axis_spread_rad_s = Eigen::Vector3d(1.4, 1.4, 1.4) * kDegToRad;
-  broad.spread_rad_s = broad.axis_spread_rad_s.norm();
   EXPECT_FALSE(IsRestFeature(broad, options));
 }
 
-// The feature's per-axis spreads are those of the samples, and their norm is the spread.
+// The feature's per-axis spreads are those of the samples.
 TEST(ComputeWindowFeature, PerAxisSpreadsAreEachAxisRmsDeviation) {
   Recording recording;
   for (int k = 0; k <= 100; ++k) {
@@ -89,7 +86,6 @@ TEST(ComputeWindowFeature, PerAxisSpreadsAreEachAxisRmsDeviation) {
   EXPECT_NEAR(f.axis_spread_rad_s.x(), 0.02, 1e-9);
   EXPECT_NEAR(f.axis_spread_rad_s.y(), 0.0, 1e-9);
   EXPECT_NEAR(f.axis_spread_rad_s.z(), 0.05, 1e-9);
-  EXPECT_NEAR(f.spread_rad_s, f.axis_spread_rad_s.norm(), 1e-12);
 }
 
 TEST(FindSaturatedWindows, FlagsAWindowWhoseAxisHoldsItsRail) {

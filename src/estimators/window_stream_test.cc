@@ -138,7 +138,7 @@ TEST(WindowStream, ClassifiesAsTheWholeRecordingAndKeepsOnlyTheSamplesReadAgain)
   std::size_t kept_windows = 0;
   for (std::size_t w = 0; w < grid.size(); ++w) {
     EXPECT_EQ(reduced.classes.features[w].mean_rate_rad_s, classes.features[w].mean_rate_rad_s);
-    EXPECT_EQ(reduced.classes.features[w].spread_rad_s, classes.features[w].spread_rad_s);
+    EXPECT_EQ(reduced.classes.features[w].axis_spread_rad_s, classes.features[w].axis_spread_rad_s);
     EXPECT_EQ(reduced.classes.features[w].steps, classes.features[w].steps);
     const Window& before = segmentation.windows[w];
     const Window& after = reduced.segmentation.windows[w];
