@@ -99,8 +99,8 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
   // so the information is kron(S, I3): S is accumulated, knot by knot, and expanded once,
   // to the same digits as accumulating the 3x3 blocks.
   Eigen::MatrixXd prior_scalar = Eigen::MatrixXd::Zero(knot_count, knot_count);
-  const double prior_rad_s = options.bias_prior_deg_s * kDegToRad;
   if (rest.empty()) {
+    const double prior_rad_s = options.bias_prior_deg_s * kDegToRad;
     for (int a = 0; a < knot_count; ++a) {
       for (int b = 0; b < knot_count; ++b) {
         prior_scalar(a, b) += c[a] * c[b] / (prior_rad_s * prior_rad_s);
