@@ -1,8 +1,10 @@
 """Can the accelerometer measure the gyro bias in motion on a shank? A measurement, not a
 part of shankcal: it decided that `calibrate` does not take the bias from gravity in motion.
 
-usage: gravity_drift_bias.py SHANKCAL [--realdata DIR] [--span 8 | --mid-stance DEG_S]
-                             [--only NAME ...] [--accel-lag-ms MS] [--real-only]
+usage: gravity_drift_bias.py SHANKCAL [--realdata DIR]
+                             [--span 8 | --mid-stance DEG_S | --stride-closure]
+                             [--only NAME ...] [--accel-lag-ms MS] [--gyro-axis-lag-ms X,Y,Z]
+                             [--real-only]
 
 The idea (issue 11, item 1; VQF's motion bias estimation works on the same principle):
 integrate the gyro, minus a bias b, into an orientation chain, and use gravity as the
@@ -51,6 +53,15 @@ real ones do not (NCSU 2.4-3.9 deg, HuGaDB 2.4-4.0; x error -1.8 to +0.5 deg/s o
 --gyro-gain estimates a 3x3 gyro gain (scale and misalignment) with the bias: at stop 29
 the NCSU misfits are 1.7-3.9 deg and the x error -1.2 to +0.4 deg/s, and the gain's entries
 come out at 8-16 % on the simulator too, which has no gain error: it fits the noise.
+--stride-closure takes no gravity at all (DESIGN.md, "Observability"): from one swing peak
+to the next the shank's rotation must be the identity, apart from the heading's change,
+whatever the stride's coning. At stop 30 the simulated walks close to 1.9-2.5 deg a stride
+and give the bias to 0.01 / 0.18 deg/s (gait models a / b); NCSU's strides miss closing by
+7-9 deg and its bias by 0.75-2.3 deg/s (norm; x -2.0 to +0.7), HuGaDB's by 3.8-9.3 deg/s,
+RealWorld's by 3.1: worse than the prior there too.
+--gyro-axis-lag-ms X,Y,Z reads each gyro axis that much later (interpolated): with y 10 ms
+later, NCSU's closure x errors fall to -0.6 to +0.2 deg/s (z stays up to +1.25), about
+0.05-0.14 deg/s per ms; a bias from motion needs the axes' relative timing to a few ms.
 Prints one line per recording. Needs numpy.
 """
 import argparse
@@ -265,6 +276,52 @@ def estimate_mid_stance(t, gyro_rad_s, accel_m_s2, gravity_m_s2, max_rate_deg_s,
     return refine_bias(t, gyro_rad_s, instant_pairs, min_pairs=5)
 
 
+def rotation_log(r):
+    """The rotation vector of the rotation matrix r (its angle below pi)."""
+    angle = math.acos(min(1.0, max(-1.0, (np.trace(r) - 1.0) / 2.0)))
+    axis2 = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    return axis2 / 2.0 if angle < 1e-9 else angle / (2.0 * math.sin(angle)) * axis2
+
+
+def swing_peaks(t, gyro_rad_s, min_rate_deg_s=100.0, half_width_s=0.3):
+    """Samples where |w| is largest within +-half_width_s and at least min_rate_deg_s:
+    the peaks of the swing, one per stride of this leg."""
+    rate = np.linalg.norm(gyro_rad_s, axis=1)
+    half = max(1, int(round(half_width_s / np.median(np.diff(t)))))
+    peaks = []
+    for k in range(half, len(rate) - half):
+        if rate[k] >= math.radians(min_rate_deg_s) and rate[k] == rate[k - half:k + half + 1].max():
+            peaks.append(k)
+    return peaks
+
+
+def estimate_stride_closure(t, gyro_rad_s, min_stride_s=0.6, max_stride_s=2.5):
+    """The bias from strides that close (DESIGN.md, "Observability"): from one swing peak to
+    the next the shank comes back to the same orientation, apart from the heading's
+    change, so the chain's rotation between them, R_ij, must be the identity, however much
+    the stride cones (its mean rate is not zero; its rotation is). To first order in db,
+    Log R_ij(b + db) = Log R_ij(b) - C_i^T (S_j - S_i) db (S the running sum of the chain
+    frames times dt: the left-perturbation Jacobian near the identity). Needs no
+    accelerometer."""
+    peaks = swing_peaks(t, gyro_rad_s)
+    bias = np.zeros(3)
+    for _ in range(4):
+        chain_from_sample, running, chain, _ = integrate(t, gyro_rad_s, bias)
+        misfit, jacobian = [], []
+        for i, j in zip(peaks[:-1], peaks[1:]):
+            if chain[i] != chain[j] or not min_stride_s <= t[j] - t[i] <= max_stride_s:
+                continue
+            misfit.append(rotation_log(chain_from_sample[i].T @ chain_from_sample[j]))
+            jacobian.append(chain_from_sample[i].T @ (running[j] - running[i]))
+        if len(misfit) < 2:
+            return None
+        # solve_huber's misfit is r - J step; here Log R(b + db) = misfit - J db.
+        step, information, scale, pairs = solve_huber(np.array(misfit), np.array(jacobian), 2.5)
+        bias = bias + step
+    sigma = np.sqrt(np.diag(np.linalg.inv(information))) * scale
+    return bias, sigma, pairs, scale
+
+
 def solve_huber(r, jac, huber):
     """The Huber-weighted least-squares step of the pairs: (step, information, misfit
     scale, pairs)."""
@@ -302,6 +359,11 @@ def main(argv):
     parser.add_argument("--accel-lag-ms", type=float, default=0.0,
                         help="read the accelerometer this much later than the gyro, ms")
     parser.add_argument("--real-only", action="store_true", help="skip the simulated walks")
+    parser.add_argument("--stride-closure", action="store_true",
+                        help="the bias from strides that close (swing peak to swing peak), "
+                             "not from gravity: needs no accelerometer")
+    parser.add_argument("--gyro-axis-lag-ms", default="0,0,0", metavar="X,Y,Z",
+                        help="read each gyro axis this much later, ms (inter-axis timing)")
     parser.add_argument("--phase-spans", action="store_true",
                         help="spans that start and end at stance instants (the same gait phase)")
     parser.add_argument("--gyro-gain", action="store_true",
@@ -310,7 +372,13 @@ def main(argv):
     global WITH_GAIN
     WITH_GAIN = args.gyro_gain
 
+    axis_lag_s = [float(v) * 1e-3 for v in args.gyro_axis_lag_ms.split(",")]
+
     def measure(t, gyro, accel, gravity):
+        if any(axis_lag_s):
+            gyro = np.stack([np.interp(t + axis_lag_s[i], t, gyro[:, i]) for i in range(3)], 1)
+        if args.stride_closure:
+            return estimate_stride_closure(t, gyro)
         if args.accel_lag_ms != 0.0:
             accel = np.stack([np.interp(t + args.accel_lag_ms * 1e-3, t, accel[:, i])
                               for i in range(3)], 1)
@@ -341,7 +409,7 @@ def main(argv):
         if args.only and not any(word in path for word in args.only):
             continue
         rec = rb.load_recording(os.path.join(args.realdata, path), kind[2], kind[1])
-        if rec.a is None:
+        if rec.a is None and not args.stride_closure:
             continue
         still_ids, cells, reference = rb.still_cells(rec)
         if reference is None:
@@ -349,10 +417,11 @@ def main(argv):
             continue
         # As the real-data benchmark's part 2: the still windows and 1 s either side cut out.
         near = np.isin(cells, np.concatenate([still_ids - 1, still_ids, still_ids + 1]))
-        gravity = float(np.median(np.linalg.norm(rec.a[np.isin(cells, still_ids)], axis=1)))
+        gravity = (None if rec.a is None else
+                   float(np.median(np.linalg.norm(rec.a[np.isin(cells, still_ids)], axis=1))))
         keep = ~near
         report(rec.name, reference,
-               measure(rec.t[keep], rec.g[keep], rec.a[keep], gravity))
+               measure(rec.t[keep], rec.g[keep], None if rec.a is None else rec.a[keep], gravity))
 
 
 if __name__ == "__main__":
