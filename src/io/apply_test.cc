@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "shankcal/calibration.h"
 #include "shankcal/calibration_file.h"
 #include "shankcal/csv_reader.h"
@@ -294,6 +296,25 @@ TEST(CalibrationFileTest, BadContentNamesTheFileAndTheField) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/cal.json"), std::string::npos);
   }
+}
+
+// A calibration pretty-printed and edited by hand (`python3 -m json.tool`): the message
+// names the bad value's line, counted here from the text itself.
+TEST(CalibrationFileTest, BadContentInALaidOutFileNamesItsLine) {
+  nlohmann::json calibration = nlohmann::json::parse(
+      ConstantCalibrationJson(10.0, Eigen::Vector3d::Zero(), 100.0));
+  calibration["offset"]["segments"][0]["knots_deg"][1] = "ten";
+  const std::string text = calibration.dump(2);
+  const std::size_t at = text.find("\"ten\"");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t line = 1 + static_cast<std::size_t>(
+                                   std::count(text.begin(), text.begin() + at, '\n'));
+  ASSERT_GT(line, 1u);
+  const std::string message = ParseError(text);
+  EXPECT_NE(message.find("bad.json:" + std::to_string(line) +
+                         ": field 'offset.segments[0].knots_deg[1]': must be a number"),
+            std::string::npos)
+      << message;
 }
 
 TEST(ApplyTest, AnUnobservableCalibrationIsRefused) {

@@ -202,7 +202,7 @@ void ReadLegFrame(const CalibrationReader& reader, const Json& root, Calibration
 }  // namespace
 
 CalibrationFile ParseCalibrationJson(std::string_view text, const std::string& name) {
-  const CalibrationReader reader(name);
+  const CalibrationReader reader(name, CalibrationReader::Errors::kInput, text);
   Json root;
   try {
     root = Json::parse(text.begin(), text.end());

@@ -8,11 +8,13 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "core/json_position.h"
 #include "shankcal/errors.h"
 
 namespace shankcal {
@@ -34,12 +36,16 @@ class JsonFieldReader {
   // a caller gave by name (the Python module's keywords), a UsageError "FIELD what".
   enum class Errors { kInput, kUsage };
 
-  explicit JsonFieldReader(std::string name, Errors errors = Errors::kInput)
-      : name_(std::move(name)), errors_(errors) {}
+  // `text`: the file's JSON text, which must outlive the reader; a message about a field
+  // then names its line too ("cal.json:7: field 'options.window_s': ...").
+  explicit JsonFieldReader(std::string name, Errors errors = Errors::kInput,
+                           std::string_view text = {})
+      : name_(std::move(name)), errors_(errors), text_(text) {}
 
   [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
     if (errors_ == Errors::kUsage) throw UsageError(field.empty() ? what : field + " " + what);
-    throw InputError(name_, 0, field, what);
+    const std::size_t line = field.empty() ? 0 : internal::JsonValueLine(text_, field);
+    throw InputError(name_, line, field, what, InputError::Part::kField);
   }
 
   const Json& Member(const Json& object, const std::string& parent, const char* key) const {
@@ -105,6 +111,7 @@ class JsonFieldReader {
   static std::string TypeName(const Json& value) { return value.type_name(); }
   std::string name_;
   Errors errors_;
+  std::string_view text_;
 };
 
 }  // namespace shankcal

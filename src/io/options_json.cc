@@ -180,7 +180,7 @@ CalibrationOptions OptionsFromKeywords(const Json& keywords) {
 }
 
 RecordedRun ParseRecordedRunJson(std::string_view text, const std::string& name) {
-  const OptionsReader reader(name);
+  const OptionsReader reader(name, OptionsReader::Errors::kInput, text);
   Json root;
   try {
     root = Json::parse(text.begin(), text.end());

@@ -116,7 +116,7 @@ TEST(RecordedRunJson, MissingKeysKeepTheirDefaults) {
 
 TEST(RecordedRunJson, ErrorsNameTheFileAndTheField) {
   const std::pair<const char*, const char*> cases[] = {
-      {R"({"options": {"knot_spacing_s": "abc"}})", "cal.json: column 'options.knot_spacing_s'"},
+      {R"({"options": {"knot_spacing_s": "abc"}})", "cal.json:1: field 'options.knot_spacing_s'"},
       {R"({"options": {"gap_factor": 1.0}})", "options.gap_factor"},
       {R"({"options": {"window_min_fraction": 0}})", "options.window_min_fraction"},
       {R"({"options": {"min_single_axis_score": 1}})", "options.min_single_axis_score"},
@@ -133,6 +133,31 @@ TEST(RecordedRunJson, ErrorsNameTheFileAndTheField) {
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
+  }
+}
+
+// A file laid out by hand, one option per line: the message's line is the bad value's,
+// so `sed -n 4p cal.json` shows it; a required object left out names the object that
+// lacks it.
+TEST(RecordedRunJson, ErrorsNameTheLineOfTheField) {
+  const char* text = "{\n  \"options\": {\n    \"knot_spacing_s\": 120,\n"
+                     "    \"gap_factor\": 0.5\n  }\n}\n";
+  try {
+    ParseRecordedRunJson(text, "cal.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 4u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cal.json:4: field 'options.gap_factor'"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    ParseRecordedRunJson("{\n  \"input\": {}\n}\n", "cal.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cal.json:1: field 'options': is required"),
+              std::string::npos)
+        << e.what();
   }
 }
 

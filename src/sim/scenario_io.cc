@@ -10,9 +10,12 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
+#include "core/json_position.h"
 #include "shankcal/errors.h"
 #include "shankcal/simulator.h"
 
@@ -68,10 +71,12 @@ std::string KnownScenarioKeys() {
 
 class ScenarioReader {
  public:
-  explicit ScenarioReader(const std::string& path) : path_(path) {}
+  // `text`, the file's JSON (outliving the reader), gives each message its field's line.
+  ScenarioReader(const std::string& path, std::string_view text) : path_(path), text_(text) {}
 
   [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
-    throw InputError(path_, 0, field, what);
+    const std::size_t line = field.empty() ? 0 : internal::JsonValueLine(text_, field);
+    throw InputError(path_, line, field, what, InputError::Part::kField);
   }
 
   double Number(const Json& value, const std::string& field, double min,
@@ -149,17 +154,21 @@ class ScenarioReader {
   }
 
   std::string path_;
+  std::string_view text_;
 };
 
 }  // namespace
 
 GaitScenario LoadScenario(const std::string& path) {
-  const ScenarioReader reader(path);
-  std::ifstream in(path);
-  if (!in) reader.Fail("", "cannot open scenario file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open scenario file");
+  std::ostringstream read;
+  read << in.rdbuf();
+  const std::string text = read.str();
+  const ScenarioReader reader(path, text);
   Json root;
   try {
-    root = Json::parse(in);
+    root = Json::parse(text);
   } catch (const Json::parse_error& e) {
     reader.Fail("", std::string("not valid JSON: ") + e.what());
   }

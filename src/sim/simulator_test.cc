@@ -673,6 +673,9 @@ TEST_F(LoadScenarioErrors, UnknownBoutKeyIsNamedWithItsBout) {
       R"({"bouts": [{"activity": "walk", "duration_s": 5},
                     {"activity": "rest", "duration_s": 5, "sped_m_s": 1}]})");
   EXPECT_EQ(e.column(), "bouts[1].sped_m_s");
+  EXPECT_EQ(e.line(), 2u);  // the second bout's line, where the typo is
+  EXPECT_NE(std::string(e.what()).find(":2: field 'bouts[1].sped_m_s'"), std::string::npos)
+      << e.what();
 }
 
 TEST_F(LoadScenarioErrors, WrongTypeNamesTheField) {
