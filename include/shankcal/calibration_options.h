@@ -48,6 +48,16 @@ struct CalibrationOptions {
   double rest_spread_max_deg_s = 2.0;
   double rest_axis_spread_max_deg_s = 1.5;
   double rest_mean_max_deg_s = 5.0;
+  // Without any rest, the bias comes from quiet pauses: runs of consecutive windows, at
+  // least quiet_min_pause_s long, each with every axis' spread below
+  // quiet_axis_spread_max_deg_s and its mean rate below rest_mean_max_deg_s (standing or
+  // sitting with sway). Sway turns back, so over a pause the rates integrate to its net
+  // turn, a degree or two, and the pause's mean is the bias to that turn over its length:
+  // on the shared real recordings with their still windows cut out, 0.34-0.86 deg/s from
+  // the still windows' mean on the 6 that have such pauses, where the zero-mean prior
+  // missed by up to 1.2 there (README, "Real gait"). Defaults: 5 deg/s and 3 s.
+  double quiet_axis_spread_max_deg_s = 5.0;
+  double quiet_min_pause_s = 3.0;
   // A non-rest window informs the offset when the grid's single-axis score
   // 1 - STL_min / STL_mean reaches this, and its mean STL this many degrees. Defaults:
   // 0.3 and 20.

@@ -74,7 +74,9 @@ struct TiltReport {
 struct CalibrationResult : Calibration {
   Eigen::Vector3d bias_mean_rad_s = Eigen::Vector3d::Zero();
   // 1-sigma of bias_mean_rad_s per axis, and what decided each axis: "rest" (there are
-  // rest windows; they alone decide) or "prior" (none: the zero-mean prior).
+  // rest windows; they alone decide), "quiet" (no rest: the quiet pauses, 3 s or more of
+  // standing or sitting with sway, decide; quiet_windows of them) or "prior" (neither:
+  // the zero-mean prior).
   // The STL never does: gait biases it (src/calibration/bias_estimate.h).
   Eigen::Vector3d bias_sigma_rad_s = Eigen::Vector3d::Zero();
   std::array<std::string, 3> bias_source = {"prior", "prior", "prior"};
@@ -82,6 +84,7 @@ struct CalibrationResult : Calibration {
 
   std::vector<WindowEstimate> windows;
   std::size_t rest_windows = 0, informative_windows = 0, used_windows = 0;
+  std::size_t quiet_windows = 0, quiet_pauses = 0;  // when the bias came from quiet pauses
   std::size_t saturated_windows = 0;
   std::size_t gap_count = 0;
 

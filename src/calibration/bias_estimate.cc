@@ -41,6 +41,46 @@ constexpr double kPauseTurnDeg = 1.0;
 // Median of a chi-square variable with three degrees of freedom.
 constexpr double kChi2Median3 = 2.365974;
 
+// Without rest, the windows of the quiet pauses (CalibrationOptions::quiet_axis_spread_max_
+// deg_s, quiet_min_pause_s), in time order, with the pause each is in: runs of windows
+// that follow each other without a dropout, each neither walking (informative) nor
+// saturated, quiet on every axis and turning slower than rest_mean_max_deg_s.
+void FindQuietPauses(const Segmentation& segmentation, const WindowClasses& classes,
+                     const CalibrationOptions& options, std::vector<std::size_t>& windows_out,
+                     std::vector<std::size_t>& pause_out) {
+  const auto& windows = segmentation.windows;
+  const auto quiet = [&](std::size_t w) {
+    const WindowFeature& f = classes.features[w];
+    return classes.roles[w] == WindowRole::kUninformative &&
+           f.axis_spread_rad_s.maxCoeff() < options.quiet_axis_spread_max_deg_s * kDegToRad &&
+           f.mean_rate_rad_s.norm() < options.rest_mean_max_deg_s * kDegToRad;
+  };
+  std::size_t pauses = 0;
+  for (std::size_t w = 0; w < windows.size();) {
+    if (!quiet(w)) {
+      ++w;
+      continue;
+    }
+    // A window's first sample is the last one's end unless a dropout lies between.
+    std::size_t end = w + 1;
+    while (end < windows.size() && quiet(end) &&
+           windows[end].t_start_s <= windows[end - 1].t_end_s) {
+      ++end;
+    }
+    // Its length in windows: a run of n consecutive windows spans n windows of the grid,
+    // while its samples' first and last times fall short of that by up to a step.
+    if (static_cast<double>(end - w) * options.windows.length_s >=
+        options.quiet_min_pause_s - 1e-9) {
+      for (std::size_t k = w; k < end; ++k) {
+        windows_out.push_back(k);
+        pause_out.push_back(pauses);
+      }
+      ++pauses;
+    }
+    w = end;
+  }
+}
+
 struct RestMeasurement {
   Eigen::Vector3d mean_rate_rad_s;
   double information = 0.0;  // I_w, (rad/s)^-2
@@ -71,15 +111,30 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
   }
   if (!windows.empty()) c /= static_cast<double>(windows.size());
 
+  // The windows that measure the bias: the rest, or without any, the quiet pauses.
+  std::vector<std::size_t> measured = classes.rest, pause_of;
+  for (std::size_t r = 0; r < measured.size(); ++r) {
+    const bool new_pause = r == 0 || measured[r - 1] + 1 != measured[r];
+    pause_of.push_back(r == 0 ? 0 : pause_of.back() + (new_pause ? 1 : 0));
+  }
+  const bool from_quiet = measured.empty();
+  if (from_quiet) FindQuietPauses(segmentation, classes, options, measured, pause_of);
   // Per axis already (WindowClasses::rest_noise_rad_s): this divided it by sqrt(3) a second
   // time until stop 29, counting each rest window as three times the information it holds.
-  const double noise_rad_s = std::max(classes.rest_noise_rad_s, 1e-4 * kDegToRad);
+  // Quiet pauses: their own windows' median spread per axis, as the rest's is.
+  double noise_rad_s = classes.rest_noise_rad_s;
+  if (from_quiet) {
+    std::vector<double> spreads;
+    for (std::size_t w : measured) spreads.push_back(classes.features[w].spread_rad_s() / std::sqrt(3.0));
+    noise_rad_s = spreads.empty() ? 0.0 : Median(std::move(spreads));
+  }
+  noise_rad_s = std::max(noise_rad_s, 1e-4 * kDegToRad);
   std::vector<RestMeasurement> rest;
-  std::size_t pause_count = 0;
-  for (std::size_t w : classes.rest) {
+  const std::size_t pause_count = pause_of.empty() ? 0 : pause_of.back() + 1;
+  for (std::size_t r = 0; r < measured.size(); ++r) {
+    const std::size_t w = measured[r];
     RestMeasurement m;
-    if (rest.empty() || classes.rest[rest.size() - 1] + 1 != w) ++pause_count;
-    m.pause = pause_count - 1;
+    m.pause = pause_of[r];
     m.mean_rate_rad_s = classes.features[w].mean_rate_rad_s;
     m.duration_s = windows[w].t_end_s - windows[w].t_start_s;
     const double independent = std::min(static_cast<double>(classes.features[w].steps),
@@ -221,9 +276,13 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     }
     const double variance = std::max({model_variance, pause_variance, turn_variance});
     estimate.sigma_rad_s[axis] = std::sqrt(std::max(0.0, variance));
-    // With rest, the rest alone decides (the prior is left out above); its sigma says how
-    // well.
-    if (!rest.empty()) estimate.source[axis] = "rest";
+    // With rest (or quiet pauses), they alone decide (the prior is left out above); the
+    // sigma says how well.
+    if (!rest.empty()) estimate.source[axis] = from_quiet ? "quiet" : "rest";
+  }
+  if (from_quiet) {
+    estimate.quiet_windows = rest.size();
+    estimate.quiet_pauses = pause_count;
   }
   return estimate;
 }

@@ -10,7 +10,10 @@
 //    sway that turns back integrates out over a pause, bias_estimate.cc); a window of T
 //    seconds counts as T / tau samples of the recording's rest noise (tau, the
 //    correlation time of sway, kRestCorrelationTimeS);
-//  - without any rest, the zero-mean prior on the recording's mean bias
+//  - without any rest, the quiet pauses in the same way (runs of 3 s or more of standing or
+//    sitting with sway: CalibrationOptions::quiet_axis_spread_max_deg_s), whose means
+//    are the bias to each pause's net turn over its length;
+//  - without either, the zero-mean prior on the recording's mean bias
 //    (bias_prior_deg_s); and the bias spline's random walk.
 // These terms do not depend on theta, so the bias is one linear least-squares problem
 // (3 unknowns per bias knot), solved once, before the offset, with its covariance in
@@ -43,9 +46,11 @@ struct BiasEstimate {
   BiasState bias;  // the estimate, in the layout the offset solve uses
   Eigen::Vector3d mean_rad_s = Eigen::Vector3d::Zero();   // mean of b over the windows
   Eigen::Vector3d sigma_rad_s = Eigen::Vector3d::Zero();  // 1-sigma of that mean, per axis
-  // Per axis, what decided the mean: "rest" when the rest windows carry at least 90 % of
-  // the information about it, else "prior".
+  // Per axis, what decided the mean: "rest" (there are rest windows: they alone decide),
+  // "quiet" (no rest: the quiet pauses alone decide) or "prior" (neither).
   std::array<std::string, 3> source = {"prior", "prior", "prior"};
+  std::size_t quiet_windows = 0;  // the quiet pauses' windows, when they decided
+  std::size_t quiet_pauses = 0;
 };
 
 BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses& classes,

@@ -3,6 +3,7 @@
 #include "calibration/bias_estimate.h"
 
 #include <algorithm>
+#include <functional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -109,6 +110,76 @@ TEST(EstimateBias, WithoutRestTheMeanIsThePriorsZeroWithThePriorsSigma) {
     EXPECT_NEAR(estimate.sigma_rad_s[axis], options.bias_prior_deg_s * kDegToRad,
                 0.01 * options.bias_prior_deg_s * kDegToRad);
   }
+}
+
+// Windows [first, first + count) of `f` as a quiet pause: uninformative, every axis
+// swaying by `spread_deg_s`, their means the bias plus a sway that turns back (x: +a, -a,
+// +a, ... deg/s, summing to zero over an even count).
+void MakeQuietPause(Fixture& f, std::size_t first, std::size_t count, double spread_deg_s,
+                    double sway_deg_s = 2.0) {
+  for (std::size_t k = 0; k < count; ++k) {
+    WindowFeature& feature = f.classes.features[first + k];
+    f.classes.roles[first + k] = WindowRole::kUninformative;
+    const double sway = (k % 2 == 0 ? 1.0 : -1.0) * sway_deg_s * kDegToRad;
+    feature.mean_rate_rad_s = kBias + Eigen::Vector3d(sway, 0.0, 0.0);
+    feature.axis_spread_rad_s = Eigen::Vector3d::Constant(spread_deg_s * kDegToRad);
+    feature.steps = f.segmentation.windows[first + k].step_count();
+  }
+}
+
+TEST(EstimateBias, WithoutRestQuietPausesGiveTheBias) {
+  // An hour of walking with two 6 s pauses of standing sway (3 deg/s on every axis, above
+  // rest's 1.5): their mean is the bias, and they alone decide it.
+  Fixture f(3600, {}, kBias, 0.0, 0.2, testing::SeedFromTestName());
+  MakeQuietPause(f, 1000, 6, 3.0);
+  MakeQuietPause(f, 2500, 6, 3.0);
+  CalibrationOptions options;
+  const BiasEstimate estimate = EstimateBias(f.segmentation, f.classes, options);
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_EQ(estimate.source[axis], "quiet");
+    EXPECT_NEAR(estimate.mean_rad_s[axis], kBias[axis], 1e-3 * kDegToRad) << axis;
+    // Each pause's net turn (1 deg) over its 6 s: about 1 / (6 sqrt(2)) deg/s for the two.
+    EXPECT_GT(estimate.sigma_rad_s[axis], 0.5 / (6.0 * std::sqrt(2.0)) * kDegToRad);
+    EXPECT_LT(estimate.sigma_rad_s[axis], 1.0 * kDegToRad);
+  }
+  EXPECT_EQ(estimate.quiet_windows, 12u);
+  EXPECT_EQ(estimate.quiet_pauses, 2u);
+}
+
+TEST(EstimateBias, QuietRunsThatAreNoPauseLeaveThePrior) {
+  CalibrationOptions options;
+  const auto source_with = [&](const std::function<void(Fixture&)>& make) {
+    Fixture f(600, {}, kBias, 0.0, 0.2, testing::SeedFromTestName());
+    make(f);
+    return EstimateBias(f.segmentation, f.classes, options).source[0];
+  };
+  EXPECT_EQ(source_with([](Fixture& f) { MakeQuietPause(f, 100, 3, 3.0); }), "quiet");
+  // Shorter than quiet_min_pause_s (3 s).
+  EXPECT_EQ(source_with([](Fixture& f) { MakeQuietPause(f, 100, 2, 3.0); }), "prior");
+  // Swaying faster than quiet_axis_spread_max_deg_s (5 deg/s) on every axis.
+  EXPECT_EQ(source_with([](Fixture& f) { MakeQuietPause(f, 100, 6, 6.0); }), "prior");
+  // Turning faster than rest_mean_max_deg_s (5 deg/s): a turn, not sway.
+  EXPECT_EQ(source_with([](Fixture& f) { MakeQuietPause(f, 100, 6, 3.0, 6.0); }), "prior");
+  // A dropout after 2 s splits the 4 s into two runs too short.
+  EXPECT_EQ(source_with([](Fixture& f) {
+              MakeQuietPause(f, 100, 4, 3.0);
+              for (std::size_t w = 102; w < f.segmentation.windows.size(); ++w) {
+                f.segmentation.windows[w].t_start_s += 0.5;
+                f.segmentation.windows[w].t_end_s += 0.5;
+              }
+            }),
+            "prior");
+}
+
+TEST(EstimateBias, WithRestQuietPausesAreNotUsed) {
+  Fixture f(600, {300}, kBias, 0.0, 0.2, testing::SeedFromTestName());
+  MakeQuietPause(f, 100, 6, 3.0, 2.0);
+  for (std::size_t k = 100; k < 106; ++k) {
+    f.classes.features[k].mean_rate_rad_s = kBias + Eigen::Vector3d::Constant(1.0 * kDegToRad);
+  }
+  const BiasEstimate estimate = EstimateBias(f.segmentation, f.classes, CalibrationOptions{});
+  EXPECT_EQ(estimate.source[0], "rest");
+  EXPECT_NEAR(estimate.mean_rad_s[0], kBias[0], 1e-3 * kDegToRad);  // the pause's 1 deg/s off: unused
 }
 
 TEST(EstimateBias, TheSigmaShowsTheRestWindowsScatter) {

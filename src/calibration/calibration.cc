@@ -279,6 +279,8 @@ CalibrationResult CalibrateClassified(const Recording& recording,
   result.informative_windows = classes.informative.size();
   result.bias_sigma_rad_s = bias.sigma_rad_s;
   result.bias_source = bias.source;
+  result.quiet_windows = bias.quiet_windows;
+  result.quiet_pauses = bias.quiet_pauses;
   result.bias_axis_from_rest = bias.source[0] == "rest" && bias.source[2] == "rest";
   result.windows.resize(windows.size());
   for (std::size_t w = 0; w < windows.size(); ++w) {

@@ -166,6 +166,39 @@ TEST(Calibrate, AddingAConstantBiasShiftsTheEstimatedBiasByIt) {
   EXPECT_LT(worst_deg, 0.05);
 }
 
+// Without rest, standing that sways (3 deg/s on every axis, above rest's 1.5, turning
+// back within each pause) still gives the bias: the quiet pauses decide it, within their
+// sigma, where the zero-mean prior would miss it by the whole bias.
+TEST(Calibrate, WithoutRestSwayingPausesGiveTheBias) {
+  const Simulation& simulation = HalfHourDay();
+  Recording swaying = simulation.recording;
+  const Eigen::Vector3d added_rad_s = Eigen::Vector3d(1.2, -0.8, 0.9) * kDegToRad;
+  std::size_t swaying_samples = 0;
+  for (std::size_t k = 0; k < swaying.size(); ++k) {
+    const double t_s = swaying.t_s[k];
+    swaying.gyro_rad_s[k] += added_rad_s;
+    if (simulation.truth.activity[TruthIndex(simulation.truth, t_s)] != Activity::kRest) continue;
+    // Sway about every axis, 3 deg/s at 0.6-0.9 Hz: a net turn below a degree.
+    swaying.gyro_rad_s[k] += 3.0 * kDegToRad *
+                             Eigen::Vector3d(std::sin(2.0 * kPi * 0.6 * t_s),
+                                             std::sin(2.0 * kPi * 0.75 * t_s + 1.0),
+                                             std::sin(2.0 * kPi * 0.9 * t_s + 2.0));
+    ++swaying_samples;
+  }
+  ASSERT_GT(swaying_samples, 100u * 60u);  // a minute or more of standing
+  const CalibrationResult result = Calibrate(swaying, FastOptions());
+  ASSERT_TRUE(result.offset_observable);
+  EXPECT_EQ(result.rest_windows, 0u);
+  EXPECT_GT(result.quiet_pauses, 0u);
+  const Eigen::Vector3d truth = MeanTruthBias(simulation.truth) + added_rad_s;
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_EQ(result.bias_source[axis], "quiet");
+    const double error = result.bias_mean_rad_s[axis] - truth[axis];
+    EXPECT_LT(std::abs(error), 3.0 * result.bias_sigma_rad_s[axis]) << axis;
+    EXPECT_LT(std::abs(error) * kRadToDeg, 0.3) << axis;
+  }
+}
+
 TEST(Calibrate, StairsInLevelWalkingDoNotDragTheSpline) {
   GaitScenario scenario;
   scenario.offset_initial_deg = 15.0;

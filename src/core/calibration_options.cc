@@ -59,6 +59,8 @@ void CalibrationOptions::Validate() const {
   RequirePositive(rest_spread_max_deg_s, "CalibrationOptions::rest_spread_max_deg_s");
   RequirePositive(rest_axis_spread_max_deg_s, "CalibrationOptions::rest_axis_spread_max_deg_s");
   RequirePositive(rest_mean_max_deg_s, "CalibrationOptions::rest_mean_max_deg_s");
+  RequirePositive(quiet_axis_spread_max_deg_s, "CalibrationOptions::quiet_axis_spread_max_deg_s");
+  RequirePositive(quiet_min_pause_s, "CalibrationOptions::quiet_min_pause_s");
   if (!(min_single_axis_score >= 0.0 && min_single_axis_score < 1.0)) {
     throw UsageError("CalibrationOptions::min_single_axis_score must be in [0, 1), got " +
                      std::to_string(min_single_axis_score));

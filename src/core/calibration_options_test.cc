@@ -140,6 +140,13 @@ TEST(CalibrationOptions, RestAxisSpreadMaxIsPositive) {
                     "CalibrationOptions::rest_axis_spread_max_deg_s");
 }
 
+TEST(CalibrationOptions, QuietPauseBoundsArePositive) {
+  ExpectEachRefused(&CalibrationOptions::quiet_axis_spread_max_deg_s, kNotPositive,
+                    "CalibrationOptions::quiet_axis_spread_max_deg_s");
+  ExpectEachRefused(&CalibrationOptions::quiet_min_pause_s, kNotPositive,
+                    "CalibrationOptions::quiet_min_pause_s");
+}
+
 TEST(CalibrationOptions, RestMeanMaxIsPositive) {
   ExpectEachRefused(&CalibrationOptions::rest_mean_max_deg_s, kNotPositive,
                     "CalibrationOptions::rest_mean_max_deg_s");

@@ -21,6 +21,14 @@ std::string BiasSourceText(const CalibrationResult& result) {
   const auto& source = result.bias_source;
   if (source[0] == source[1] && source[1] == source[2]) {
     if (source[0] == "rest") return rest;
+    if (source[0] == "quiet") {
+      // Weaker than rest: each pause's mean is the bias to its net turn over its length.
+      return "from " + std::to_string(result.quiet_windows) + " windows of " +
+             std::to_string(result.quiet_pauses) + " quiet pause" +
+             (result.quiet_pauses == 1 ? "" : "s") +
+             " (no rest windows: standing or sitting with sway, each pause's mean the bias "
+             "to its net turn over its length)";
+    }
     // Without rest nothing in the recording measures it: say so, and why walking cannot.
     return result.rest_windows == 0
                ? "from the zero-mean prior: the recording has no rest windows, and walking "

@@ -27,6 +27,20 @@ TEST(BiasSourceText, WithoutRestItSaysThatWalkingDoesNotShowTheBias) {
   EXPECT_NE(text.find("walking does not show the bias"), std::string::npos) << text;
 }
 
+// Quiet pauses are weaker than rest: the message says what they are and why their mean
+// is the bias.
+TEST(BiasSourceText, QuietPausesCountTheirWindowsAndPauses) {
+  CalibrationResult result;
+  result.bias_source = {"quiet", "quiet", "quiet"};
+  result.quiet_windows = 7;
+  result.quiet_pauses = 2;
+  const std::string text = BiasSourceText(result);
+  EXPECT_EQ(text.rfind("from 7 windows of 2 quiet pauses (no rest windows", 0), 0u) << text;
+  EXPECT_NE(text.find("net turn"), std::string::npos) << text;
+  result.quiet_pauses = 1;
+  EXPECT_NE(BiasSourceText(result).find("of 1 quiet pause ("), std::string::npos);
+}
+
 TEST(BiasSourceText, AxesOfDifferentSourcesAreNamed) {
   CalibrationResult result;
   result.bias_source = {"rest", "prior", "rest"};

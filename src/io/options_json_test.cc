@@ -31,6 +31,8 @@ CalibrationOptions EveryOptionOffItsDefault() {
   o.rest_spread_max_deg_s = 1.5;
   o.rest_axis_spread_max_deg_s = 1.25;
   o.rest_mean_max_deg_s = 4.0;
+  o.quiet_axis_spread_max_deg_s = 4.5;
+  o.quiet_min_pause_s = 5.0;
   o.min_single_axis_score = 0.25;
   o.min_motion_deg = 15.0;
   o.outlier_threshold = 4.0;
@@ -68,6 +70,8 @@ TEST(RecordedRunJson, EveryOptionThatCanChangeAResultRoundTripsExactly) {
   EXPECT_EQ(read.rest_spread_max_deg_s, written.rest_spread_max_deg_s);
   EXPECT_EQ(read.rest_axis_spread_max_deg_s, written.rest_axis_spread_max_deg_s);
   EXPECT_EQ(read.rest_mean_max_deg_s, written.rest_mean_max_deg_s);
+  EXPECT_EQ(read.quiet_axis_spread_max_deg_s, written.quiet_axis_spread_max_deg_s);
+  EXPECT_EQ(read.quiet_min_pause_s, written.quiet_min_pause_s);
   EXPECT_EQ(read.min_single_axis_score, written.min_single_axis_score);
   EXPECT_EQ(read.min_motion_deg, written.min_motion_deg);
   EXPECT_EQ(read.outlier_threshold, written.outlier_threshold);

@@ -102,6 +102,8 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
       {"window_min_fraction", options.windows.min_fraction},
       {"rest_mean_max_deg_s", options.rest_mean_max_deg_s},
       {"rest_axis_spread_max_deg_s", options.rest_axis_spread_max_deg_s},
+      {"quiet_axis_spread_max_deg_s", options.quiet_axis_spread_max_deg_s},
+      {"quiet_min_pause_s", options.quiet_min_pause_s},
       {"consistency_half_span_s", options.consistency_half_span_s},
       {"consistency_max_deg", options.consistency_max_deg},
       {"step_window_count", options.step_window_count},
@@ -112,6 +114,7 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
   out["offset_observable"] = result.offset_observable;
   out["windows"] = {{"total", result.windows.size()},
                     {"rest", result.rest_windows},
+                    {"quiet", result.quiet_windows},
                     {"informative", result.informative_windows},
                     {"used", result.used_windows},
                     {"saturated", result.saturated_windows},
@@ -125,7 +128,9 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
   out["bias_sigma_rad_s"] = VectorJson(result.bias_sigma_rad_s);
   out["bias_source"] = {result.bias_source[0], result.bias_source[1], result.bias_source[2]};
   out["bias_model"] = result.bias_model == BiasModel::kConstant ? "constant" : "spline";
-  out["bias_along_axis_from"] = result.bias_axis_from_rest ? "rest" : "prior";
+  // x and z, the flexion axis' plane: "rest" or "quiet" when both come from it.
+  out["bias_along_axis_from"] =
+      result.bias_source[0] == result.bias_source[2] ? result.bias_source[0] : "prior";
   if (result.bias_model == BiasModel::kSpline) {
     const auto& spline = result.bias_spline_rad_s;
     json knots = json::array(), times = json::array();

@@ -91,7 +91,8 @@ std::string SummaryList(const ReportData& d) {
             Fixed(r.bias_sigma_rad_s.z() * kRadToDeg, 4) + ") \u00b0/s, " +
             Escape(BiasSourceText(r)) +
             // Without rest the source's text already says why walking does not tell it.
-            (r.rest_windows > 0 ? " (the STL, which gait biases, is not used for it)" : "") +
+            (r.bias_source[0] != "prior" ? " (the STL, which gait biases, is not used for it)"
+                                         : "") +
             ".</li>";
   }
   html += "<li><b>Windows</b> " + std::to_string(r.windows.size()) + ": " +
