@@ -157,10 +157,15 @@ TEST(RealData, NcsuStairsUpDoNotMoveTheSpline) {
   }
 }
 
-// The mean rate over the recording's still 1 s cells (from its first sample, as the
-// windows): enough samples, every axis' standard deviation below 1.5 deg/s and the mean
-// rate below 5 deg/s (benchmarks/realdata_benchmark.py's reference), rad/s.
-Eigen::Vector3d StillCellsMean(const Recording& recording) {
+struct StillCells {
+  Eigen::Vector3d mean_rad_s = Eigen::Vector3d::Zero();
+  std::vector<long> cells;
+};
+
+// The recording's still 1 s cells (from its first sample, as the windows): enough samples,
+// every axis' standard deviation below 1.5 deg/s and the mean rate below 5 deg/s
+// (benchmarks/realdata_benchmark.py's reference), and the mean rate over them, rad/s.
+StillCells FindStillCells(const Recording& recording) {
   std::map<long, std::vector<std::size_t>> cells;
   for (std::size_t k = 0; k < recording.size(); ++k) {
     cells[static_cast<long>(std::floor(recording.t_s[k] - recording.t_s[0] + 1e-9))].push_back(k);
@@ -170,6 +175,7 @@ Eigen::Vector3d StillCellsMean(const Recording& recording) {
     dt.push_back(recording.t_s[k] - recording.t_s[k - 1]);
   }
   const double enough = std::max(5.0, 0.5 / Median(dt));
+  StillCells still;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double count = 0.0;
   for (const auto& [cell, samples] : cells) {
@@ -185,8 +191,36 @@ Eigen::Vector3d StillCellsMean(const Recording& recording) {
     if (std_rad_s.maxCoeff() >= 1.5 * kDegToRad || mean.norm() >= 5.0 * kDegToRad) continue;
     for (std::size_t k : samples) sum += recording.gyro_rad_s[k];
     count += static_cast<double>(samples.size());
+    still.cells.push_back(cell);
   }
-  return sum / count;
+  still.mean_rad_s = sum / count;
+  return still;
+}
+
+Eigen::Vector3d StillCellsMean(const Recording& recording) {
+  return FindStillCells(recording).mean_rad_s;
+}
+
+// The recording without its still cells and a second either side (the real-data
+// benchmark's part 2).
+Recording WithoutStillCells(const Recording& recording) {
+  const std::vector<long> still = FindStillCells(recording).cells;
+  const auto near_still = [&](long cell) {
+    return std::any_of(still.begin(), still.end(),
+                       [cell](long s) { return std::abs(s - cell) <= 1; });
+  };
+  Recording cut;
+  cut.source = recording.source;
+  cut.t_origin_ns = recording.t_origin_ns;
+  for (std::size_t k = 0; k < recording.size(); ++k) {
+    if (near_still(static_cast<long>(std::floor(recording.t_s[k] - recording.t_s[0] + 1e-9)))) {
+      continue;
+    }
+    cut.t_s.push_back(recording.t_s[k]);
+    cut.gyro_rad_s.push_back(recording.gyro_rad_s[k]);
+    if (recording.has_accel()) cut.accel_m_s2.push_back(recording.accel_m_s2[k]);
+  }
+  return cut;
 }
 
 // Issue 11: with rest, the bias within 0.05 deg/s of the still windows' mean, per axis.
@@ -217,6 +251,32 @@ TEST(RealData, TheBiasWithRestIsTheStillWindowsMean) {
       EXPECT_EQ(result.bias_source[axis], "rest");
       EXPECT_NEAR(result.bias_mean_rad_s[axis], still_mean[axis], 0.05 * kDegToRad)
           << "axis " << axis;
+    }
+  }
+}
+
+// Issue 11: with the rest cut out, the bias within 1 deg/s (norm) and each axis within 3
+// of its sigma. On HuGaDB's left shin (an MPU-9250 whose bias is 1.0-1.6 deg/s) the
+// zero-mean prior missed by 1.19 and 1.04 deg/s; the quiet pauses that the cut leaves
+// (standing with sway) give it.
+TEST(RealData, WithTheRestCutOutQuietPausesGiveTheBias) {
+  for (const char* file : {"hugadb_session01_LS.csv", "hugadb_various_01_11_LS.csv"}) {
+    SCOPED_TRACE(file);
+    const std::string path = RealDataPath(file);
+    SKIP_IF_ABSENT(path);
+    CsvReadOptions read;
+    read.axes = AxisMapping::Parse("z,-x,-y");
+    const Recording recording = ReadRecordingCsv(path, read);
+    const Eigen::Vector3d still_mean = StillCellsMean(recording);
+    const CalibrationResult result = Calibrate(WithoutStillCells(recording), {});
+    ASSERT_TRUE(result.offset_observable);
+    EXPECT_EQ(result.rest_windows, 0u);
+    EXPECT_GT(result.quiet_windows, 0u);
+    const Eigen::Vector3d error = result.bias_mean_rad_s - still_mean;
+    EXPECT_LT(error.norm() * kRadToDeg, 1.0);
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_EQ(result.bias_source[axis], "quiet");
+      EXPECT_LT(std::abs(error[axis]), 3.0 * result.bias_sigma_rad_s[axis]) << "axis " << axis;
     }
   }
 }
