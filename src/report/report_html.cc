@@ -186,10 +186,13 @@ std::string BiasSection(const ReportData& d) {
       "<figure>" + BiasFigure(d) + "<figcaption>The estimated bias b(t) per sensor axis (" +
       std::string(d.result.bias_model == BiasModel::kSpline ? "a coarse spline" : "a constant") +
       "), " + Escape(BiasSourceText(d.result)) +
-      ", with the 1\u03c3 of its mean as a band. The faint dots are the mean rates of rest "
-      "windows (binned), which read the bias directly while the leg is still. The STL is not "
-      "used for the bias: real gait's mean off-axis rate (coning, turning) would pass for "
-      "bias.</figcaption></figure></section>";
+      ", with the 1\u03c3 of its mean as a band. " +
+      std::string(d.result.rest_windows > 0
+                      ? "The faint dots are the mean rates of rest windows (binned), which "
+                        "read the bias directly while the leg is still. "
+                      : "The recording has no rest windows to plot. ") +
+      "The STL is not used for the bias: real gait's mean off-axis rate (coning, turning) "
+      "would pass for bias.</figcaption></figure></section>";
   return html;
 }
 

@@ -208,6 +208,29 @@ TEST(ReportTest, AxesHaveUnitsAndTheRunCanBeReproduced) {
   EXPECT_TRUE(Contains(html, "rest window"));
 }
 
+// Without rest (the mix's rest bout, 400-490 s, swaying at 3 deg/s on every axis), the
+// caption says that quiet pauses gave the bias and that there are no rest windows to plot.
+TEST(ReportTest, ABiasFromQuietPausesIsSaidSo) {
+  Recording swaying = DailyMix().recording;
+  for (std::size_t k = 0; k < swaying.size(); ++k) {
+    const double t_s = swaying.t_s[k];
+    if (t_s < 400.5 || t_s > 489.5) continue;
+    swaying.gyro_rad_s[k] += 3.0 * kDegToRad *
+                             Eigen::Vector3d(std::sin(2.0 * kPi * 0.6 * t_s),
+                                             std::sin(2.0 * kPi * 0.75 * t_s + 1.0),
+                                             std::sin(2.0 * kPi * 0.9 * t_s + 2.0));
+  }
+  const Calibrated c = CalibrateRecording(std::move(swaying));
+  ASSERT_EQ(c.result.rest_windows, 0u);
+  ASSERT_EQ(c.result.bias_source[0], "quiet");
+  const std::string html = Report(c);
+  EXPECT_TRUE(Contains(html, "quiet pause (no rest windows") ||
+              Contains(html, "quiet pauses (no rest windows"));
+  EXPECT_TRUE(Contains(html, "no rest windows to plot"));
+  EXPECT_FALSE(Contains(html, "faint dots are the mean rates of rest"));
+  EXPECT_TRUE(Contains(Report(DailyMix()), "faint dots are the mean rates of rest"));
+}
+
 TEST(ReportTest, HourlyTableAgreesWithTheResult) {
   const Calibrated& c = DailyMix();
   const std::string html = Report(c);
