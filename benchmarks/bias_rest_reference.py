@@ -17,7 +17,11 @@ realdata_benchmark.py), this prints
    at 1.5 deg/s): the angle between the accelerometer's mean in the pause's first and
    last cell (recordings with ax, ay, az), in degrees. It bounds how well a pause of T s
    can give the bias (turn / T), whatever its noise (src/calibration/bias_estimate.cc,
-   kPauseTurnDeg).
+   kPauseTurnDeg);
+ - the same for the quiet pauses that the real-data benchmark's part 2 leaves (its still
+   cells and 1 s either side cut out; runs of 3 or more cells with every axis below
+   5 deg/s and the mean rate below 5 deg/s: CalibrationOptions::quiet_*), which give the
+   bias when a recording has no rest.
 
 Needs numpy (Debian: /usr/bin/python3 with python3-numpy).
 """
@@ -35,19 +39,22 @@ import realdata_benchmark as rb  # noqa: E402
 THRESHOLDS_DEG_S = (0.75, 1.0, 1.5, 2.0)
 REFERENCE_THRESHOLD_DEG_S = 1.5
 MIN_PAUSE_CELLS = 2
+QUIET_STD_DEG_S = 5.0  # CalibrationOptions::quiet_axis_spread_max_deg_s
+MIN_QUIET_CELLS = 3    # CalibrationOptions::quiet_min_pause_s, in 1 s cells
 
 
-def pause_turns_deg(rec):
-    """Net turn across each run of >= MIN_PAUSE_CELLS still cells, from the accelerometer."""
+def pause_turns_deg(rec, std_deg_s=REFERENCE_THRESHOLD_DEG_S, min_cells=MIN_PAUSE_CELLS):
+    """Net turn across each run of >= min_cells cells whose every axis' std is below
+    std_deg_s (still, or quiet), from the accelerometer."""
     if rec.a is None:
         return []
-    ids, cells, _ = rb.still_cells(rec, REFERENCE_THRESHOLD_DEG_S)
+    ids, cells, _ = rb.still_cells(rec, std_deg_s)
     if len(ids) == 0:
         return []
     turns = []
     for first, end in zip(*rb.still_runs(ids)):
         last = end - 1
-        if end - first < MIN_PAUSE_CELLS:
+        if end - first < min_cells:
             continue
         a0, a1 = rec.a[cells == first].mean(0), rec.a[cells == last].mean(0)
         cos = a0 @ a1 / (np.linalg.norm(a0) * np.linalg.norm(a1))
@@ -68,7 +75,7 @@ def main(argv):
         "sigma", "pause turns (deg)"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     met = {s: [0, 0] for s in THRESHOLDS_DEG_S}
-    all_turns = []
+    all_turns, quiet_turns = [], []
     for f in sorted(os.listdir(args.realdata)):
         if not f.endswith(".csv") or f.endswith(".labels.csv"):
             continue
@@ -81,6 +88,9 @@ def main(argv):
             continue
         turns = pause_turns_deg(rec)
         all_turns += turns
+        still_ids, cells_of, _ = rb.still_cells(rec)
+        near = np.isin(cells_of, np.concatenate([still_ids - 1, still_ids, still_ids + 1]))
+        quiet_turns += pause_turns_deg(rec.subset(~near), QUIET_STD_DEG_S, MIN_QUIET_CELLS)
         with tempfile.TemporaryDirectory(prefix="shankcal-rest-") as d:
             try:
                 cal = rb.Shankcal(exe, d).calibrate(rec, "full")
@@ -110,6 +120,12 @@ def main(argv):
         t = np.array(all_turns)
         lines.append(f"Net turn across {len(t)} still pauses of {MIN_PAUSE_CELLS} s or more: "
                      f"median {np.median(t):.2f} deg, RMS {np.sqrt(np.mean(t ** 2)):.2f} deg, "
+                     f"largest {t.max():.2f} deg.")
+    if quiet_turns:
+        t = np.array(quiet_turns)
+        lines.append(f"Net turn across {len(t)} quiet pauses of {MIN_QUIET_CELLS} s or more "
+                     f"(the still cells and 1 s either side cut out): median "
+                     f"{np.median(t):.2f} deg, RMS {np.sqrt(np.mean(t ** 2)):.2f} deg, "
                      f"largest {t.max():.2f} deg.")
     rb.emit("\n".join(lines) + "\n", args.out)
     return 0

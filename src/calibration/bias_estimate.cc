@@ -36,7 +36,10 @@ constexpr double kRestCorrelationTimeS = 0.25;
 // so about 1 deg on each) between the first and the last second of the 49 still pauses
 // of 2 s or more in the shared recordings, NCSU, HuGaDB, gaitmap and RealWorld alike
 // (benchmarks/bias_rest_reference.py). A pause of T s then reads the bias to 1 deg / T
-// at best: a 2 s pause to 0.5 deg/s, whatever its noise.
+// at best: a 2 s pause to 0.5 deg/s, whatever its noise. The quiet pauses that stand in for
+// rest without it (standing with sway, 3 s or more) turn by 0.70 deg (median) and 1.42 deg
+// (RMS) across the 15 in the shared recordings with their still cells cut out: the same
+// 1 deg serves.
 constexpr double kPauseTurnDeg = 1.0;
 // Median of a chi-square variable with three degrees of freedom.
 constexpr double kChi2Median3 = 2.365974;
