@@ -128,7 +128,9 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
   double noise_rad_s = classes.rest_noise_rad_s;
   if (from_quiet) {
     std::vector<double> spreads;
-    for (std::size_t w : measured) spreads.push_back(classes.features[w].spread_rad_s() / std::sqrt(3.0));
+    for (std::size_t w : measured) {
+      spreads.push_back(classes.features[w].spread_rad_s() / std::sqrt(3.0));
+    }
     noise_rad_s = spreads.empty() ? 0.0 : Median(std::move(spreads));
   }
   noise_rad_s = std::max(noise_rad_s, 1e-4 * kDegToRad);
@@ -147,11 +149,11 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     rest.push_back(std::move(m));
   }
 
-  // The priors: the random walk between bias knots and, without rest, the zero mean.
-  // With rest the zero-mean prior is left out: it is there for what nothing observes, and
-  // where rest observes the bias it only pulls the rest's mean towards zero (by 9 % with a
-  // single 1 s rest window at the default 1 deg/s: 0.10 deg/s on HuGaDB various_01_10_LS,
-  // whose bias is 1.2 deg/s). The random walk ties every knot to the rest's, so the
+  // The priors: the random walk between bias knots and, without rest or quiet pauses (the
+  // measurements below), the zero mean. With rest the zero-mean prior is left out: it is
+  // there for what nothing observes, and where rest observes the bias it only pulls the
+  // rest's mean towards zero (by 9 % with a single 1 s rest window at the default
+  // 1 deg/s: 0.10 deg/s on HuGaDB various_01_10_LS, whose bias is 1.2 deg/s). The random walk ties every knot to the rest's, so the
   // information stays positive definite with a single rest window.
   // Every term is a scalar times the 3x3 identity (the axes are independent and alike),
   // so the information is kron(S, I3): S is accumulated, knot by knot, and expanded once,

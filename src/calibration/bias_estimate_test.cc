@@ -179,7 +179,8 @@ TEST(EstimateBias, WithRestQuietPausesAreNotUsed) {
   }
   const BiasEstimate estimate = EstimateBias(f.segmentation, f.classes, CalibrationOptions{});
   EXPECT_EQ(estimate.source[0], "rest");
-  EXPECT_NEAR(estimate.mean_rad_s[0], kBias[0], 1e-3 * kDegToRad);  // the pause's 1 deg/s off: unused
+  // The pause reads 1 deg/s off: unused.
+  EXPECT_NEAR(estimate.mean_rad_s[0], kBias[0], 1e-3 * kDegToRad);
 }
 
 TEST(EstimateBias, TheSigmaShowsTheRestWindowsScatter) {

@@ -161,9 +161,8 @@ class PathScanner {
   }
 
   void SkipSpace() {
-    while (at_ < text_.size() && std::string_view(" \t\r\n").find(text_[at_]) != std::string_view::npos) {
-      ++at_;
-    }
+    constexpr std::string_view kSpace = " \t\r\n";
+    while (at_ < text_.size() && kSpace.find(text_[at_]) != std::string_view::npos) ++at_;
   }
   char Peek() const { return at_ < text_.size() ? text_[at_] : '\0'; }
   void Fail() { failed_ = true; }
