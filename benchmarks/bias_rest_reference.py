@@ -21,7 +21,12 @@ realdata_benchmark.py), this prints
  - the same for the quiet pauses that the real-data benchmark's part 2 leaves (its still
    cells and 1 s either side cut out; runs of 3 or more cells with every axis below
    5 deg/s and the mean rate below 5 deg/s: CalibrationOptions::quiet_*), which give the
-   bias when a recording has no rest.
+   bias when a recording has no rest;
+ - and a second table: the bias from those quiet pauses (their duration-weighted mean
+   rate, as `calibrate` takes it) against the still cells' mean, and the same with each
+   pause's net turn across gravity taken out (the accelerometer's direction at the
+   pause's first and last cell, both quasi-static; the turn about gravity assumed zero),
+   a measurement of what the accelerometer would add (`calibrate` keeps none).
 
 Needs numpy (Debian: /usr/bin/python3 with python3-numpy).
 """
@@ -62,6 +67,43 @@ def pause_turns_deg(rec, std_deg_s=REFERENCE_THRESHOLD_DEG_S, min_cells=MIN_PAUS
     return turns
 
 
+def quiet_pause_bias_errors(rec):
+    """The bias from the quiet pauses of `rec` with its still cells (and 1 s either side)
+    cut out, minus the still cells' mean, deg/s, norm: (plain, with the turn across gravity
+    taken out), or None without an accelerometer or quiet pauses."""
+    still_ids, cells_of, reference = rb.still_cells(rec)
+    if rec.a is None or reference is None:
+        return None
+    near = np.isin(cells_of, np.concatenate([still_ids - 1, still_ids, still_ids + 1]))
+    cut = rec.subset(~near)
+    ids, cells, _ = rb.still_cells(cut, QUIET_STD_DEG_S)
+    if len(ids) == 0:
+        return None
+    plain, turned, durations = [], [], []
+    for first, end in zip(*rb.still_runs(ids)):
+        if end - first < MIN_QUIET_CELLS:
+            continue
+        inside = (cells >= first) & (cells < end)
+        t, g = cut.t[inside], cut.g[inside]
+        duration = t[-1] - t[0]
+        # The rate integrated over the pause, and the turn that gravity's direction shows:
+        # gravity in the sensor's frame moves as dn/dt = -w x n, so n_first x n_last =
+        # -phi across gravity (small angles), and phi across it is n_last x n_first.
+        integral = (0.5 * (g[1:] + g[:-1]) * np.diff(t)[:, None]).sum(0)
+        n0 = cut.a[cells == first].mean(0)
+        n1 = cut.a[cells == end - 1].mean(0)
+        n0, n1 = n0 / np.linalg.norm(n0), n1 / np.linalg.norm(n1)
+        plain.append(g.mean(0))
+        turned.append((integral - np.cross(n1, n0)) / duration)
+        durations.append(duration)
+    if not durations:
+        return None
+    w = np.array(durations)[:, None]
+    error = lambda means: float(np.linalg.norm(np.degrees(
+        (np.array(means) * w).sum(0) / w.sum() - reference)))
+    return error(plain), error(turned), len(durations)
+
+
 def main(argv):
     repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -75,7 +117,7 @@ def main(argv):
         "sigma", "pause turns (deg)"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     met = {s: [0, 0] for s in THRESHOLDS_DEG_S}
-    all_turns, quiet_turns = [], []
+    all_turns, quiet_turns, quiet_rows = [], [], []
     for f in sorted(os.listdir(args.realdata)):
         if not f.endswith(".csv") or f.endswith(".labels.csv"):
             continue
@@ -91,6 +133,9 @@ def main(argv):
         still_ids, cells_of, _ = rb.still_cells(rec)
         near = np.isin(cells_of, np.concatenate([still_ids - 1, still_ids, still_ids + 1]))
         quiet_turns += pause_turns_deg(rec.subset(~near), QUIET_STD_DEG_S, MIN_QUIET_CELLS)
+        quiet = quiet_pause_bias_errors(rec)
+        if quiet is not None:
+            quiet_rows.append(f"| {rec.name} | {quiet[2]} | {quiet[0]:.2f} | {quiet[1]:.2f} |")
         with tempfile.TemporaryDirectory(prefix="shankcal-rest-") as d:
             try:
                 cal = rb.Shankcal(exe, d).calibrate(rec, "full")
@@ -127,6 +172,10 @@ def main(argv):
                      f"(the still cells and 1 s either side cut out): median "
                      f"{np.median(t):.2f} deg, RMS {np.sqrt(np.mean(t ** 2)):.2f} deg, "
                      f"largest {t.max():.2f} deg.")
+    if quiet_rows:
+        lines += ["", "| recording (rest cut out) | quiet pauses | bias err, their mean (deg/s, "
+                  "norm) | ... with the turn across gravity taken out |", "|---|---|---|---|"]
+        lines += quiet_rows
     rb.emit("\n".join(lines) + "\n", args.out)
     return 0
 
