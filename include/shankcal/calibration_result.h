@@ -80,7 +80,6 @@ struct CalibrationResult : Calibration {
   // The STL never does: gait biases it (src/calibration/bias_estimate.h).
   Eigen::Vector3d bias_sigma_rad_s = Eigen::Vector3d::Zero();
   std::array<std::string, 3> bias_source = {"prior", "prior", "prior"};
-  bool bias_axis_from_rest = false;  // x and z (the flexion axis' plane) both from rest
 
   std::vector<WindowEstimate> windows;
   std::size_t rest_windows = 0, informative_windows = 0, used_windows = 0;

@@ -281,7 +281,6 @@ CalibrationResult CalibrateClassified(const Recording& recording,
   result.bias_source = bias.source;
   result.quiet_windows = bias.quiet_windows;
   result.quiet_pauses = bias.quiet_pauses;
-  result.bias_axis_from_rest = bias.source[0] == "rest" && bias.source[2] == "rest";
   result.windows.resize(windows.size());
   for (std::size_t w = 0; w < windows.size(); ++w) {
     WindowEstimate& e = result.windows[w];
