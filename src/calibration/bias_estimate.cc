@@ -53,10 +53,8 @@ void FindQuietPauses(const Segmentation& segmentation, const WindowClasses& clas
                      std::vector<std::size_t>& pause_out) {
   const auto& windows = segmentation.windows;
   const auto quiet = [&](std::size_t w) {
-    const WindowFeature& f = classes.features[w];
     return classes.roles[w] == WindowRole::kUninformative &&
-           f.axis_spread_rad_s.maxCoeff() < options.quiet_axis_spread_max_deg_s * kDegToRad &&
-           f.mean_rate_rad_s.norm() < options.rest_mean_max_deg_s * kDegToRad;
+           IsQuietFeature(classes.features[w], options);
   };
   std::size_t pauses = 0;
   for (std::size_t w = 0; w < windows.size();) {
@@ -122,18 +120,12 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
   }
   const bool from_quiet = measured.empty();
   if (from_quiet) FindQuietPauses(segmentation, classes, options, measured, pause_of);
-  // Per axis already (WindowClasses::rest_noise_rad_s): this divided it by sqrt(3) a second
-  // time until stop 29, counting each rest window as three times the information it holds.
-  // Quiet pauses: their own windows' median spread per axis, as the rest's is.
-  double noise_rad_s = classes.rest_noise_rad_s;
-  if (from_quiet) {
-    std::vector<double> spreads;
-    for (std::size_t w : measured) {
-      spreads.push_back(classes.features[w].spread_rad_s() / std::sqrt(3.0));
-    }
-    noise_rad_s = spreads.empty() ? 0.0 : Median(std::move(spreads));
-  }
-  noise_rad_s = std::max(noise_rad_s, 1e-4 * kDegToRad);
+  // Per axis already (PerAxisNoiseRadS): this divided it by sqrt(3) a second time until
+  // stop 29, counting each rest window as three times the information it holds. Quiet
+  // pauses: their own windows' noise, found as the rest's is.
+  const double noise_rad_s =
+      from_quiet ? PerAxisNoiseRadS(classes.features, measured)
+                 : std::max(classes.rest_noise_rad_s, 1e-4 * kDegToRad);
   std::vector<RestMeasurement> rest;
   const std::size_t pause_count = pause_of.empty() ? 0 : pause_of.back() + 1;
   for (std::size_t r = 0; r < measured.size(); ++r) {

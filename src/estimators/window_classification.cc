@@ -159,6 +159,19 @@ bool IsRestFeature(const WindowFeature& f, const CalibrationOptions& options) {
          f.mean_rate_rad_s.norm() < options.rest_mean_max_deg_s * kDegToRad;
 }
 
+bool IsQuietFeature(const WindowFeature& f, const CalibrationOptions& options) {
+  return f.axis_spread_rad_s.maxCoeff() < options.quiet_axis_spread_max_deg_s * kDegToRad &&
+         f.mean_rate_rad_s.norm() < options.rest_mean_max_deg_s * kDegToRad;
+}
+
+double PerAxisNoiseRadS(const std::vector<WindowFeature>& features,
+                        const std::vector<std::size_t>& windows) {
+  std::vector<double> spreads;
+  spreads.reserve(windows.size());
+  for (std::size_t w : windows) spreads.push_back(features[w].spread_rad_s() / std::sqrt(3.0));
+  return std::max(Median(std::move(spreads)), 1e-4 * kDegToRad);
+}
+
 WindowClasses ClassesFromFeatures(std::vector<WindowFeature> features,
                                   const std::vector<bool>& saturated,
                                   const std::vector<GridWindowResult>& grid,
@@ -166,7 +179,6 @@ WindowClasses ClassesFromFeatures(std::vector<WindowFeature> features,
   WindowClasses classes;
   classes.features = std::move(features);
   classes.roles.assign(classes.features.size(), WindowRole::kUninformative);
-  std::vector<double> rest_spreads;
   for (std::size_t w = 0; w < classes.features.size(); ++w) {
     const WindowFeature& f = classes.features[w];
     if (saturated[w]) {
@@ -175,14 +187,12 @@ WindowClasses ClassesFromFeatures(std::vector<WindowFeature> features,
     } else if (IsRestFeature(f, options)) {
       classes.roles[w] = WindowRole::kRest;
       classes.rest.push_back(w);
-      // The spread of |g - mean| over three axes: per axis, a third of its square.
-      rest_spreads.push_back(f.spread_rad_s() / std::sqrt(3.0));
     } else if (MayInform(f, grid[w], options)) {
       classes.roles[w] = WindowRole::kInformative;
       classes.informative.push_back(w);
     }
   }
-  classes.rest_noise_rad_s = std::max(Median(std::move(rest_spreads)), 1e-4 * kDegToRad);
+  classes.rest_noise_rad_s = PerAxisNoiseRadS(classes.features, classes.rest);
   return classes;
 }
 

@@ -77,8 +77,8 @@ struct WindowClasses {
   std::vector<std::size_t> informative;   // window indices, in time order
   std::vector<std::size_t> rest;          // window indices, in time order
   std::size_t saturated_count = 0;
-  // Per-axis white noise of the gyro, rad/s, from the rest windows' spreads (floored at
-  // 1e-4 deg/s, so that an ideal, noise-free rest does not weigh infinitely).
+  // Per-axis white noise of the gyro, rad/s, from the rest windows' spreads
+  // (PerAxisNoiseRadS).
   double rest_noise_rad_s = 0.0;
 };
 
@@ -100,6 +100,16 @@ WindowClasses ClassesFromFeatures(std::vector<WindowFeature> features,
 
 // Whether a window with feature `f` is rest (before saturation, which comes first).
 bool IsRestFeature(const WindowFeature& f, const CalibrationOptions& options);
+
+// Whether it is quiet enough for a quiet pause (CalibrationOptions::quiet_axis_spread_max_
+// deg_s): every axis below that bound and the mean rate below rest_mean_max_deg_s.
+bool IsQuietFeature(const WindowFeature& f, const CalibrationOptions& options);
+
+// The gyro's white noise per axis, rad/s, from the spreads of the windows `windows`
+// (their median; the spread of |g - mean| over three axes is sqrt(3) times an axis'),
+// floored at 1e-4 deg/s so that an ideal, noise-free window does not weigh infinitely.
+double PerAxisNoiseRadS(const std::vector<WindowFeature>& features,
+                        const std::vector<std::size_t>& windows);
 
 // Whether a window with feature `f` and result `grid` is informative unless it is
 // saturated: the windows whose samples the calibration reads again.
