@@ -82,11 +82,12 @@ void FindQuietPauses(const Segmentation& segmentation, const WindowClasses& clas
   }
 }
 
-struct RestMeasurement {
+// One window's reading of the bias: a rest window's, or a quiet pause's without rest.
+struct BiasReading {
   Eigen::Vector3d mean_rate_rad_s;
   double information = 0.0;  // I_w, (rad/s)^-2
   double duration_s = 0.0;
-  std::size_t pause = 0;     // which run of consecutive rest windows it is in
+  std::size_t pause = 0;     // which pause (run of consecutive rest or quiet windows) it is in
   std::vector<int> knots;
   std::vector<double> weights;
 };
@@ -126,11 +127,11 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
   const double noise_rad_s =
       from_quiet ? PerAxisNoiseRadS(classes.features, measured)
                  : std::max(classes.rest_noise_rad_s, 1e-4 * kDegToRad);
-  std::vector<RestMeasurement> rest;
+  std::vector<BiasReading> readings;  // one per measuring window (rest or quiet)
   const std::size_t pause_count = pause_of.empty() ? 0 : pause_of.back() + 1;
   for (std::size_t r = 0; r < measured.size(); ++r) {
     const std::size_t w = measured[r];
-    RestMeasurement m;
+    BiasReading m;
     m.pause = pause_of[r];
     m.mean_rate_rad_s = classes.features[w].mean_rate_rad_s;
     m.duration_s = windows[w].t_end_s - windows[w].t_start_s;
@@ -138,20 +139,21 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
                                         m.duration_s / kRestCorrelationTimeS);
     m.information = independent / (noise_rad_s * noise_rad_s);
     bias.Link(windows[w].t_center_s(), m.knots, m.weights);
-    rest.push_back(std::move(m));
+    readings.push_back(std::move(m));
   }
 
   // The priors: the random walk between bias knots and, without rest or quiet pauses (the
   // measurements below), the zero mean. With rest the zero-mean prior is left out: it is
   // there for what nothing observes, and where rest observes the bias it only pulls the
   // rest's mean towards zero (by 9 % with a single 1 s rest window at the default
-  // 1 deg/s: 0.10 deg/s on HuGaDB various_01_10_LS, whose bias is 1.2 deg/s). The random walk ties every knot to the rest's, so the
-  // information stays positive definite with a single rest window.
+  // 1 deg/s: 0.10 deg/s on HuGaDB various_01_10_LS, whose bias is 1.2 deg/s). The random
+  // walk ties every knot to the rest's, so the information stays positive definite with a
+  // single rest window.
   // Every term is a scalar times the 3x3 identity (the axes are independent and alike),
   // so the information is kron(S, I3): S is accumulated, knot by knot, and expanded once,
   // to the same digits as accumulating the 3x3 blocks.
   Eigen::MatrixXd prior_scalar = Eigen::MatrixXd::Zero(knot_count, knot_count);
-  if (rest.empty()) {
+  if (readings.empty()) {
     const double prior_rad_s = options.bias_prior_deg_s * kDegToRad;
     for (int a = 0; a < knot_count; ++a) {
       for (int b = 0; b < knot_count; ++b) {
@@ -180,7 +182,7 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     }
     return full;
   };
-  auto bias_at = [&](const Eigen::VectorXd& x, const RestMeasurement& m) {
+  auto bias_at = [&](const Eigen::VectorXd& x, const BiasReading& m) {
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i < m.knots.size(); ++i) {
       b += m.weights[i] * x.segment<3>(3 * m.knots[i]);
@@ -189,7 +191,7 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
   };
   Eigen::MatrixXd scalar = prior_scalar;
   Eigen::VectorXd moment = Eigen::VectorXd::Zero(n);
-  for (const RestMeasurement& m : rest) {
+  for (const BiasReading& m : readings) {
     for (std::size_t a = 0; a < m.knots.size(); ++a) {
       moment.segment<3>(3 * m.knots[a]) += m.information * m.weights[a] * m.mean_rate_rad_s;
       for (std::size_t b = 0; b < m.knots.size(); ++b) {
@@ -218,7 +220,7 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     double duration_s = 0.0;
   };
   std::vector<PauseScore> pause_scores(pause_count);
-  for (const RestMeasurement& m : rest) {
+  for (const BiasReading& m : readings) {
     PauseScore& p = pause_scores[m.pause];
     for (int k : m.knots) {
       p.first_knot = std::min(p.first_knot, k);
@@ -230,9 +232,9 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     p.score = Eigen::VectorXd::Zero(3 * knots_in_pause);
     p.design = Eigen::VectorXd::Zero(knots_in_pause);
   }
-  std::vector<double> z2(rest.size());
-  for (std::size_t r = 0; r < rest.size(); ++r) {
-    const RestMeasurement& m = rest[r];
+  std::vector<double> z2(readings.size());
+  for (std::size_t r = 0; r < readings.size(); ++r) {
+    const BiasReading& m = readings[r];
     const Eigen::Vector3d misfit = m.mean_rate_rad_s - bias_at(x, m);
     z2[r] = misfit.squaredNorm() * m.information;
     PauseScore& p = pause_scores[m.pause];
@@ -243,7 +245,8 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     }
     p.duration_s += m.duration_s;
   }
-  const double variance_factor = rest.size() >= 5 ? std::max(1.0, Median(z2) / kChi2Median3) : 1.0;
+  const double variance_factor =
+      readings.size() >= 5 ? std::max(1.0, Median(z2) / kChi2Median3) : 1.0;
   const double pauses = static_cast<double>(pause_count);
   const double small_sample = pause_count >= 3 ? pauses / (pauses - 1.0) : 0.0;
   const double turn_rad = kPauseTurnDeg * kDegToRad;
@@ -275,10 +278,10 @@ BiasEstimate EstimateBias(const Segmentation& segmentation, const WindowClasses&
     estimate.sigma_rad_s[axis] = std::sqrt(std::max(0.0, variance));
     // With rest (or quiet pauses), they alone decide (the prior is left out above); the
     // sigma says how well.
-    if (!rest.empty()) estimate.source[axis] = from_quiet ? "quiet" : "rest";
+    if (!readings.empty()) estimate.source[axis] = from_quiet ? "quiet" : "rest";
   }
   if (from_quiet) {
-    estimate.quiet_windows = rest.size();
+    estimate.quiet_windows = readings.size();
     estimate.quiet_pauses = pause_count;
   }
   return estimate;
