@@ -67,15 +67,13 @@ def pause_turns_deg(rec, std_deg_s=REFERENCE_THRESHOLD_DEG_S, min_cells=MIN_PAUS
     return turns
 
 
-def quiet_pause_bias_errors(rec):
-    """The bias from the quiet pauses of `rec` with its still cells (and 1 s either side)
-    cut out, minus the still cells' mean, deg/s, norm: (plain, with the turn across gravity
-    taken out), or None without an accelerometer or quiet pauses."""
-    still_ids, cells_of, reference = rb.still_cells(rec)
-    if rec.a is None or reference is None:
+def quiet_pause_bias_errors(cut, reference):
+    """The bias from the quiet pauses of `cut` (a recording with its still cells and 1 s
+    either side cut out) minus `reference` (the still cells' mean), deg/s, norm: (plain,
+    with the turn across gravity taken out, pauses), or None without an accelerometer or
+    quiet pauses."""
+    if cut.a is None:
         return None
-    near = np.isin(cells_of, np.concatenate([still_ids - 1, still_ids, still_ids + 1]))
-    cut = rec.subset(~near)
     ids, cells, _ = rb.still_cells(cut, QUIET_STD_DEG_S)
     if len(ids) == 0:
         return None
@@ -131,9 +129,9 @@ def main(argv):
         turns = pause_turns_deg(rec)
         all_turns += turns
         still_ids, cells_of, _ = rb.still_cells(rec)
-        near = np.isin(cells_of, np.concatenate([still_ids - 1, still_ids, still_ids + 1]))
-        quiet_turns += pause_turns_deg(rec.subset(~near), QUIET_STD_DEG_S, MIN_QUIET_CELLS)
-        quiet = quiet_pause_bias_errors(rec)
+        cut = rec.subset(~rb.near_still(cells_of, still_ids))
+        quiet_turns += pause_turns_deg(cut, QUIET_STD_DEG_S, MIN_QUIET_CELLS)
+        quiet = quiet_pause_bias_errors(cut, refs[REFERENCE_THRESHOLD_DEG_S])
         if quiet is not None:
             quiet_rows.append(f"| {rec.name} | {quiet[2]} | {quiet[0]:.2f} | {quiet[1]:.2f} |")
         with tempfile.TemporaryDirectory(prefix="shankcal-rest-") as d:

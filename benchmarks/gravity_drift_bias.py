@@ -416,7 +416,7 @@ def main(argv):
             print(f"{rec.name:42s} no still windows to compare with")
             continue
         # As the real-data benchmark's part 2: the still windows and 1 s either side cut out.
-        near = np.isin(cells, np.concatenate([still_ids - 1, still_ids, still_ids + 1]))
+        near = rb.near_still(cells, still_ids)
         gravity = (None if rec.a is None else
                    float(np.median(np.linalg.norm(rec.a[np.isin(cells, still_ids)], axis=1))))
         keep = ~near

@@ -354,10 +354,16 @@ def part_rest(row, full, ref_bias_deg, quiet_bias_deg):
     row.put("b_quiet", f"{quiet_err:.3f} (ref. {np.abs(ref_bias_deg - quiet_bias_deg).max():.3f})")
 
 
+def near_still(cells, still_ids):
+    """Per sample, whether its cell is a still cell or next to one: part 2's cut (the rest
+    and a second either side, so that no rest window is left half)."""
+    return np.isin(cells, np.concatenate([still_ids - 1, still_ids, still_ids + 1]))
+
+
 def part_no_rest(row, sc, rec, full, still_ids, cells, ref_bias_deg):
     cols = ["b_norest", "z_norest", "shift_norest"]
     keys = ["bias_norest", "z_norest", "shift_norest"]
-    near = np.isin(cells, np.concatenate([still_ids - 1, still_ids, still_ids + 1]))
+    near = near_still(cells, still_ids)
     try:
         if isinstance(full, Failure):
             raise full
