@@ -66,7 +66,13 @@ def cut_windows(t, window_s=1.0, gap_factor=3.0, min_fraction=0.5):
     """Returns (first_step, end_step) arrays of the windows, as src/windows.cc cuts them."""
     dt = np.diff(t)
     median_dt = np.median(dt)
-    gap = dt > gap_factor * median_dt
+    # A long step is a dropout unless the samples catch up within 8 steps, at most one
+    # interval lost (a phone's burst).
+    long_steps = np.flatnonzero(dt > gap_factor * median_dt)
+    caught_up_at = np.minimum(long_steps + 8, dt.size)
+    lost = t[caught_up_at] - t[long_steps] > (caught_up_at - long_steps + 1) * median_dt
+    gap = np.zeros(dt.size, dtype=bool)
+    gap[long_steps[lost]] = True
     cell = np.floor((t[:-1] - t[0]) / window_s + 1e-9).astype(np.int64)
     segment = np.cumsum(gap)  # steps between two dropouts share a segment id
     keep = np.flatnonzero(~gap)

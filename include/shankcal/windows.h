@@ -10,8 +10,9 @@ namespace shankcal {
 struct WindowOptions {
   // Window length, s. Default: 1.0 (the paper's).
   double length_s = 1.0;
-  // A step longer than gap_factor times the median sample interval is a dropout: no
-  // window integrates across it. Default: 3.0.
+  // A step longer than gap_factor times the median sample interval is a dropout (no
+  // window integrates across it), unless the samples catch up within the 8 steps from
+  // it, losing at most one interval: a burst, as phones deliver them. Default: 3.0.
   double gap_factor = 3.0;
   // A window cut short by a gap or by the end of the recording is kept only if it spans
   // at least this fraction of length_s. Default: 0.5.

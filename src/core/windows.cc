@@ -41,6 +41,16 @@ double MedianStepS(const std::vector<double>& t_s) {
   return *middle;
 }
 
+// A phone delivers its samples in bursts: on RealWorld's shin recording (50 Hz), 357 of
+// its 376 steps longer than 3 intervals (mostly 63-71 ms) are followed by steps of 1 ms
+// that bring the samples back onto the clock within 8 steps, while its dropouts of
+// 0.85-1.5 s lose 40-75 samples (benchmarks/README.md, "A phone's bursts are not
+// dropouts"). A long step after which the samples catch up loses nothing: a burst, not a
+// dropout. Counted over the next kCatchUpSteps steps, at most one interval lost. Cutting
+// at every long step (until stop 31) cut that recording's windows at each burst into
+// pieces, mostly under half a second and dropped.
+constexpr std::size_t kCatchUpSteps = 8;
+
 }  // namespace
 
 Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOptions& options) {
@@ -83,9 +93,14 @@ Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOpti
   result.windows.reserve(
       static_cast<std::size_t>(std::min(cells, static_cast<double>(t_s.size() - 1))));
   const std::size_t step_count = t_s.size() - 1;
+  const auto is_dropout = [&](std::size_t k) {
+    const std::size_t caught_up_at = std::min(k + kCatchUpSteps, step_count);
+    return t_s[caught_up_at] - t_s[k] >
+           static_cast<double>(caught_up_at - k + 1) * result.median_dt_s;
+  };
   for (std::size_t k = 0; k < step_count; ++k) {
     const double dt_s = t_s[k + 1] - t_s[k];
-    if (dt_s > gap_threshold_s) {
+    if (dt_s > gap_threshold_s && is_dropout(k)) {
       ++result.gap_count;
       close();
       continue;

@@ -70,10 +70,67 @@ TEST(SegmentIntoWindows, HandlesBurstsAndIrregularSteps) {
   EXPECT_GE(covered_steps, t_s.size() - 1 - 40);
 }
 
-// The rule as DESIGN.md states it, one division per sample: a step's cell is
-// floor((t - t0) / length + 1e-9); a cell change, a dropout or the end closes a window.
+TEST(SegmentIntoWindows, APhonesBurstIsNotADropout) {
+  // 50 Hz, and every 40th sample 65 ms late with the two after it 1 ms apart (RealWorld's
+  // shin phone): the samples are back on the clock two steps later, nothing lost.
+  std::vector<double> t_s = RegularTimes(50.0, 2000);
+  for (std::size_t k = 40; k + 2 < t_s.size(); k += 40) {
+    t_s[k] = t_s[k - 1] + 0.065;
+    t_s[k + 1] = t_s[k] + 0.001;
+    t_s[k + 2] = t_s[k + 1] + 0.001;
+  }
+  const Segmentation segmentation = SegmentIntoWindows(t_s, {});
+  EXPECT_EQ(segmentation.gap_count, 0u);
+  EXPECT_EQ(segmentation.dropped_windows, 0u);
+  ASSERT_EQ(segmentation.windows.size(), 40u);
+  for (std::size_t w = 0; w + 1 < segmentation.windows.size(); ++w) {
+    EXPECT_EQ(segmentation.windows[w + 1].first_step, segmentation.windows[w].end_step) << w;
+  }
+}
+
+TEST(SegmentIntoWindows, AStepThatLosesSamplesIsADropout) {
+  // The same 65 ms step with the clock regular after it loses two samples: a dropout,
+  // however short. And a burst that catches up only after 8 steps is one too.
+  std::vector<double> t_s = RegularTimes(50.0, 100);
+  for (std::size_t k = 50; k < t_s.size(); ++k) t_s[k] += 0.045;
+  EXPECT_EQ(SegmentIntoWindows(t_s, {}).gap_count, 1u);
+
+  std::vector<double> slow_catch_up = RegularTimes(50.0, 100);
+  slow_catch_up[50] = slow_catch_up[49] + 0.065;  // 45 ms late, caught up by 5 ms a step
+  for (std::size_t k = 51; k < slow_catch_up.size(); ++k) {
+    const double late_s = std::max(0.0, 0.045 - 0.005 * static_cast<double>(k - 50));
+    slow_catch_up[k] += late_s;
+  }
+  // Over the 8 steps from it: 45 - 5 * 8 = 5 ms late, under an interval: a burst.
+  EXPECT_EQ(SegmentIntoWindows(slow_catch_up, {}).gap_count, 0u);
+  for (std::size_t k = 51; k < slow_catch_up.size(); ++k) {
+    slow_catch_up[k] = RegularTimes(50.0, 100)[k] +
+                       std::max(0.0, 0.045 - 0.002 * static_cast<double>(k - 50));
+  }
+  // 2 ms a step: still 29 ms (1.45 intervals) late after 8 steps: a dropout.
+  EXPECT_EQ(SegmentIntoWindows(slow_catch_up, {}).gap_count, 1u);
+}
+
+TEST(SegmentIntoWindows, ALongStepAtTheEndIsADropout) {
+  // No samples after it to catch up with.
+  std::vector<double> t_s = RegularTimes(50.0, 100);
+  t_s.push_back(t_s.back() + 0.065);
+  EXPECT_EQ(SegmentIntoWindows(t_s, {}).gap_count, 1u);
+}
+
+// The rule as the README states it, one division per sample: a step's cell is
+// floor((t - t0) / length + 1e-9); a cell change, a dropout or the end closes a window. A
+// dropout: a step above the threshold after which the samples do not catch up, the 8
+// steps from it losing more than one median interval.
 std::vector<Window> WindowsByTheRule(const std::vector<double>& t_s, const WindowOptions& options,
-                                     double gap_threshold_s) {
+                                     double median_dt_s) {
+  const double gap_threshold_s = options.gap_factor * median_dt_s;
+  const auto dropout = [&](std::size_t k) {
+    if (!(t_s[k + 1] - t_s[k] > gap_threshold_s)) return false;
+    const std::size_t last = std::min(k + 8, t_s.size() - 1);
+    const double samples_lost = (t_s[last] - t_s[k]) / median_dt_s - static_cast<double>(last - k);
+    return samples_lost > 1.0;
+  };
   std::vector<Window> windows;
   const auto cell_of = [&](double t) {
     return static_cast<long long>(std::floor((t - t_s.front()) / options.length_s + 1e-9));
@@ -90,7 +147,7 @@ std::vector<Window> WindowsByTheRule(const std::vector<double>& t_s, const Windo
     is_open = false;
   };
   for (std::size_t k = 0; k + 1 < t_s.size(); ++k) {
-    if (t_s[k + 1] - t_s[k] > gap_threshold_s) {
+    if (dropout(k)) {
       close();
       continue;
     }
@@ -124,8 +181,14 @@ TEST(SegmentIntoWindows, CutsWhereTheRuleCutsEvenAtTheCellEdges) {
         if (u < 0.2) {  // onto an edge, or the closest doubles around it
           const double edge = t0_s + std::ceil((next - t0_s) / length_s) * length_s;
           next = u < 0.07 ? edge : u < 0.14 ? std::nextafter(edge, 0.0) : std::nextafter(edge, 1e9);
-        } else if (u < 0.21) {
+        } else if (u < 0.205) {
           next = t_s.back() + 40.0 * length_s;  // a dropout
+        } else if (u < 0.21) {
+          // A late sample and two right after it: a burst, or a short dropout when the
+          // steps after them are long ones.
+          t_s.push_back(t_s.back() + 0.35 * length_s);
+          t_s.push_back(t_s.back() + 0.001 * length_s);
+          next = t_s.back() + 0.001 * length_s;
         } else if (u < 0.215) {
           next = t_s.back() - length_s;  // back in time: never from a reader, but a caller's
         }
@@ -135,7 +198,7 @@ TEST(SegmentIntoWindows, CutsWhereTheRuleCutsEvenAtTheCellEdges) {
       options.length_s = length_s;
       const Segmentation segmentation = SegmentIntoWindows(t_s, options);
       const std::vector<Window> expected =
-          WindowsByTheRule(t_s, options, options.gap_factor * segmentation.median_dt_s);
+          WindowsByTheRule(t_s, options, segmentation.median_dt_s);
       ASSERT_EQ(segmentation.windows.size(), expected.size()) << length_s << " s, t0 " << t0_s;
       for (std::size_t w = 0; w < expected.size(); ++w) {
         ASSERT_EQ(segmentation.windows[w].first_step, expected[w].first_step) << w;
