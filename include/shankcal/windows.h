@@ -49,5 +49,8 @@ Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOpti
 // they hold no data to estimate anything from.
 void RequireAtLeastOneWindow(const std::string& source, const std::vector<double>& t_s,
                              const Segmentation& segmentation, double window_s);
+// The same for `samples` samples spanning `span_s` (a recording not held whole).
+void RequireAtLeastOneWindow(const std::string& source, std::size_t samples, double span_s,
+                             const Segmentation& segmentation, double window_s);
 
 }  // namespace shankcal

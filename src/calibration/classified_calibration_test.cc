@@ -40,7 +40,7 @@ BothWays CalibrateBothWays(const Recording& recording, const CalibrationOptions&
     const std::size_t count = std::min<std::size_t>(7000, whole.size() - k);
     stream.Add({begin, begin + static_cast<std::ptrdiff_t>(count)});
   }
-  const internal::ReducedRecording reduced = stream.Finish();
+  const internal::ReducedRecording reduced = *stream.Finish();
   out.reduced = internal::CalibrateClassified(reduced.recording, reduced.segmentation,
                                               reduced.grid, reduced.classes,
                                               &reduced.swing_blocks, options);

@@ -11,6 +11,7 @@
 
 #include "core/worker_pool.h"
 #include "estimators/axis_detection.h"
+#include "io/csv_time.h"
 #include "io/recording_blocks.h"
 #include "io/recording_slices.h"
 #include "shankcal/errors.h"
@@ -106,6 +107,35 @@ CsvReadOptions InputOptions::ReadOptionsOver(const CsvReadOptions& recorded, int
   return merged;
 }
 
+internal::GravitySums GravityFromSlices(const std::string& path, const CsvReadOptions& read) {
+  internal::GravitySums gravity;
+  CsvReadOptions slice_read = read;
+  slice_read.keep_gyro = true;  // still or walking: the rates tell
+  slice_read.check_rates = true;
+  internal::ForEachRecordingSlice(path, slice_read, [&](const Recording& slice) {
+    gravity.Add(internal::SumGravity(slice));
+    return slice.has_accel();  // a file without an accelerometer: one slice tells
+  });
+  return gravity;
+}
+
+void WarnOfGravityOffY(const internal::GravitySums& gravity, const CsvReadOptions& read,
+                       Warnings& warnings) {
+  std::string from;
+  const Eigen::Vector3d up = gravity.Direction(&from);
+  if (from != "none" && std::abs(up.y()) < 0.8) {
+    char what[360];
+    std::snprintf(what, sizeof what,
+                  "gravity (%s) lies %.0f degrees off the sensor's y (the mean specific "
+                  "force's direction is %.2f, %.2f, %.2f with --axes %s): y should be the "
+                  "axis that reads +9.8 m/s^2 while standing; check --axes, or use --axes auto",
+                  from == "still" ? "while still" : "the mean while walking",
+                  std::acos(std::min(1.0, std::abs(up.y()))) * kRadToDeg, up.x(), up.y(),
+                  up.z(), read.axes.ToString().c_str());
+    warnings.Warn(what);
+  }
+}
+
 Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadReport* report,
                     bool quiet, Warnings& warnings, InputFound* found, bool warn_half_turn) {
   InputFound local;
@@ -127,14 +157,7 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
           out.gravity = internal::SumGravity(recording);
           return;
         }
-        out.gravity = internal::GravitySums{};
-        CsvReadOptions slice_read = read;
-        slice_read.keep_gyro = true;  // still or walking: the rates tell
-        slice_read.check_rates = true;
-        internal::ForEachRecordingSlice(input.path, slice_read, [&](const Recording& slice) {
-          out.gravity.Add(internal::SumGravity(slice));
-          return slice.has_accel();  // a file without an accelerometer: one slice tells
-        });
+        out.gravity = GravityFromSlices(input.path, read);
       } catch (...) {
         gravity_error = std::current_exception();
       }
@@ -155,19 +178,7 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
     }
     if (warn_half_turn) WarnOfSwingAboutMinusZ(skewness, warnings);
     if (gravity_error) std::rethrow_exception(gravity_error);
-    std::string from;
-    const Eigen::Vector3d up = out.gravity.Direction(&from);
-    if (from != "none" && std::abs(up.y()) < 0.8) {
-      char what[360];
-      std::snprintf(what, sizeof what,
-                    "gravity (%s) lies %.0f degrees off the sensor's y (the mean specific "
-                    "force's direction is %.2f, %.2f, %.2f with --axes %s): y should be the "
-                    "axis that reads +9.8 m/s^2 while standing; check --axes, or use --axes auto",
-                    from == "still" ? "while still" : "the mean while walking",
-                    std::acos(std::min(1.0, std::abs(up.y()))) * kRadToDeg, up.x(), up.y(),
-                    up.z(), read.axes.ToString().c_str());
-      warnings.Warn(what);
-    }
+    WarnOfGravityOffY(out.gravity, read, warnings);
     return recording;
   }
   CsvReadOptions file_axes = read;
@@ -274,7 +285,57 @@ internal::ReducedRecording ReadRatesAgain(const std::string& path, Recording tim
     stream.Add(block.gyro_f32_rad_s);
   });
   if (stream.samples_added() != samples) changed("fewer");
-  return stream.Finish();
+  return *stream.Finish();  // with the times first, always cut as they are
+}
+
+std::optional<internal::ReducedRecording> ReadTimesAndRatesOnce(
+    const std::string& path, const CsvReadOptions& read, const GridOptions& grid_options,
+    const CalibrationOptions& options, const internal::WindowStreamOptions& stream_options) {
+  // --rate counts each block's times from its own first row; --nonfinite drop reports
+  // the rows it dropped, which the blocks do not count.
+  if (read.rate_hz != 0.0 || read.nonfinite != NonFinitePolicy::kRefuse) return std::nullopt;
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return std::nullopt;
+  CsvReadOptions rates = read;
+  rates.keep_gyro = true;
+  rates.keep_accel = false;
+  rates.check_rates = true;
+  rates.float32_gyro = true;
+  constexpr std::size_t kBlockBytes = std::size_t{8} << 20;
+  std::optional<internal::WindowStream> stream;
+  double last_t_s = 0.0;
+  internal::ForEachRecordingBlock(
+      path, rates,
+      [&](const Recording& block) {
+        if (block.t_s.empty()) return;
+        if (!stream) {
+          // Room for the times, from the first block's rows per byte (10 % spare); only
+          // what is written takes memory.
+          const double rows_per_byte =
+              static_cast<double>(block.size()) / static_cast<double>(kBlockBytes);
+          const auto expected = static_cast<std::size_t>(
+              1.1 * rows_per_byte * static_cast<double>(info.st_size));
+          stream.emplace(std::max(expected, block.size()), grid_options, options,
+                         stream_options);
+        } else if (!(block.t_s.front() > last_t_s)) {
+          // t goes back across two blocks: the whole file's read names the line.
+          internal::FailAsTheWholeFileReads(path, rates, "t not increasing between blocks");
+        }
+        last_t_s = block.t_s.back();
+        stream->AddBlock(block);
+      },
+      kBlockBytes, /*times_from_file_start=*/true);
+  // No row at all: the whole file's read says why (empty, a header alone).
+  if (!stream) internal::FailAsTheWholeFileReads(path, rates, "no rows");
+  // The reader's check that needs every time (the whole file's read makes it last).
+  internal::csv::CheckSampleIntervalPlausible(path, read.time_unit, stream->times());
+  std::optional<internal::ReducedRecording> reduced = stream->Finish();
+  if (reduced) {
+    const double span_s = reduced->identity.t_last_s - reduced->identity.t_first_s;
+    RequireAtLeastOneWindow(path, reduced->identity.samples, span_s, reduced->segmentation,
+                            options.windows.length_s);
+  }
+  return reduced;
 }
 
 void WarnOfSwingAboutMinusZ(double skewness, Warnings& warnings) {

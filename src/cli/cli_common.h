@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -113,6 +114,27 @@ internal::ReducedRecording ReadRatesAgain(const std::string& path, Recording tim
                                           const GridOptions& grid_options,
                                           const CalibrationOptions& options,
                                           const internal::WindowStreamOptions& stream);
+
+// --low-memory in one read: the file's times and rates together in blocks, each window
+// cut and classified as its samples are in (estimators/window_stream.h), with every check
+// of the whole file's read (its messages too: a problem found in a block is reported as
+// the whole file's read reports it). Empty, having read the file, when the windows need
+// the times first: the whole file's median step cuts them otherwise than its first
+// block's (a recording whose rate changes); empty at once with --rate (each block's times
+// would count from its own first row) and --nonfinite drop (its count of dropped rows).
+// Throws InputError, as CalibrateReadingRatesAgain does, when no window fits.
+std::optional<internal::ReducedRecording> ReadTimesAndRatesOnce(
+    const std::string& path, const CsvReadOptions& read, const GridOptions& grid_options,
+    const CalibrationOptions& options, const internal::WindowStreamOptions& stream);
+
+// Gravity (internal::GravitySums) from up to 32 slices of the file at `path`, read with
+// `read` (ForEachRecordingSlice): for a recording that does not keep its accelerometer.
+internal::GravitySums GravityFromSlices(const std::string& path, const CsvReadOptions& read);
+
+// Warns when gravity (while still, else the mean while walking) lies more than 37 degrees
+// off +-y: the mapping's y (`read.axes`) is not the leg axis.
+void WarnOfGravityOffY(const internal::GravitySums& gravity, const CsvReadOptions& read,
+                       Warnings& warnings);
 
 // Warns, when the swing's skewness about S.z (internal::SwingSkewnessAboutZ) is below
 // -0.3, that z points to the subject's left (ReadInput's warn_half_turn).

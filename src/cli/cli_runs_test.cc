@@ -3,6 +3,9 @@
 // thread count, reproducing a run from its JSON, and the simulator's flags.
 #include "cli/cli_test_support.h"
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -219,6 +222,91 @@ TEST_F(CliTest, LowMemoryWritesWhatReadingTheWholeFileWrites) {
   }
   for (const auto& [name, content] : outputs[0]) {
     EXPECT_TRUE(content == outputs[1][name]) << name << " differs with --low-memory";
+  }
+}
+
+// `a` and `b` alike but for their numbers, which agree to 12 digits: the covariance's
+// last digits move with the memory layout (README, "A week in bounded memory").
+void ExpectTheSameTo12Digits(const std::string& a, const std::string& b, const char* what) {
+  static const std::regex number("-?[0-9]+(\\.[0-9]+)?(e-?[0-9]+)?");
+  const auto split = [](const std::string& text, std::vector<double>& numbers) {
+    std::string words;
+    auto last = text.cbegin();
+    for (std::sregex_iterator it(text.begin(), text.end(), number), end; it != end; ++it) {
+      words.append(last, text.cbegin() + it->position());
+      words += '#';
+      numbers.push_back(std::strtod(it->str().c_str(), nullptr));
+      last = text.cbegin() + it->position() + it->length();
+    }
+    return words.append(last, text.cend());
+  };
+  std::vector<double> numbers_a, numbers_b;
+  EXPECT_EQ(split(a, numbers_a), split(b, numbers_b)) << what;
+  ASSERT_EQ(numbers_a.size(), numbers_b.size()) << what;
+  for (std::size_t i = 0; i < numbers_a.size(); ++i) {
+    EXPECT_NEAR(numbers_a[i], numbers_b[i], 1e-12 * std::abs(numbers_a[i])) << what << " #" << i;
+  }
+}
+
+// --low-memory reads a file's times and rates in one pass, cutting the windows under its
+// first 8 MB block's median step, and reads the times first when the whole file's median
+// would cut them otherwise: here 100 Hz for the first 126 000 rows (8.5 MB), then 50 Hz for
+// the other 144 000 with a step of 50 ms every 50 rows (long steps under the first block's
+// 10 ms, not under the whole's 20 ms).
+TEST_F(CliTest, LowMemoryWithARateThatChangesWritesWhatReadingTheWholeFileWrites) {
+  Simulate({"--hours", "0.75", "--seed", "12"}, dir_ / "day.csv");
+  std::stringstream in(ReadFile(dir_ / "day.csv"));
+  std::string line, text;
+  std::getline(in, line);
+  text = line + "\n";
+  double t_s = 0.0;
+  for (std::size_t row = 0; std::getline(in, line); ++row) {
+    char time[32];
+    std::snprintf(time, sizeof time, "%.5f", t_s);
+    text += time + line.substr(line.find(','))  + "\n";
+    t_s += row < 126000 ? 0.01 : (row % 50 == 0 ? 0.05 : 0.02);
+  }
+  ASSERT_GT(text.size(), std::size_t{16} << 20);
+  WriteFile(dir_ / "changing.csv", text);
+  for (const char* command : {"calibrate", "grid"}) {
+    std::string outputs[2], stdouts[2];
+    for (int low = 0; low < 2; ++low) {
+      const std::string out = dir_ / ("out" + std::to_string(low));
+      std::vector<std::string> args = {command, dir_ / "changing.csv", "--out", out};
+      args.push_back(low ? "--low-memory" : "--no-low-memory");
+      const RunResult r = RunCli(args);
+      ASSERT_EQ(r.exit_code, kOk) << Describe(r);
+      outputs[low] = std::string(command) == "grid" ? ReadFile(out)
+                                                    : WithoutTimeAndCommandLine(ReadFile(out));
+      stdouts[low] = std::regex_replace(std::regex_replace(r.out, std::regex("out[01]"), "out"),
+                                        std::regex("iterations, [0-9.]+ s"), "iterations");
+    }
+    ExpectTheSameTo12Digits(outputs[0], outputs[1], command);
+    EXPECT_EQ(stdouts[0], stdouts[1]) << command;
+    EXPECT_TRUE(Contains(stdouts[0], "dropouts") || std::string(command) == "calibrate");
+  }
+}
+
+// Its one read in blocks meets a time that goes back where two blocks meet (the first
+// row after the first 8 MB): reported as reading the whole file reports it.
+TEST_F(CliTest, LowMemoryReportsATimeGoingBackBetweenItsBlocksAsTheWholeFile) {
+  Simulate({"--hours", "0.42", "--seed", "11"}, dir_ / "day.csv");
+  std::string text = ReadFile(dir_ / "day.csv");
+  ASSERT_GT(text.size(), std::size_t{8} << 20);
+  const std::size_t second_block = text.rfind('\n', (std::size_t{8} << 20) - 1) + 1;
+  const std::size_t previous = text.rfind('\n', second_block - 2) + 1;
+  const std::string previous_t = text.substr(previous, text.find(',', previous) - previous);
+  const std::size_t line = 1 + static_cast<std::size_t>(
+                                   std::count(text.begin(), text.begin() + second_block, '\n'));
+  text = text.substr(0, second_block) + previous_t + text.substr(text.find(',', second_block));
+  WriteFile(dir_ / "bad.csv", text);
+  const std::string needle = "bad.csv:" + std::to_string(line) + ": column 't'";
+  for (const char* command : {"calibrate", "grid"}) {
+    const RunResult whole =
+        ExpectRefused(command, dir_ / "bad.csv", kBadInput, {needle}, {"--no-low-memory"});
+    const RunResult low =
+        ExpectRefused(command, dir_ / "bad.csv", kBadInput, {needle}, {"--low-memory"});
+    EXPECT_EQ(low.err, whole.err) << command;
   }
 }
 

@@ -161,18 +161,36 @@ struct CalibrateCommand {
     CsvReadReport read_report;
     Warnings warnings;
     InputFound found;
-    if (read_twice) ReadTimesFirst(read_options);
-    // No half-turn warning: the leg frame below resolves it.
-    Recording recording =
-        ReadInput(input, read_options, &read_report, quiet, warnings, &found, false);
-    const RecordingIdentity identity = RecordingIdentity::Of(recording, "");
-    const bool has_accel = recording.has_accel();
     GridOptions grid_options;
     grid_options.threads = options.threads;
+    // --low-memory: the times and rates in one read where it can, else the times first.
+    std::optional<internal::ReducedRecording> reduced;
+    if (read_twice) {
+      reduced = ReadTimesAndRatesOnce(input.path, read_options, grid_options, options, {});
+    }
+    Recording recording;
+    if (reduced) {
+      found.gravity = GravityFromSlices(input.path, read_options);
+      WarnOfGravityOffY(found.gravity, read_options, warnings);
+    } else {
+      if (read_twice) ReadTimesFirst(read_options);
+      // No half-turn warning: the leg frame below resolves it.
+      recording = ReadInput(input, read_options, &read_report, quiet, warnings, &found, false);
+    }
+    const RecordingIdentity identity =
+        reduced ? reduced->identity : RecordingIdentity::Of(recording, "");
+    const bool has_accel = recording.has_accel();
     progress.Step(1, 4, "grid search");
     RecordingGrid gridded;
     CalibrationResult result;
-    if (read_twice) {
+    if (reduced) {
+      progress.Step(2, 4, "solving");
+      start_digest();
+      result = internal::CalibrateClassified(reduced->recording, reduced->segmentation,
+                                             reduced->grid, reduced->classes,
+                                             &reduced->swing_blocks, options);
+      reduced.reset();
+    } else if (read_twice) {
       progress.Step(2, 4, "grid search and solving");
       result = CalibrateReadingRatesAgain(std::move(recording), read_options, grid_options,
                                           start_digest);

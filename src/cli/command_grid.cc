@@ -67,17 +67,36 @@ struct GridCommand {
       needing_every_sample.push_back("write --sweep-csv, which sums every window's STL curve");
     }
     const bool read_twice = memory.ReadTwice(input, needing_every_sample);
-    if (read_twice) ReadTimesFirst(read_options);
     CsvReadReport read_report;
     Warnings warnings;
-    // Read twice, the swing about -z is warned of from the rates' read.
-    Recording recording = ReadInput(input, read_options, &read_report, false, warnings,
-                                    nullptr, !read_twice);
+    // --low-memory: the times and rates in one read where it can (keeping no sample),
+    // else the times first; either way the swing about -z is warned of from the rates'
+    // read.
+    internal::WindowStreamOptions stream;
+    stream.keep_samples = false;
+    stream.swing_about_z = true;
+    std::optional<internal::ReducedRecording> reduced;
+    if (read_twice) {
+      CalibrationOptions cut;
+      cut.windows = window_options;
+      cut.threads = threads;
+      reduced = ReadTimesAndRatesOnce(input.path, read_options, grid_options, cut, stream);
+    }
+    Recording recording;
+    if (reduced) {
+      WarnOfGravityOffY(GravityFromSlices(input.path, read_options), read_options, warnings);
+      WarnOfSwingAboutMinusZ(reduced->swing_skewness_about_z, warnings);
+    } else {
+      if (read_twice) ReadTimesFirst(read_options);
+      recording = ReadInput(input, read_options, &read_report, false, warnings, nullptr,
+                            !read_twice);
+    }
     progress.Step(1, 3, "grid search");
     const RecordingGrid gridded =
-        read_twice ? GridReadingRatesAgain(std::move(recording), read_options, window_options,
-                                           grid_options, warnings)
-                   : GridRecording(input.path, recording, window_options, grid_options);
+        reduced      ? RecordingGrid{std::move(reduced->segmentation), std::move(reduced->grid)}
+        : read_twice ? GridReadingRatesAgain(std::move(recording), read_options, window_options,
+                                             grid_options, stream, warnings)
+                     : GridRecording(input.path, recording, window_options, grid_options);
     const Segmentation& segmentation = gridded.segmentation;
     const std::vector<GridWindowResult>& grid = gridded.grid;
     progress.Step(2, 3, "writing outputs");
@@ -114,13 +133,12 @@ struct GridCommand {
   // grid over them from the rates read again in blocks.
   RecordingGrid GridReadingRatesAgain(Recording times, const CsvReadOptions& read,
                                       const WindowOptions& window_options,
-                                      const GridOptions& grid_options, Warnings& warnings) const {
+                                      const GridOptions& grid_options,
+                                      const internal::WindowStreamOptions& stream,
+                                      Warnings& warnings) const {
     RecordingGrid out;
     out.segmentation = SegmentIntoWindows(times.t_s, window_options);
     RequireAtLeastOneWindow(input.path, times.t_s, out.segmentation, window_options.length_s);
-    internal::WindowStreamOptions stream;
-    stream.keep_samples = false;
-    stream.swing_about_z = true;
     internal::ReducedRecording reduced = ReadRatesAgain(
         input.path, std::move(times), out.segmentation, read, grid_options, {}, stream);
     WarnOfSwingAboutMinusZ(reduced.swing_skewness_about_z, warnings);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "core/window_cutter.h"
 #include "shankcal/errors.h"
 
 namespace shankcal {
@@ -27,7 +28,7 @@ void WindowOptions::Validate() const {
   }
 }
 
-namespace {
+namespace internal {
 
 double MedianStepS(const std::vector<double>& t_s) {
   // A strided sample of the steps is enough for the median and keeps a 7-day file cheap.
@@ -46,64 +47,55 @@ double MedianStepS(const std::vector<double>& t_s) {
 // that bring the samples back onto the clock within 8 steps, while its dropouts of
 // 0.85-1.5 s lose 40-75 samples (benchmarks/README.md, "A phone's bursts are not
 // dropouts"). A long step after which the samples catch up loses nothing: a burst, not a
-// dropout. Counted over the next kCatchUpSteps steps, at most one interval lost. Cutting
-// at every long step (until stop 31) cut that recording's windows at each burst into
-// pieces, mostly under half a second and dropped.
-constexpr std::size_t kCatchUpSteps = 8;
+// dropout (internal::IsDropout: over the next kCatchUpSteps steps, at most one interval
+// lost). Cutting at every long step (until stop 31) cut that recording's windows at each
+// burst into pieces, mostly under half a second and dropped.
 
-}  // namespace
+WindowCutter::WindowCutter(const WindowOptions& options, double median_dt_s, double t0_s)
+    : options_(options), median_dt_s_(median_dt_s), t0_s_(t0_s) {}
 
-Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOptions& options) {
-  options.Validate();
-  Segmentation result;
-  if (t_s.size() < 2) return result;
-  result.median_dt_s = MedianStepS(t_s);
-  const double gap_threshold_s = options.gap_factor * result.median_dt_s;
-  const double min_span_s = options.min_fraction * options.length_s;
-  const double t0_s = t_s.front();
+void WindowCutter::Cut(const std::vector<double>& t_s, bool at_end, Segmentation& out) {
+  if (t_s.size() < 2) return;
+  const std::size_t step_count = t_s.size() - 1;
+  // A step is decided once its catch-up is in: as the whole recording decides it.
+  const std::size_t decided_end =
+      at_end ? step_count : (step_count > kCatchUpSteps ? step_count - kCatchUpSteps : 0);
+  const double gap_threshold_s = options_.gap_factor * median_dt_s_;
+  const double min_span_s = options_.min_fraction * options_.length_s;
+  const double length_s = options_.length_s, t0_s = t0_s_;
   // Guards against t = 1.0 landing in cell 0 through rounding of (t - t0) / length.
   const double cell_epsilon = 1e-9;
   auto cell_of = [&](double t) {
-    return static_cast<long long>(std::floor((t - t0_s) / options.length_s + cell_epsilon));
+    return static_cast<long long>(std::floor((t - t0_s) / length_s + cell_epsilon));
   };
-
-  Window open;
-  bool is_open = false;
-  long long open_cell = 0;
+  // The state in locals for the loop (it took 3-5 ns a sample, 15-25 ms of a 14 h day's
+  // serial work).
+  Window open = open_;
+  bool is_open = is_open_;
+  long long open_cell = open_cell_;
   // A sample at or after the open window's first, less than (open_cell + 1 - 1e-6)
   // windows after t0, is in open_cell: cell_of is non-decreasing in t, and that margin is
-  // far above cell_of's rounding and its epsilon. It saves a division per sample (the
-  // loop took 3-5 ns a sample, 15-25 ms of a 14 h day's serial work).
-  double open_cell_below_s = 0.0;
+  // far above cell_of's rounding and its epsilon. It saves a division per sample.
+  double open_cell_below_s = open_cell_below_s_;
   auto close = [&]() {
     if (!is_open) return;
     open.t_end_s = t_s[open.end_step];
     if (open.t_end_s - open.t_start_s >= min_span_s - 1e-12) {
-      result.windows.push_back(open);
+      out.windows.push_back(open);
     } else {
-      ++result.dropped_windows;
+      ++out.dropped_windows;
     }
     is_open = false;
   };
-
-  // At most one window per grid cell (and one more per gap that splits a cell), and never
-  // more than the steps: reserved, rather than grown by doubling (a week's 604800 windows
-  // held 34 MB for their 19).
-  const double cells = std::floor((t_s.back() - t0_s) / options.length_s) + 2.0;
-  result.windows.reserve(
-      static_cast<std::size_t>(std::min(cells, static_cast<double>(t_s.size() - 1))));
-  const std::size_t step_count = t_s.size() - 1;
-  const auto is_dropout = [&](std::size_t k) {
-    const std::size_t caught_up_at = std::min(k + kCatchUpSteps, step_count);
-    return t_s[caught_up_at] - t_s[k] >
-           static_cast<double>(caught_up_at - k + 1) * result.median_dt_s;
-  };
-  for (std::size_t k = 0; k < step_count; ++k) {
+  for (std::size_t k = next_step_; k < decided_end; ++k) {
     const double dt_s = t_s[k + 1] - t_s[k];
-    if (dt_s > gap_threshold_s && is_dropout(k)) {
-      ++result.gap_count;
-      close();
-      continue;
+    if (dt_s > gap_threshold_s) {
+      long_steps_.push_back(k);
+      if (IsDropout(t_s, k, options_.gap_factor, median_dt_s_)) {
+        ++out.gap_count;
+        close();
+        continue;
+      }
     }
     const bool in_open_cell =
         is_open && t_s[k] >= open.t_start_s && t_s[k] - t0_s < open_cell_below_s;
@@ -114,12 +106,35 @@ Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOpti
       open.first_step = k;
       open.t_start_s = t_s[k];
       open_cell = cell;
-      open_cell_below_s = (static_cast<double>(cell) + 1.0 - 1e-6) * options.length_s;
+      open_cell_below_s = (static_cast<double>(cell) + 1.0 - 1e-6) * length_s;
       is_open = true;
     }
     open.end_step = k + 1;
   }
-  close();
+  // At the end every sample is decided, the last one (no step) too.
+  next_step_ = at_end ? t_s.size() : std::max(next_step_, decided_end);
+  if (at_end) close();
+  open_ = open;
+  is_open_ = is_open;
+  open_cell_ = open_cell;
+  open_cell_below_s_ = open_cell_below_s;
+}
+
+}  // namespace internal
+
+Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOptions& options) {
+  options.Validate();
+  Segmentation result;
+  if (t_s.size() < 2) return result;
+  result.median_dt_s = internal::MedianStepS(t_s);
+  // At most one window per grid cell (and one more per gap that splits a cell), and never
+  // more than the steps: reserved, rather than grown by doubling (a week's 604800 windows
+  // held 34 MB for their 19).
+  const double t0_s = t_s.front();
+  const double cells = std::floor((t_s.back() - t0_s) / options.length_s) + 2.0;
+  result.windows.reserve(
+      static_cast<std::size_t>(std::min(cells, static_cast<double>(t_s.size() - 1))));
+  internal::WindowCutter(options, result.median_dt_s, t0_s).Cut(t_s, true, result);
   if (result.windows.capacity() > result.windows.size() + result.windows.size() / 8) {
     result.windows.shrink_to_fit();  // sparse recordings: cells without samples
   }
@@ -129,10 +144,15 @@ Segmentation SegmentIntoWindows(const std::vector<double>& t_s, const WindowOpti
 void RequireAtLeastOneWindow(const std::string& source, const std::vector<double>& t_s,
                              const Segmentation& segmentation, double window_s) {
   const double span_s = t_s.size() < 2 ? 0.0 : t_s.back() - t_s.front();
+  RequireAtLeastOneWindow(source, t_s.size(), span_s, segmentation, window_s);
+}
+
+void RequireAtLeastOneWindow(const std::string& source, std::size_t samples, double span_s,
+                             const Segmentation& segmentation, double window_s) {
   if (span_s < window_s || segmentation.windows.empty()) {
     char what[160];
     std::snprintf(what, sizeof what,
-                  "too short: %zu samples over %.3g s, %s one window of %.3g s", t_s.size(),
+                  "too short: %zu samples over %.3g s, %s one window of %.3g s", samples,
                   span_s, segmentation.windows.empty() ? "not enough for" : "less than",
                   window_s);
     throw InputError(source, 0, "", what);

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/window_cutter.h"
 #include "shankcal/errors.h"
 
 namespace shankcal {
@@ -205,6 +206,52 @@ TEST(SegmentIntoWindows, CutsWhereTheRuleCutsEvenAtTheCellEdges) {
         ASSERT_EQ(segmentation.windows[w].end_step, expected[w].end_step) << w;
       }
     }
+  }
+}
+
+TEST(WindowCutter, CutsPieceByPieceAsTheWholeIsCut) {
+  // Times arriving in pieces of 1 to 60 samples (a burst's catch-up straddling a piece's
+  // end, dropouts, cells split) give the windows of the whole.
+  std::mt19937_64 random(31);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> t_s = {5.0};
+  while (t_s.size() < 30000) {
+    const double u = unit(random);
+    if (u < 0.01) {
+      t_s.push_back(t_s.back() + 0.065);  // late, then caught up
+      t_s.push_back(t_s.back() + 0.001);
+      t_s.push_back(t_s.back() + 0.001);
+    } else if (u < 0.012) {
+      t_s.push_back(t_s.back() + 0.07);  // a short dropout
+    } else if (u < 0.013) {
+      t_s.push_back(t_s.back() + 3.7);  // a long one
+    } else {
+      t_s.push_back(t_s.back() + 0.02 * (0.9 + 0.2 * unit(random)));
+    }
+  }
+  const WindowOptions options;
+  const Segmentation whole = SegmentIntoWindows(t_s, options);
+  ASSERT_GT(whole.gap_count, 30u);
+  Segmentation pieces;
+  internal::WindowCutter cutter(options, whole.median_dt_s, t_s.front());
+  std::vector<double> so_far;
+  std::uniform_int_distribution<std::size_t> piece(1, 60);
+  while (so_far.size() < t_s.size()) {
+    const std::size_t take = std::min(piece(random), t_s.size() - so_far.size());
+    so_far.insert(so_far.end(), t_s.begin() + static_cast<std::ptrdiff_t>(so_far.size()),
+                  t_s.begin() + static_cast<std::ptrdiff_t>(so_far.size() + take));
+    cutter.Cut(so_far, false, pieces);
+    // Every window closed so far ends before the first step not yet decided.
+    if (!pieces.windows.empty()) EXPECT_LE(pieces.windows.back().end_step, cutter.next_step());
+  }
+  cutter.Cut(so_far, true, pieces);
+  EXPECT_EQ(pieces.gap_count, whole.gap_count);
+  EXPECT_EQ(pieces.dropped_windows, whole.dropped_windows);
+  ASSERT_EQ(pieces.windows.size(), whole.windows.size());
+  for (std::size_t w = 0; w < whole.windows.size(); ++w) {
+    ASSERT_EQ(pieces.windows[w].first_step, whole.windows[w].first_step) << w;
+    ASSERT_EQ(pieces.windows[w].end_step, whole.windows[w].end_step) << w;
+    ASSERT_EQ(pieces.windows[w].t_end_s, whole.windows[w].t_end_s) << w;
   }
 }
 

@@ -43,16 +43,13 @@ bool IsWalkingBlock(double rate2_sum, double n) {
   return std::sqrt(rate2_sum / n) > kWalkingRmsRateDegS * kDegToRad;
 }
 
-// Calls block(begin, end) for each 1 s block of samples [begin, end) of the times `t_s`.
+// Calls block(begin, end) for each 1 s block of samples [begin, end) of the times `t_s`:
+// each from a sample to the first 1 s or more after it.
 template <typename Block>
 void ForEachBlockOfTimes(const std::vector<double>& t_s, const Block& block) {
-  std::size_t begin = 0;
-  for (std::size_t k = 1; k <= t_s.size(); ++k) {
-    if (k == t_s.size() || t_s[k] - t_s[begin] >= kBlockS) {
-      block(begin, k);
-      begin = k;
-    }
-  }
+  std::vector<SampleRange> blocks;
+  SwingBlockCutter().Cut(t_s, true, blocks);
+  for (const SampleRange& range : blocks) block(range.begin, range.end);
 }
 
 // The same over the samples of `r`.
@@ -297,6 +294,20 @@ SwingEvidence SwingAboutFlexionAxis(const Recording& r, const Calibration& calib
     ++walking_blocks;
   });
   return SwingFromMoments(count, m2, m3, walking_blocks);
+}
+
+void SwingBlockCutter::Cut(const std::vector<double>& t_s, bool at_end,
+                           std::vector<SampleRange>& blocks) {
+  for (; next_ < t_s.size(); ++next_) {
+    if (t_s[next_] - t_s[begin_] >= kBlockS) {
+      blocks.push_back({begin_, next_});
+      begin_ = next_;
+    }
+  }
+  if (at_end && begin_ < t_s.size()) {
+    blocks.push_back({begin_, t_s.size()});
+    begin_ = t_s.size();
+  }
 }
 
 std::vector<SampleRange> SwingBlocks(const std::vector<double>& t_s) {

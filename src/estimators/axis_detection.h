@@ -109,6 +109,17 @@ class SwingAboutZStream {
 // The 1 s blocks that the swing above is measured on, from the times alone.
 std::vector<SampleRange> SwingBlocks(const std::vector<double>& t_s);
 
+// SwingBlocks as the times arrive: Cut(t_s, at_end, blocks) appends the blocks that the
+// times so far close (with `at_end`, the last one too); call again with more appended.
+class SwingBlockCutter {
+ public:
+  void Cut(const std::vector<double>& t_s, bool at_end, std::vector<SampleRange>& blocks);
+  std::size_t open_begin() const { return begin_; }  // the first sample of no block yet
+
+ private:
+  std::size_t begin_ = 0, next_ = 1;  // the open block's first sample; the next to test
+};
+
 // Whether the swing above uses the block `range` of `sensor_frame` (walking: an RMS rate
 // above 50 deg/s over at least 2 samples).
 bool IsSwingBlock(const Recording& sensor_frame, SampleRange range);

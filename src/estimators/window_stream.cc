@@ -20,10 +20,78 @@ WindowStream::WindowStream(Recording times, Segmentation segmentation,
       stream_(stream),
       blocks_(SwingBlocks(times_.t_s)),
       keep_(times_.size(), false),
+      identity_(RecordingIdentity::Of(times_, "")),
       grid_(segmentation_.windows.size()),
       features_(stream.keep_samples ? segmentation_.windows.size() : 0),
       walking_(blocks_.size(), 0) {
   grid_options_.Validate();
+}
+
+WindowStream::WindowStream(std::size_t expected_samples, const GridOptions& grid_options,
+                           const CalibrationOptions& options, const WindowStreamOptions& stream)
+    : streaming_(true), grid_options_(grid_options), options_(options), stream_(stream) {
+  grid_options_.Validate();
+  options_.windows.Validate();
+  // Reserved, not touched: the pages come as the times do, and a week's 0.48 GB is never
+  // copied by a vector's doubling.
+  times_.t_s.reserve(expected_samples);
+}
+
+void WindowStream::AddBlock(const Recording& block) {
+  if (!streaming_) throw std::logic_error("WindowStream: AddBlock with the times given first");
+  if (block.t_s.size() != block.gyro_f32_rad_s.size()) {
+    throw std::logic_error("WindowStream: a block without its float32 rates");
+  }
+  if (block.t_s.empty()) return;
+  if (times_.t_s.empty()) {
+    times_.t_origin_ns = block.t_origin_ns;
+    times_.source = block.source;
+  } else if (block.t_origin_ns != times_.t_origin_ns || !(block.t_s.front() > times_.t_s.back())) {
+    throw std::logic_error("WindowStream: a block's times do not follow the last block's");
+  }
+  times_.t_s.insert(times_.t_s.end(), block.t_s.begin(), block.t_s.end());
+  CutArrived(false);
+  Add(block.gyro_f32_rad_s);
+}
+
+// Without the times first: the windows and swing blocks that the times so far close, and
+// room for their classes.
+void WindowStream::CutArrived(bool at_end) {
+  if (!window_cutter_ && times_.t_s.size() >= 2) {
+    window_cutter_.emplace(options_.windows, MedianStepS(times_.t_s), times_.t_s.front());
+    segmentation_.median_dt_s = window_cutter_->median_dt_s();
+  }
+  if (window_cutter_) window_cutter_->Cut(times_.t_s, at_end, segmentation_);
+  block_cutter_.Cut(times_.t_s, at_end, blocks_);
+  grid_.resize(segmentation_.windows.size());
+  if (stream_.keep_samples) features_.resize(segmentation_.windows.size());
+  walking_.resize(blocks_.size(), 0);
+  keep_.resize(times_.t_s.size(), false);
+}
+
+// Whether the whole recording's median step, `median_dt_s`, cuts the windows as the first
+// block's did: each long step the same dropout or not under both.
+bool WindowStream::CutAsTheWholeRecording(double median_dt_s) const {
+  const double cut_under = window_cutter_->median_dt_s();
+  if (median_dt_s == cut_under) return true;
+  const std::vector<double>& t_s = times_.t_s;
+  const double gap_factor = options_.windows.gap_factor;
+  for (std::size_t k : window_cutter_->long_steps()) {
+    if (IsDropout(t_s, k, gap_factor, cut_under) != IsDropout(t_s, k, gap_factor, median_dt_s)) {
+      return false;
+    }
+  }
+  // A smaller median makes steps long that were not: none of those may be a dropout.
+  if (median_dt_s < cut_under) {
+    for (std::size_t k = 0; k + 1 < t_s.size(); ++k) {
+      const double dt_s = t_s[k + 1] - t_s[k];
+      if (dt_s > gap_factor * median_dt_s && !(dt_s > gap_factor * cut_under) &&
+          IsDropout(t_s, k, gap_factor, median_dt_s)) {
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 void WindowStream::Add(const std::vector<Eigen::Vector3f>& gyro_f32_rad_s) {
@@ -99,20 +167,27 @@ void WindowStream::DropProcessed() {
     drop_end = std::min(drop_end, segmentation_.windows[next_window_].first_step);
   }
   if (next_block_ < blocks_.size()) drop_end = std::min(drop_end, blocks_[next_block_].begin);
+  if (streaming_) {
+    // Nor those of a window or block not cut yet.
+    drop_end = std::min(drop_end, block_cutter_.open_begin());
+    drop_end = std::min(drop_end, window_cutter_ ? window_cutter_->first_unclosed_step() : 0);
+  }
   if (drop_end <= buffer_begin_) return;
   std::size_t kept_here = 0;
   for (std::size_t k = buffer_begin_; k < drop_end; ++k) kept_here += keep_[k] ? 1 : 0;
   std::vector<Eigen::Vector3f> kept;
   kept.reserve(kept_here);  // exactly: a week keeps some 18 million rates
   // The kept times move down to the front of the times, in place (never past a time not
-  // yet read), and the pages of those read are given back.
+  // yet read), and the pages of those read are given back; without the times first, the
+  // checks of Finish need them all, and they move there.
   std::vector<double>& t_s = times_.t_s;
   for (std::size_t k = buffer_begin_; k < drop_end; ++k) {
     if (!keep_[k]) continue;
     kept.push_back(buffer_.gyro_f32_rad_s[k - buffer_begin_]);
-    t_s[kept_count_++] = t_s[k];
+    if (!streaming_) t_s[kept_count_] = t_s[k];
+    ++kept_count_;
   }
-  ReleasePages(t_s.data() + kept_count_, t_s.data() + drop_end);
+  if (!streaming_) ReleasePages(t_s.data() + kept_count_, t_s.data() + drop_end);
   if (!kept.empty()) kept_rates_.push_back(std::move(kept));
   const auto dropped = static_cast<std::ptrdiff_t>(drop_end - buffer_begin_);
   buffer_.t_s.erase(buffer_.t_s.begin(), buffer_.t_s.begin() + dropped);
@@ -121,13 +196,29 @@ void WindowStream::DropProcessed() {
   buffer_begin_ = drop_end;
 }
 
-ReducedRecording WindowStream::Finish() {
+std::optional<ReducedRecording> WindowStream::Finish() {
+  if (streaming_) CutArrived(true);
   if (samples_added() != times_.size()) {
     throw std::logic_error("WindowStream: fewer rates than times");
   }
   ProcessReady();
   DropProcessed();
   ReducedRecording out;
+  out.identity = identity_;
+  if (streaming_) {
+    out.identity = RecordingIdentity::Of(times_, "");
+    const double median_dt_s = times_.size() >= 2 ? MedianStepS(times_.t_s) : 0.0;
+    if (window_cutter_ && !CutAsTheWholeRecording(median_dt_s)) return std::nullopt;
+    segmentation_.median_dt_s = median_dt_s;
+    // The kept times to the front, as DropProcessed moves them with the times first.
+    std::vector<double>& t_s = times_.t_s;
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < t_s.size(); ++k) {
+      if (keep_[k]) t_s[kept++] = t_s[k];
+    }
+    // The rest given back before the kept ones are copied out (a week: 0.34 GB of 0.48).
+    ReleasePages(t_s.data() + kept, t_s.data() + t_s.size());
+  }
   out.recording.t_origin_ns = times_.t_origin_ns;
   out.recording.source = times_.source;
   // The kept times are the times' front (DropProcessed), the rates in pieces: each goes

@@ -6,10 +6,12 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "core/window_cutter.h"
 #include "estimators/axis_detection.h"
 #include "estimators/window_classification.h"
 #include "shankcal/calibration_options.h"
@@ -43,6 +45,8 @@ struct ReducedRecording {
   std::vector<SampleRange> swing_blocks;
   // SwingSkewnessAboutZ of the whole recording (WindowStreamOptions::swing_about_z; else 0).
   double swing_skewness_about_z = 0.0;
+  // The whole recording's samples and times (its sha256 empty).
+  RecordingIdentity identity;
 };
 
 class WindowStream {
@@ -52,21 +56,45 @@ class WindowStream {
   WindowStream(Recording times, Segmentation segmentation, const GridOptions& grid_options,
                const CalibrationOptions& options, const WindowStreamOptions& stream = {});
 
-  // The next samples' rates, rad/s, in file order.
+  // Without the times first: they come with the rates (AddBlock), and the windows are cut
+  // as they arrive, under the median step of the first block's times (SegmentIntoWindows
+  // takes the whole recording's); Finish checks that the whole recording's median cuts
+  // them alike. `expected_samples`: about how many samples the recording holds (room for
+  // its times is reserved).
+  WindowStream(std::size_t expected_samples, const GridOptions& grid_options,
+               const CalibrationOptions& options, const WindowStreamOptions& stream = {});
+
+  // The next samples' rates, rad/s, in file order (with the times first).
   void Add(const std::vector<Eigen::Vector3f>& gyro_f32_rad_s);
+  // The next samples, their times (counted from the recording's first, t_origin_ns alike)
+  // and rates (without the times first). Throws std::logic_error when the times do not
+  // increase from the last block's (the caller checks the file first).
+  void AddBlock(const Recording& block);
   std::size_t samples_added() const { return buffer_begin_ + buffer_.size(); }
 
+  // Without the times first, after the last block: the whole recording's times, for the
+  // checks that need them all (the reader's sample interval), before Finish.
+  const std::vector<double>& times() const { return times_.t_s; }
+
   // After the last sample (throws std::logic_error when fewer or more were added than
-  // the times hold).
-  ReducedRecording Finish();
+  // the times hold). Without the times first: empty when the whole recording's median step
+  // would have cut its windows otherwise than the first block's did (a recording whose
+  // rate changes; the caller then reads it with its times first).
+  std::optional<ReducedRecording> Finish();
 
  private:
+  void CutArrived(bool at_end);
+  bool CutAsTheWholeRecording(double median_dt_s) const;
   void ProcessReady();
   void DropProcessed();
   bool Kept(std::size_t w) const;  // whether window w's samples are kept
 
   Recording times_;
   Segmentation segmentation_;
+  // Without the times first: the cutters, from the first block with two samples on.
+  bool streaming_ = false;
+  std::optional<WindowCutter> window_cutter_;
+  SwingBlockCutter block_cutter_;
   GridOptions grid_options_;
   CalibrationOptions options_;
   WindowStreamOptions stream_;
@@ -78,6 +106,7 @@ class WindowStream {
   std::size_t buffer_begin_ = 0;
   std::size_t next_window_ = 0, next_block_ = 0;  // the first not yet classified
   std::vector<bool> keep_;  // per sample of the whole recording
+  RecordingIdentity identity_;  // with the times first: theirs
   // The kept samples so far: their times the first kept_count_ of times_.t_s, their rates
   // in pieces (no vector's doubling on a week's rates).
   std::vector<std::vector<Eigen::Vector3f>> kept_rates_;

@@ -115,7 +115,7 @@ ReducedRecording StreamInRandomBlocks(const Recording& recording, const Segmenta
                 recording.gyro_f32_rad_s.begin() + static_cast<std::ptrdiff_t>(end)});
     k = end;
   }
-  return stream.Finish();
+  return *stream.Finish();
 }
 
 TEST(WindowStream, ClassifiesAsTheWholeRecordingAndKeepsOnlyTheSamplesReadAgain) {
@@ -197,7 +197,7 @@ TEST(WindowStream, ForTheGridKeepsNoSampleAndSumsTheSwingAboutZAsTheWholeRecordi
     const std::size_t count = std::min<std::size_t>(777, whole.size() - k);
     stream.Add({begin, begin + static_cast<std::ptrdiff_t>(count)});
   }
-  const ReducedRecording reduced = stream.Finish();
+  const ReducedRecording reduced = *stream.Finish();
   EXPECT_EQ(reduced.recording.size(), 0u);
   EXPECT_TRUE(reduced.swing_blocks.empty());
   const double skewness = SwingSkewnessAboutZ(whole);
@@ -218,6 +218,122 @@ TEST(WindowStream, RefusesMoreOrFewerRatesThanTimes) {
   WindowStream too_many(TimesOf(whole), segmentation, {}, {});
   too_many.Add(whole.gyro_f32_rad_s);
   EXPECT_THROW(too_many.Add({Eigen::Vector3f::Zero()}), std::logic_error);
+}
+
+// The samples, times and rates together, fed in blocks of 1 to 3000 (the first
+// `first_block` long, whose median step cuts the windows as they arrive).
+std::optional<ReducedRecording> StreamTimesAndRates(const Recording& recording,
+                                                    const CalibrationOptions& options,
+                                                    std::size_t first_block, std::uint64_t seed) {
+  GridOptions grid_options;
+  grid_options.threads = options.threads;
+  WindowStream stream(recording.size() / 2, grid_options, options);  // short: it grows
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> block_size(1, 3000);
+  std::size_t k = 0;
+  while (k < recording.size()) {
+    const std::size_t end =
+        std::min(recording.size(), k + (k == 0 ? first_block : block_size(rng)));
+    Recording block;
+    block.t_origin_ns = recording.t_origin_ns;
+    block.source = recording.source;
+    block.t_s.assign(recording.t_s.begin() + static_cast<std::ptrdiff_t>(k),
+                     recording.t_s.begin() + static_cast<std::ptrdiff_t>(end));
+    block.gyro_f32_rad_s.assign(recording.gyro_f32_rad_s.begin() + static_cast<std::ptrdiff_t>(k),
+                                recording.gyro_f32_rad_s.begin() + static_cast<std::ptrdiff_t>(end));
+    stream.AddBlock(block);
+    k = end;
+  }
+  EXPECT_EQ(stream.times(), recording.t_s);
+  return stream.Finish();
+}
+
+TEST(WindowStream, WithTheTimesInItsBlocksGivesWhatTheTimesFirstGive) {
+  const std::uint64_t seed = testing::SeedFromTestName();
+  for (const bool ending_in_a_bout : {false, true}) {
+  SCOPED_TRACE(ending_in_a_bout ? "ending in a bout" : "ending in a pause");
+  Recording whole = BoutsAndPauses(seed);
+  if (ending_in_a_bout) {  // its last window kept, to its last sample
+    whole.t_s.resize(whole.size() - 6000);
+    whole.gyro_f32_rad_s.resize(whole.size());
+  }
+  const Segmentation segmentation = SegmentIntoWindows(whole.t_s, {});
+  CalibrationOptions options;
+  options.threads = 2;
+  const ReducedRecording first = StreamInRandomBlocks(whole, segmentation, options, seed);
+  const std::optional<ReducedRecording> together =
+      StreamTimesAndRates(whole, options, 2000, seed + 1);
+  ASSERT_TRUE(together.has_value());
+  ExpectTheSameGrid(together->grid, first.grid);
+  EXPECT_EQ(together->segmentation.median_dt_s, segmentation.median_dt_s);
+  EXPECT_EQ(together->segmentation.gap_count, 1u);
+  EXPECT_EQ(together->segmentation.dropped_windows, first.segmentation.dropped_windows);
+  ASSERT_EQ(together->segmentation.windows.size(), first.segmentation.windows.size());
+  for (std::size_t w = 0; w < first.segmentation.windows.size(); ++w) {
+    EXPECT_EQ(together->segmentation.windows[w].first_step,
+              first.segmentation.windows[w].first_step);
+    EXPECT_EQ(together->segmentation.windows[w].end_step, first.segmentation.windows[w].end_step);
+    EXPECT_EQ(together->segmentation.windows[w].t_end_s, first.segmentation.windows[w].t_end_s);
+  }
+  EXPECT_EQ(together->classes.roles, first.classes.roles);
+  EXPECT_EQ(together->classes.rest, first.classes.rest);
+  EXPECT_EQ(together->classes.rest_noise_rad_s, first.classes.rest_noise_rad_s);
+  EXPECT_EQ(together->recording.t_s, first.recording.t_s);
+  EXPECT_EQ(together->recording.gyro_f32_rad_s, first.recording.gyro_f32_rad_s);
+  ASSERT_EQ(together->swing_blocks.size(), first.swing_blocks.size());
+  for (std::size_t b = 0; b < first.swing_blocks.size(); ++b) {
+    EXPECT_EQ(together->swing_blocks[b].begin, first.swing_blocks[b].begin);
+    EXPECT_EQ(together->swing_blocks[b].end, first.swing_blocks[b].end);
+  }
+  EXPECT_EQ(together->identity.samples, whole.size());
+  EXPECT_EQ(together->identity.t_first_s, whole.t_s.front());
+  EXPECT_EQ(together->identity.t_last_s, whole.t_s.back());
+  EXPECT_EQ(first.identity.samples, whole.size());
+  if (ending_in_a_bout) {
+    const Window& last = first.segmentation.windows.back();
+    EXPECT_EQ(last.end_step + 1, first.recording.size());  // kept to the last sample
+  }
+  }
+}
+
+TEST(WindowStream, WithTheTimesInItsBlocksSaysWhenTheFirstBlocksMedianCutOtherwise) {
+  // 100 Hz for the first block, then 50 Hz with steps of 50 ms now and then: long steps
+  // (and dropouts) under the first block's 10 ms median, not under the whole's 20 ms.
+  testing::SwingOptions swing;
+  swing.duration_s = 20.0;
+  Recording whole =
+      testing::WithFloat32Rates(testing::MakeSwingRecording(swing, testing::SeedFromTestName()));
+  std::vector<double> t_s;
+  double t = 0.0;
+  for (std::size_t k = 0; k < whole.size(); ++k) {
+    t_s.push_back(t);
+    t += k < 300 ? 0.01 : (k % 50 == 0 ? 0.05 : 0.02);
+  }
+  whole.t_s = t_s;
+  CalibrationOptions options;
+  EXPECT_FALSE(StreamTimesAndRates(whole, options, 300, 1).has_value());
+  // Cut from a first block that holds the 50 Hz part too, it agrees.
+  EXPECT_TRUE(StreamTimesAndRates(whole, options, whole.size(), 1).has_value());
+  // The other way: 50 Hz first, then 100 Hz with steps of 35 ms, dropouts only under the
+  // whole's smaller median.
+  t = 0.0;
+  for (std::size_t k = 0; k < whole.size(); ++k) {
+    whole.t_s[k] = t;
+    t += k < 300 ? 0.02 : (k % 50 == 0 ? 0.035 : 0.01);
+  }
+  EXPECT_FALSE(StreamTimesAndRates(whole, options, 300, 1).has_value());
+  EXPECT_TRUE(StreamTimesAndRates(whole, options, whole.size(), 1).has_value());
+}
+
+TEST(WindowStream, WithTheTimesInItsBlocksRefusesTimesThatGoBack) {
+  WindowStream stream(10, {}, {});
+  Recording block;
+  block.t_s = {0.0, 0.01};
+  block.gyro_f32_rad_s = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
+  stream.AddBlock(block);
+  EXPECT_THROW(stream.AddBlock(block), std::logic_error);
+  block.gyro_f32_rad_s.pop_back();
+  EXPECT_THROW(stream.AddBlock(block), std::logic_error);
 }
 
 }  // namespace

@@ -103,9 +103,12 @@ enum class TextIs { kWholeFile, kCheckedBlock };
 // hold no rows, only walking, or only still samples) and may come out empty.
 // `block_header`: for a checked block (TextIs::kCheckedBlock) with a header, the file's
 // header line, so that `text` holds the block's lines alone and is parsed where it lies.
+// `t_origin_ns`: for a checked block, the time its t_s count from (the file's first row's,
+// so that its times are the whole file's); null: its own first row's.
 Recording Parse(std::string_view text, const std::string& name, const CsvReadOptions& options,
                 const CsvFile* file, CsvReadReport* report,
-                TextIs text_is = TextIs::kWholeFile, std::string_view block_header = {}) {
+                TextIs text_is = TextIs::kWholeFile, std::string_view block_header = {},
+                const std::int64_t* t_origin_ns = nullptr) {
   const bool whole_file = text_is == TextIs::kWholeFile;
   const bool header_apart = !whole_file && options.header;
   const auto fail = [&name](const std::string& what) { throw InputError(name, 0, "", what); };
@@ -154,7 +157,9 @@ Recording Parse(std::string_view text, const std::string& name, const CsvReadOpt
                            keep_f32_gyro ? recording.gyro_f32_rad_s.data() : nullptr,
                            keep_accel ? recording.accel_m_s2.data() : nullptr};
 
-  recording.t_origin_ns = FindTimeOrigin(text, data_begin, columns, options);
+  recording.t_origin_ns = t_origin_ns != nullptr
+                              ? *t_origin_ns
+                              : FindTimeOrigin(text, data_begin, columns, options);
   const RowParser rows(text, name, columns, options, recording.t_origin_ns, first_data_line);
   std::vector<ChunkResult> results(chunk_count);
   const std::vector<std::exception_ptr> errors = RunPerChunk(chunk_count, [&](std::size_t c) {
@@ -285,8 +290,10 @@ Recording ParseRecordingCsv(std::string_view text, const std::string& name,
 namespace internal {
 
 Recording ParseCheckedBlockCsv(std::string_view header, std::string_view lines,
-                               const std::string& name, const CsvReadOptions& options) {
-  return Parse(lines, name, options, nullptr, nullptr, TextIs::kCheckedBlock, header);
+                               const std::string& name, const CsvReadOptions& options,
+                               const std::int64_t* t_origin_ns) {
+  return Parse(lines, name, options, nullptr, nullptr, TextIs::kCheckedBlock, header,
+               t_origin_ns);
 }
 
 }  // namespace internal

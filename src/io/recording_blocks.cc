@@ -2,6 +2,7 @@
 #include "io/recording_blocks.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <exception>
 #include <fstream>
 #include <string>
@@ -14,17 +15,11 @@
 namespace shankcal::internal {
 namespace {
 
-[[noreturn]] void FailChanged(const std::string& path, const std::string& what) {
-  throw InputError(path, 0, "",
-                   "the file changed while it was read (its second read, for the rates, "
-                   "found: " + what + ")");
-}
-
 // Reads the whole file again, checked (CsvReadOptions::check_rates), keeping nothing:
 // throws its first problem, named by the file's line and column, as a read of the whole
 // file reports it. The first read may have checked the times alone (calibrate
-// --low-memory), so the blocks' read is the first to parse the rates; their messages
-// would count lines from each block.
+// --low-memory), or there may be none (its one read), so the blocks' read is the first
+// to parse the rates; their messages would count lines from each block.
 void ReadCheckedAgain(const std::string& path, const CsvReadOptions& options) {
   CsvReadOptions checked = options;
   checked.keep_gyro = false;
@@ -62,16 +57,24 @@ std::vector<std::size_t> CutLines(const char* text, std::size_t size, std::size_
 
 }  // namespace
 
+void FailAsTheWholeFileReads(const std::string& path, const CsvReadOptions& options,
+                             const std::string& what) {
+  ReadCheckedAgain(path, options);
+  throw InputError(path, 0, "",
+                   "the file changed while it was read (a read of its rates in blocks "
+                   "found: " + what + ")");
+}
+
 std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions& options,
                                   const std::function<void(const Recording&)>& visit,
-                                  std::size_t block_bytes) {
+                                  std::size_t block_bytes, bool times_from_file_start) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open for its second read");
+  if (!in) throw InputError(path, 0, "", "cannot open for a read in blocks");
   // Line 1 (with a BOM, if any), when it is the header, is read with every block.
   std::string header;
   if (options.header) {
     std::getline(in, header);
-    if (!in) FailChanged(path, "no header");
+    if (!in) FailAsTheWholeFileReads(path, options, "no header");
     header.push_back('\n');
   }
   CsvReadOptions read = options;
@@ -82,6 +85,8 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
   // whose resize would zero every batch's bytes before the read overwrites them.
   std::vector<char> text;
   std::size_t have = 0, rows = 0;
+  std::int64_t origin_ns = 0;
+  bool origin_known = !times_from_file_start;
   bool at_end = false;
   // A batch is parsed, then visited: parsing the next batch while the caller visits this
   // one was measured slower (a week: the rates' read 7.5 s -> 8.1-8.5 s on 2 cores, both
@@ -93,7 +98,7 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
       if (text.size() < want) text.resize(want);
       in.read(text.data() + have, static_cast<std::streamsize>(want - have));
       have += static_cast<std::size_t>(in.gcount());
-      if (in.bad()) throw InputError(path, 0, "", "cannot read for its second read");
+      if (in.bad()) throw InputError(path, 0, "", "cannot read in blocks");
       at_end = in.eof();
     }
     const std::vector<std::size_t> bounds = CutLines(text.data(), have, batch, block_bytes, at_end);
@@ -104,26 +109,36 @@ std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions&
     }
     std::vector<Recording> blocks(pieces);
     std::vector<std::exception_ptr> errors(pieces);
-    ParallelForBlocks(pieces, static_cast<int>(pieces), [&](std::size_t first, std::size_t last) {
-      for (std::size_t p = first; p < last; ++p) {
-        try {
-          // Parsed where the lines lie, the header apart: copying each block behind its
-          // header cost a week 4.2 GB of copies into fresh pages.
-          blocks[p] = ParseCheckedBlockCsv(
-              header, std::string_view(text.data() + bounds[p], bounds[p + 1] - bounds[p]),
-              path, read);
-        } catch (...) {
-          errors[p] = std::current_exception();
-        }
+    const auto parse = [&](std::size_t p) {
+      try {
+        // Parsed where the lines lie, the header apart: copying each block behind its
+        // header cost a week 4.2 GB of copies into fresh pages.
+        blocks[p] = ParseCheckedBlockCsv(
+            header, std::string_view(text.data() + bounds[p], bounds[p + 1] - bounds[p]),
+            path, read, origin_known && times_from_file_start ? &origin_ns : nullptr);
+      } catch (...) {
+        errors[p] = std::current_exception();
       }
-    });
+    };
+    // The file's first rows alone first, for the time the others count from.
+    std::size_t parsed = 0;
+    for (; !origin_known && parsed < pieces; ++parsed) {
+      parse(parsed);
+      if (!blocks[parsed].t_s.empty()) {
+        origin_ns = blocks[parsed].t_origin_ns;
+        origin_known = true;
+      }
+    }
+    ParallelForBlocks(pieces - parsed, static_cast<int>(pieces - parsed),
+                      [&](std::size_t first, std::size_t last) {
+                        for (std::size_t p = parsed + first; p < parsed + last; ++p) parse(p);
+                      });
     for (std::size_t p = 0; p < pieces; ++p) {
       if (errors[p]) {
         try {
           std::rethrow_exception(errors[p]);
         } catch (const InputError& error) {
-          ReadCheckedAgain(path, options);
-          FailChanged(path, error.what());  // the whole file reads: it changed since
+          FailAsTheWholeFileReads(path, options, error.what());
         }
       }
       rows += blocks[p].size();

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -24,16 +25,28 @@ namespace shankcal::internal {
 // as the whole file's read reports it (its first problem, by the file's line and column):
 // the first read may have checked the times alone (CsvReadOptions::check_rates false).
 // When the whole file then reads, it changed since, and the error says so.
+// With `times_from_file_start` (not with --rate), every block's times count from the
+// file's first row instead (t_origin_ns the file's, t_s the whole file's read's): a read of
+// the file in one pass (`calibrate --low-memory`, "A week in bounded memory").
 std::size_t ForEachRecordingBlock(const std::string& path, const CsvReadOptions& options,
                                   const std::function<void(const Recording&)>& visit,
-                                  std::size_t block_bytes = std::size_t{8} << 20);
+                                  std::size_t block_bytes = std::size_t{8} << 20,
+                                  bool times_from_file_start = false);
 
 // The reader's parse of `lines`, a block of a file's data lines that the whole file's
 // read has already checked, read with `header` (the file's header line; empty with
 // --no-header) where they lie: without the checks that need the whole file's times or
 // rows (the sample interval's plausibility, rows left); empty when the block holds no row.
 // Its lines count from 1 (messages name them so). Defined by the reader (csv_reader.cc).
+// `t_origin_ns`: the time its times count from (null: its first row's).
 Recording ParseCheckedBlockCsv(std::string_view header, std::string_view lines,
-                               const std::string& name, const CsvReadOptions& options);
+                               const std::string& name, const CsvReadOptions& options,
+                               const std::int64_t* t_origin_ns = nullptr);
+
+// Reads `path` whole, checked and keeping nothing, and throws its first problem as the
+// whole file's read reports it (by the file's line and column); when it reads without one,
+// throws that the file changed while it was read, with `what` a block's read found.
+[[noreturn]] void FailAsTheWholeFileReads(const std::string& path, const CsvReadOptions& options,
+                                          const std::string& what);
 
 }  // namespace shankcal::internal
