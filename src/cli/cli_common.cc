@@ -214,16 +214,17 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
 
 namespace {
 
-// Files from this size on are read twice (--low-memory): about 40 h at 100 Hz, whose
+// Files from this size on are read in blocks (--low-memory): about 40 h at 100 Hz, whose
 // times and rates take 0.3 GB held whole.
-constexpr std::uint64_t kReadTwiceBytes = std::uint64_t{1} << 30;
+constexpr std::uint64_t kReadInBlocksBytes = std::uint64_t{1} << 30;
 
 }  // namespace
 
 void LowMemoryFlags::AddTo(CLI::App& app, const std::string& holds,
                            const std::string& not_with) {
   app.add_flag("--low-memory", low_memory,
-               "Read the file twice, its times and then its rates in blocks, holding " + holds +
+               "Read the file in blocks (once; twice, its times first, when its rate "
+               "changes, with --rate or with --nonfinite drop), holding " + holds +
                    ": a week in well under 1 GB, the same results; on by default for files of "
                    "1 GB or more. Not with " + not_with);
   app.add_flag("--no-low-memory", no_low_memory,
@@ -231,8 +232,8 @@ void LowMemoryFlags::AddTo(CLI::App& app, const std::string& holds,
                "memory allows: a week at 100 Hz takes about 1.2 GB of samples)");
 }
 
-bool LowMemoryFlags::ReadTwice(const InputOptions& input,
-                               std::vector<std::string> needing_every_sample) const {
+bool LowMemoryFlags::ReadInBlocks(const InputOptions& input,
+                                  std::vector<std::string> needing_every_sample) const {
   if (low_memory && no_low_memory) {
     throw UsageError("--low-memory and --no-low-memory contradict each other");
   }
@@ -246,13 +247,13 @@ bool LowMemoryFlags::ReadTwice(const InputOptions& input,
   const bool regular = S_ISREG(info.st_mode);
   if (!low_memory) {
     return regular && needing_every_sample.empty() &&
-           static_cast<std::uint64_t>(info.st_size) >= kReadTwiceBytes;
+           static_cast<std::uint64_t>(info.st_size) >= kReadInBlocksBytes;
   }
   if (!needing_every_sample.empty()) {
     throw UsageError("--low-memory cannot " + needing_every_sample.front());
   }
   if (!regular) {
-    throw UsageError("--low-memory reads the input twice: " + input.path +
+    throw UsageError("--low-memory may read the input twice: " + input.path +
                      " is not a regular file");
   }
   return true;

@@ -88,16 +88,16 @@ Recording ReadInput(const InputOptions& input, CsvReadOptions& read, CsvReadRepo
 struct LowMemoryFlags {
   bool low_memory = false, no_low_memory = false;
 
-  // `holds`: what the command holds when it reads twice, and `not_with`, the options that
+  // `holds`: what the command holds when it reads in blocks, and `not_with`, the options that
   // need every sample, for the help.
   void AddTo(CLI::App& app, const std::string& holds, const std::string& not_with);
-  // Whether to read twice: asked for, or a regular file of 1 GB or more unless
+  // Whether to read in blocks: asked for, or a regular file of 1 GB or more unless
   // --no-low-memory or a need for every sample says not to. `needing_every_sample`: the
   // given options that need every sample, as what they do ("write --report, which plots
   // every sample"); --axes auto is one. Throws UsageError when --low-memory is asked for
   // with one of them, for a pipe, or with --no-low-memory.
-  bool ReadTwice(const InputOptions& input,
-                 std::vector<std::string> needing_every_sample) const;
+  bool ReadInBlocks(const InputOptions& input,
+                    std::vector<std::string> needing_every_sample) const;
 };
 
 // The first of --low-memory's two reads: the times, without the rates, and checking the

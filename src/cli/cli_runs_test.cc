@@ -314,7 +314,7 @@ TEST_F(CliTest, GridWithLowMemoryWritesAndWarnsAsReadingTheWholeFile) {
   SimulateWalk(dir_ / "walk.csv");
   RunResult runs[2];
   for (int low = 0; low < 2; ++low) {
-    // z to the subject's left: the half-turn warning, from the rates' read when read twice.
+    // z to the subject's left: the half-turn warning, from the read in blocks.
     std::vector<std::string> args = {"grid", dir_ / "walk.csv", "--axes=-x,y,-z", "--out",
                                      dir_ / ("grid" + std::to_string(low) + ".csv")};
     if (low) args.push_back("--low-memory");

@@ -147,7 +147,7 @@ struct CalibrateCommand {
     if (!report_path.empty()) {
       needing_every_sample.push_back("write --report, which plots every sample");
     }
-    const bool read_twice = memory.ReadTwice(input, needing_every_sample);
+    const bool in_blocks = memory.ReadInBlocks(input, needing_every_sample);
     // --verbose prints Ceres' log on stdout, which a progress line would garble.
     Progress progress(quiet || options.verbose);
     progress.Step(0, 4, "reading " + input.path);
@@ -165,7 +165,7 @@ struct CalibrateCommand {
     grid_options.threads = options.threads;
     // --low-memory: the times and rates in one read where it can, else the times first.
     std::optional<internal::ReducedRecording> reduced;
-    if (read_twice) {
+    if (in_blocks) {
       reduced = ReadTimesAndRatesOnce(input.path, read_options, grid_options, options, {});
     }
     Recording recording;
@@ -173,7 +173,7 @@ struct CalibrateCommand {
       found.gravity = GravityFromSlices(input.path, read_options);
       WarnOfGravityOffY(found.gravity, read_options, warnings);
     } else {
-      if (read_twice) ReadTimesFirst(read_options);
+      if (in_blocks) ReadTimesFirst(read_options);
       // No half-turn warning: the leg frame below resolves it.
       recording = ReadInput(input, read_options, &read_report, quiet, warnings, &found, false);
     }
@@ -190,7 +190,7 @@ struct CalibrateCommand {
                                              reduced->grid, reduced->classes,
                                              &reduced->swing_blocks, options);
       reduced.reset();
-    } else if (read_twice) {
+    } else if (in_blocks) {
       progress.Step(2, 4, "grid search and solving");
       result = CalibrateReadingRatesAgain(std::move(recording), read_options, grid_options,
                                           start_digest);

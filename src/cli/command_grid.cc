@@ -66,7 +66,7 @@ struct GridCommand {
     if (!sweep_csv_path.empty()) {
       needing_every_sample.push_back("write --sweep-csv, which sums every window's STL curve");
     }
-    const bool read_twice = memory.ReadTwice(input, needing_every_sample);
+    const bool in_blocks = memory.ReadInBlocks(input, needing_every_sample);
     CsvReadReport read_report;
     Warnings warnings;
     // --low-memory: the times and rates in one read where it can (keeping no sample),
@@ -76,7 +76,7 @@ struct GridCommand {
     stream.keep_samples = false;
     stream.swing_about_z = true;
     std::optional<internal::ReducedRecording> reduced;
-    if (read_twice) {
+    if (in_blocks) {
       CalibrationOptions cut;
       cut.windows = window_options;
       cut.threads = threads;
@@ -87,14 +87,14 @@ struct GridCommand {
       WarnOfGravityOffY(GravityFromSlices(input.path, read_options), read_options, warnings);
       WarnOfSwingAboutMinusZ(reduced->swing_skewness_about_z, warnings);
     } else {
-      if (read_twice) ReadTimesFirst(read_options);
+      if (in_blocks) ReadTimesFirst(read_options);
       recording = ReadInput(input, read_options, &read_report, false, warnings, nullptr,
-                            !read_twice);
+                            !in_blocks);
     }
     progress.Step(1, 3, "grid search");
     const RecordingGrid gridded =
         reduced      ? RecordingGrid{std::move(reduced->segmentation), std::move(reduced->grid)}
-        : read_twice ? GridReadingRatesAgain(std::move(recording), read_options, window_options,
+        : in_blocks ? GridReadingRatesAgain(std::move(recording), read_options, window_options,
                                              grid_options, stream, warnings)
                      : GridRecording(input.path, recording, window_options, grid_options);
     const Segmentation& segmentation = gridded.segmentation;
