@@ -226,7 +226,8 @@ Recording WithoutStillCells(const Recording& recording) {
 // Issue 11: with rest, the bias within 0.05 deg/s of the still windows' mean, per axis.
 // On NCSU s003_02 (3 still cells) a window swaying at 1.6 deg/s about y had passed as rest
 // and put the bias 0.53 deg/s off; on HuGaDB various_01_10_LS (a single still second) that
-// and the zero-mean prior put it 0.62 deg/s off.
+// and the zero-mean prior put it 0.62 deg/s off; on RealWorld's phone, whose bursts were
+// cut as dropouts until stop 31, 0.067 deg/s off.
 TEST(RealData, TheBiasWithRestIsTheStillWindowsMean) {
   struct Case {
     const char* file;
@@ -236,7 +237,8 @@ TEST(RealData, TheBiasWithRestIsTheStillWindowsMean) {
                                          {"ncsu_terrain_s003_02_shin_40hz.csv", "-z,y,x"},
                                          {"ncsu_terrain_s005_03_shin_40hz.csv", "-z,y,x"},
                                          {"hugadb_session01_LS.csv", "z,-x,-y"},
-                                         {"hugadb_various_01_10_LS.csv", "z,-x,-y"}}) {
+                                         {"hugadb_various_01_10_LS.csv", "z,-x,-y"},
+                                         {"realworld_s1_shin_walking_50hz.csv", "-z,y,x"}}) {
     SCOPED_TRACE(c.file);
     const std::string path = RealDataPath(c.file);
     SKIP_IF_ABSENT(path);
@@ -258,14 +260,22 @@ TEST(RealData, TheBiasWithRestIsTheStillWindowsMean) {
 // Issue 11: with the rest cut out, the bias within 1 deg/s (norm) and each axis within 3
 // of its sigma. On HuGaDB's left shin (an MPU-9250 whose bias is 1.0-1.6 deg/s) the
 // zero-mean prior missed by 1.19 and 1.04 deg/s; the quiet pauses that the cut leaves
-// (standing with sway) give it.
+// (standing with sway) give it. RealWorld's phone (bias 1.8 deg/s) has a quiet
+// pause of 4 s that its bursts cut into pieces until stop 31 (the prior: 1.81 deg/s off).
 TEST(RealData, WithTheRestCutOutQuietPausesGiveTheBias) {
-  for (const char* file : {"hugadb_session01_LS.csv", "hugadb_various_01_11_LS.csv"}) {
+  struct Case {
+    const char* file;
+    const char* axes;
+  };
+  for (const Case& c : std::vector<Case>{{"hugadb_session01_LS.csv", "z,-x,-y"},
+                                         {"hugadb_various_01_11_LS.csv", "z,-x,-y"},
+                                         {"realworld_s1_shin_walking_50hz.csv", "-z,y,x"}}) {
+    const char* file = c.file;
     SCOPED_TRACE(file);
     const std::string path = RealDataPath(file);
     SKIP_IF_ABSENT(path);
     CsvReadOptions read;
-    read.axes = AxisMapping::Parse("z,-x,-y");
+    read.axes = AxisMapping::Parse(c.axes);
     const Recording recording = ReadRecordingCsv(path, read);
     const Eigen::Vector3d still_mean = StillCellsMean(recording);
     const CalibrationResult result = Calibrate(WithoutStillCells(recording), {});
