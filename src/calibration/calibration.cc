@@ -268,6 +268,18 @@ CalibrationResult CalibrateClassified(const Recording& recording,
   }
   CheckPriorsAreFinite(options);
   const auto& windows = segmentation.windows;
+  if (windows.empty()) {
+    // Dropouts closer than half a window everywhere (or a recording shorter than that):
+    // nothing to estimate the bias or the offset from, and no time for a bias spline.
+    CalibrationResult result;
+    result.bias_model = options.bias_model;
+    result.gap_count = segmentation.gap_count;
+    result.offset_observable = false;
+    result.unobservable_reason =
+        "the offset is unobservable: no window (no stretch of half a window without a "
+        "dropout)";
+    return result;
+  }
   const internal::BiasEstimate bias = internal::EstimateBias(segmentation, classes, options);
   const SolveInputs inputs{recording, segmentation, grid, options, classes, bias.bias};
 

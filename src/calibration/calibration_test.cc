@@ -92,6 +92,35 @@ TEST(Calibrate, RecoversDriftAndBiasBetterThanTheGrid) {
   EXPECT_TRUE(result.solver.converged);
 }
 
+// A phone's timestamps (as RealWorld's shin phone stamps them): every 40th sample 25 ms
+// late and the next two 1 ms after it, the samples themselves on the 100 Hz clock. A burst
+// is no dropout, so the day keeps every window and comes out as on the regular clock; cut
+// there (as until stop 31), every window fell into pieces under half a second, none left.
+TEST(Calibrate, APhonesBurstyTimestampsKeepTheWindowsAndTheResult) {
+  const Simulation& simulation = HalfHourDay();
+  Recording bursty = simulation.recording;
+  ASSERT_NEAR(bursty.t_s[1] - bursty.t_s[0], 0.01, 1e-9);
+  std::size_t bursts = 0;
+  for (std::size_t k = 40; k + 2 < bursty.size(); k += 40, ++bursts) {
+    bursty.t_s[k] = bursty.t_s[k - 1] + 0.035;
+    bursty.t_s[k + 1] = bursty.t_s[k] + 0.001;
+    bursty.t_s[k + 2] = bursty.t_s[k + 1] + 0.001;
+  }
+  const CalibrationResult regular = Calibrate(simulation.recording, FastOptions());
+  const CalibrationResult phone = Calibrate(bursty, FastOptions());
+  ASSERT_TRUE(phone.offset_observable);
+  EXPECT_GT(bursts, 4000u);
+  EXPECT_EQ(phone.gap_count, regular.gap_count);
+  EXPECT_EQ(phone.windows.size(), regular.windows.size());
+  EXPECT_EQ(phone.rest_windows, regular.rest_windows);
+  const Errors phone_errors = WalkingErrors(phone, simulation.truth);
+  const Errors regular_errors = WalkingErrors(regular, simulation.truth);
+  EXPECT_LE(phone_errors.spline_rms_deg, regular_errors.spline_rms_deg + 0.05);
+  EXPECT_LE(phone_errors.spline_rms_deg, 0.5);
+  const Eigen::Vector3d bias_error = phone.bias_mean_rad_s - MeanTruthBias(simulation.truth);
+  EXPECT_LE(bias_error.norm() * kRadToDeg, 0.02) << bias_error.transpose() * kRadToDeg;
+}
+
 TEST(Calibrate, FinalCostIsNoHigherThanAtTheGridInitialisation) {
   const CalibrationResult result = Calibrate(HalfHourDay().recording, FastOptions());
   EXPECT_LE(result.solver.final_cost, result.solver.initial_cost);
@@ -261,6 +290,22 @@ TEST(Calibrate, ARecordingWithoutWalkingIsUnobservable) {
   const CalibrationResult result = Calibrate(simulation.recording, FastOptions());
   EXPECT_FALSE(result.offset_observable);
   EXPECT_TRUE(result.offset.empty());
+  EXPECT_FALSE(result.unobservable_reason.empty());
+}
+
+// Dropouts every 0.4 s (3 samples lost each time) leave no piece of half a window: no
+// window at all, which the result calls unobservable rather than the solve meeting it.
+TEST(Calibrate, ARecordingWithoutAWholeWindowIsUnobservable) {
+  const Simulation& simulation = HalfHourDay();
+  Recording broken;
+  for (std::size_t k = 0; k < simulation.recording.size(); ++k) {
+    if (k % 40 == 1 || k % 40 == 2 || k % 40 == 3) continue;
+    broken.t_s.push_back(simulation.recording.t_s[k]);
+    broken.gyro_rad_s.push_back(simulation.recording.gyro_rad_s[k]);
+  }
+  ASSERT_TRUE(SegmentIntoWindows(broken.t_s, {}).windows.empty());
+  const CalibrationResult result = Calibrate(broken, FastOptions());
+  EXPECT_FALSE(result.offset_observable);
   EXPECT_FALSE(result.unobservable_reason.empty());
 }
 
