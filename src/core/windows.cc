@@ -49,7 +49,11 @@ double MedianStepS(const std::vector<double>& t_s) {
 // dropouts"). A long step after which the samples catch up loses nothing: a burst, not a
 // dropout (internal::IsDropout: over the next kCatchUpSteps steps, at most one interval
 // lost). Cutting at every long step (until stop 31) cut that recording's windows at each
-// burst into pieces, mostly under half a second and dropped.
+// burst into pieces, mostly under half a second and dropped. The 8 is a bound, not a
+// horizon that grows with the step: that phone's stalls of 0.85-1.5 s are followed by
+// 44-51 samples 1 ms apart (delivered late, not lost), so they too catch up over their
+// own length, but a step of a second integrated with one sample's rate measures nothing.
+// Counted over 8 steps they stay dropouts.
 
 WindowCutter::WindowCutter(const WindowOptions& options, double median_dt_s, double t0_s)
     : options_(options), median_dt_s_(median_dt_s), t0_s_(t0_s) {}
