@@ -228,23 +228,30 @@ Recording WithoutStillCells(const Recording& recording) {
 // and put the bias 0.53 deg/s off; on HuGaDB various_01_10_LS (a single still second) that
 // and the zero-mean prior put it 0.62 deg/s off; on RealWorld's phone, whose bursts were
 // cut as dropouts until stop 31, 0.067 deg/s off.
+// A shared shin recording and its mapping (README, "Bring your own device").
+struct ShinFile {
+  const char* file;
+  const char* axes;
+};
+
+Recording ReadWithAxes(const std::string& path, const char* axes) {
+  CsvReadOptions read;
+  read.axes = AxisMapping::Parse(axes);
+  return ReadRecordingCsv(path, read);
+}
+
 TEST(RealData, TheBiasWithRestIsTheStillWindowsMean) {
-  struct Case {
-    const char* file;
-    const char* axes;
-  };
-  for (const Case& c : std::vector<Case>{{"ncsu_terrain_s001_01_shin_40hz.csv", "-z,y,x"},
-                                         {"ncsu_terrain_s003_02_shin_40hz.csv", "-z,y,x"},
-                                         {"ncsu_terrain_s005_03_shin_40hz.csv", "-z,y,x"},
-                                         {"hugadb_session01_LS.csv", "z,-x,-y"},
-                                         {"hugadb_various_01_10_LS.csv", "z,-x,-y"},
-                                         {"realworld_s1_shin_walking_50hz.csv", "-z,y,x"}}) {
+  const std::vector<ShinFile> files = {{"ncsu_terrain_s001_01_shin_40hz.csv", "-z,y,x"},
+                                       {"ncsu_terrain_s003_02_shin_40hz.csv", "-z,y,x"},
+                                       {"ncsu_terrain_s005_03_shin_40hz.csv", "-z,y,x"},
+                                       {"hugadb_session01_LS.csv", "z,-x,-y"},
+                                       {"hugadb_various_01_10_LS.csv", "z,-x,-y"},
+                                       {"realworld_s1_shin_walking_50hz.csv", "-z,y,x"}};
+  for (const ShinFile& c : files) {
     SCOPED_TRACE(c.file);
     const std::string path = RealDataPath(c.file);
     SKIP_IF_ABSENT(path);
-    CsvReadOptions read;
-    read.axes = AxisMapping::Parse(c.axes);
-    const Recording recording = ReadRecordingCsv(path, read);
+    const Recording recording = ReadWithAxes(path, c.axes);
     const CalibrationResult result = Calibrate(recording, {});
     ASSERT_TRUE(result.offset_observable);
     ASSERT_GT(result.rest_windows, 0u);
@@ -263,20 +270,14 @@ TEST(RealData, TheBiasWithRestIsTheStillWindowsMean) {
 // (standing with sway) give it. RealWorld's phone (bias 1.8 deg/s) has a quiet
 // pause of 4 s that its bursts cut into pieces until stop 31 (the prior: 1.81 deg/s off).
 TEST(RealData, WithTheRestCutOutQuietPausesGiveTheBias) {
-  struct Case {
-    const char* file;
-    const char* axes;
-  };
-  for (const Case& c : std::vector<Case>{{"hugadb_session01_LS.csv", "z,-x,-y"},
-                                         {"hugadb_various_01_11_LS.csv", "z,-x,-y"},
-                                         {"realworld_s1_shin_walking_50hz.csv", "-z,y,x"}}) {
-    const char* file = c.file;
-    SCOPED_TRACE(file);
-    const std::string path = RealDataPath(file);
+  const std::vector<ShinFile> files = {{"hugadb_session01_LS.csv", "z,-x,-y"},
+                                       {"hugadb_various_01_11_LS.csv", "z,-x,-y"},
+                                       {"realworld_s1_shin_walking_50hz.csv", "-z,y,x"}};
+  for (const ShinFile& c : files) {
+    SCOPED_TRACE(c.file);
+    const std::string path = RealDataPath(c.file);
     SKIP_IF_ABSENT(path);
-    CsvReadOptions read;
-    read.axes = AxisMapping::Parse(c.axes);
-    const Recording recording = ReadRecordingCsv(path, read);
+    const Recording recording = ReadWithAxes(path, c.axes);
     const Eigen::Vector3d still_mean = StillCellsMean(recording);
     const CalibrationResult result = Calibrate(WithoutStillCells(recording), {});
     ASSERT_TRUE(result.offset_observable);

@@ -264,6 +264,21 @@ void ReadTimesFirst(CsvReadOptions& read) {
   read.check_rates = read.nonfinite == NonFinitePolicy::kDrop;
 }
 
+namespace {
+
+// `read` for the rates in blocks: the gyro in float32, every field checked (a first read
+// may have read the times alone), no accelerometer kept.
+CsvReadOptions RatesInBlocks(const CsvReadOptions& read) {
+  CsvReadOptions rates = read;
+  rates.keep_gyro = true;
+  rates.keep_accel = false;
+  rates.check_rates = true;
+  rates.float32_gyro = true;
+  return rates;
+}
+
+}  // namespace
+
 internal::ReducedRecording ReadRatesAgain(const std::string& path, Recording times,
                                           Segmentation segmentation, const CsvReadOptions& read,
                                           const GridOptions& grid_options,
@@ -277,10 +292,7 @@ internal::ReducedRecording ReadRatesAgain(const std::string& path, Recording tim
                      std::string("the file changed while it was read (its second read, for "
                                  "the rates, found ") + what + " rows than its first)");
   };
-  CsvReadOptions rates = read;
-  rates.keep_gyro = true;
-  rates.check_rates = true;  // the first read may have read the times alone
-  rates.float32_gyro = true;
+  const CsvReadOptions rates = RatesInBlocks(read);
   internal::ForEachRecordingBlock(path, rates, [&](const Recording& block) {
     if (stream.samples_added() + block.size() > samples) changed("more");
     stream.Add(block.gyro_f32_rad_s);
@@ -297,11 +309,7 @@ std::optional<internal::ReducedRecording> ReadTimesAndRatesOnce(
   if (read.rate_hz != 0.0 || read.nonfinite != NonFinitePolicy::kRefuse) return std::nullopt;
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return std::nullopt;
-  CsvReadOptions rates = read;
-  rates.keep_gyro = true;
-  rates.keep_accel = false;
-  rates.check_rates = true;
-  rates.float32_gyro = true;
+  const CsvReadOptions rates = RatesInBlocks(read);
   constexpr std::size_t kBlockBytes = std::size_t{8} << 20;
   std::optional<internal::WindowStream> stream;
   double last_t_s = 0.0;

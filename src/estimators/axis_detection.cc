@@ -47,9 +47,7 @@ bool IsWalkingBlock(double rate2_sum, double n) {
 // each from a sample to the first 1 s or more after it.
 template <typename Block>
 void ForEachBlockOfTimes(const std::vector<double>& t_s, const Block& block) {
-  std::vector<SampleRange> blocks;
-  SwingBlockCutter().Cut(t_s, true, blocks);
-  for (const SampleRange& range : blocks) block(range.begin, range.end);
+  for (const SampleRange& range : SwingBlocks(t_s)) block(range.begin, range.end);
 }
 
 // The same over the samples of `r`.
@@ -312,8 +310,7 @@ void SwingBlockCutter::Cut(const std::vector<double>& t_s, bool at_end,
 
 std::vector<SampleRange> SwingBlocks(const std::vector<double>& t_s) {
   std::vector<SampleRange> blocks;
-  ForEachBlockOfTimes(t_s,
-                      [&](std::size_t begin, std::size_t end) { blocks.push_back({begin, end}); });
+  SwingBlockCutter().Cut(t_s, true, blocks);
   return blocks;
 }
 

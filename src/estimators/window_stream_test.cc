@@ -237,10 +237,10 @@ std::optional<ReducedRecording> StreamTimesAndRates(const Recording& recording,
     Recording block;
     block.t_origin_ns = recording.t_origin_ns;
     block.source = recording.source;
-    block.t_s.assign(recording.t_s.begin() + static_cast<std::ptrdiff_t>(k),
-                     recording.t_s.begin() + static_cast<std::ptrdiff_t>(end));
-    block.gyro_f32_rad_s.assign(recording.gyro_f32_rad_s.begin() + static_cast<std::ptrdiff_t>(k),
-                                recording.gyro_f32_rad_s.begin() + static_cast<std::ptrdiff_t>(end));
+    const auto from = static_cast<std::ptrdiff_t>(k), to = static_cast<std::ptrdiff_t>(end);
+    block.t_s.assign(recording.t_s.begin() + from, recording.t_s.begin() + to);
+    block.gyro_f32_rad_s.assign(recording.gyro_f32_rad_s.begin() + from,
+                                recording.gyro_f32_rad_s.begin() + to);
     stream.AddBlock(block);
     k = end;
   }
@@ -251,48 +251,48 @@ std::optional<ReducedRecording> StreamTimesAndRates(const Recording& recording,
 TEST(WindowStream, WithTheTimesInItsBlocksGivesWhatTheTimesFirstGive) {
   const std::uint64_t seed = testing::SeedFromTestName();
   for (const bool ending_in_a_bout : {false, true}) {
-  SCOPED_TRACE(ending_in_a_bout ? "ending in a bout" : "ending in a pause");
-  Recording whole = BoutsAndPauses(seed);
-  if (ending_in_a_bout) {  // its last window kept, to its last sample
-    whole.t_s.resize(whole.size() - 6000);
-    whole.gyro_f32_rad_s.resize(whole.size());
-  }
-  const Segmentation segmentation = SegmentIntoWindows(whole.t_s, {});
-  CalibrationOptions options;
-  options.threads = 2;
-  const ReducedRecording first = StreamInRandomBlocks(whole, segmentation, options, seed);
-  const std::optional<ReducedRecording> together =
-      StreamTimesAndRates(whole, options, 2000, seed + 1);
-  ASSERT_TRUE(together.has_value());
-  ExpectTheSameGrid(together->grid, first.grid);
-  EXPECT_EQ(together->segmentation.median_dt_s, segmentation.median_dt_s);
-  EXPECT_EQ(together->segmentation.gap_count, 1u);
-  EXPECT_EQ(together->segmentation.dropped_windows, first.segmentation.dropped_windows);
-  ASSERT_EQ(together->segmentation.windows.size(), first.segmentation.windows.size());
-  for (std::size_t w = 0; w < first.segmentation.windows.size(); ++w) {
-    EXPECT_EQ(together->segmentation.windows[w].first_step,
-              first.segmentation.windows[w].first_step);
-    EXPECT_EQ(together->segmentation.windows[w].end_step, first.segmentation.windows[w].end_step);
-    EXPECT_EQ(together->segmentation.windows[w].t_end_s, first.segmentation.windows[w].t_end_s);
-  }
-  EXPECT_EQ(together->classes.roles, first.classes.roles);
-  EXPECT_EQ(together->classes.rest, first.classes.rest);
-  EXPECT_EQ(together->classes.rest_noise_rad_s, first.classes.rest_noise_rad_s);
-  EXPECT_EQ(together->recording.t_s, first.recording.t_s);
-  EXPECT_EQ(together->recording.gyro_f32_rad_s, first.recording.gyro_f32_rad_s);
-  ASSERT_EQ(together->swing_blocks.size(), first.swing_blocks.size());
-  for (std::size_t b = 0; b < first.swing_blocks.size(); ++b) {
-    EXPECT_EQ(together->swing_blocks[b].begin, first.swing_blocks[b].begin);
-    EXPECT_EQ(together->swing_blocks[b].end, first.swing_blocks[b].end);
-  }
-  EXPECT_EQ(together->identity.samples, whole.size());
-  EXPECT_EQ(together->identity.t_first_s, whole.t_s.front());
-  EXPECT_EQ(together->identity.t_last_s, whole.t_s.back());
-  EXPECT_EQ(first.identity.samples, whole.size());
-  if (ending_in_a_bout) {
-    const Window& last = first.segmentation.windows.back();
-    EXPECT_EQ(last.end_step + 1, first.recording.size());  // kept to the last sample
-  }
+    SCOPED_TRACE(ending_in_a_bout ? "ending in a bout" : "ending in a pause");
+    Recording whole = BoutsAndPauses(seed);
+    if (ending_in_a_bout) {  // its last window kept, to its last sample
+      whole.t_s.resize(whole.size() - 6000);
+      whole.gyro_f32_rad_s.resize(whole.size());
+    }
+    const Segmentation segmentation = SegmentIntoWindows(whole.t_s, {});
+    CalibrationOptions options;
+    options.threads = 2;
+    const ReducedRecording first = StreamInRandomBlocks(whole, segmentation, options, seed);
+    const std::optional<ReducedRecording> together =
+        StreamTimesAndRates(whole, options, 2000, seed + 1);
+    ASSERT_TRUE(together.has_value());
+    ExpectTheSameGrid(together->grid, first.grid);
+    EXPECT_EQ(together->segmentation.median_dt_s, segmentation.median_dt_s);
+    EXPECT_EQ(together->segmentation.gap_count, 1u);
+    EXPECT_EQ(together->segmentation.dropped_windows, first.segmentation.dropped_windows);
+    ASSERT_EQ(together->segmentation.windows.size(), first.segmentation.windows.size());
+    for (std::size_t w = 0; w < first.segmentation.windows.size(); ++w) {
+      EXPECT_EQ(together->segmentation.windows[w].first_step,
+                first.segmentation.windows[w].first_step);
+      EXPECT_EQ(together->segmentation.windows[w].end_step, first.segmentation.windows[w].end_step);
+      EXPECT_EQ(together->segmentation.windows[w].t_end_s, first.segmentation.windows[w].t_end_s);
+    }
+    EXPECT_EQ(together->classes.roles, first.classes.roles);
+    EXPECT_EQ(together->classes.rest, first.classes.rest);
+    EXPECT_EQ(together->classes.rest_noise_rad_s, first.classes.rest_noise_rad_s);
+    EXPECT_EQ(together->recording.t_s, first.recording.t_s);
+    EXPECT_EQ(together->recording.gyro_f32_rad_s, first.recording.gyro_f32_rad_s);
+    ASSERT_EQ(together->swing_blocks.size(), first.swing_blocks.size());
+    for (std::size_t b = 0; b < first.swing_blocks.size(); ++b) {
+      EXPECT_EQ(together->swing_blocks[b].begin, first.swing_blocks[b].begin);
+      EXPECT_EQ(together->swing_blocks[b].end, first.swing_blocks[b].end);
+    }
+    EXPECT_EQ(together->identity.samples, whole.size());
+    EXPECT_EQ(together->identity.t_first_s, whole.t_s.front());
+    EXPECT_EQ(together->identity.t_last_s, whole.t_s.back());
+    EXPECT_EQ(first.identity.samples, whole.size());
+    if (ending_in_a_bout) {
+      const Window& last = first.segmentation.windows.back();
+      EXPECT_EQ(last.end_step + 1, first.recording.size());  // kept to the last sample
+    }
   }
 }
 
