@@ -1,6 +1,7 @@
 // Every option of the whole-day calibration, with its unit and default, in one struct
 // (the style of VQF's Params). Validate() checks them all (finite; positive spacings,
-// priors, scales and thresholds; consistency_half_span_s and min_motion_deg >= 0;
+// priors, scales and thresholds; consistency_half_span_s, min_motion_deg and
+// offset_drift_prior_deg_per_h >= 0;
 // 0 <= min_single_axis_score < 1; step_window_count >= 5; min_informative_windows,
 // max_reweightings and threads >= 1); its messages name the `shankcal calibrate` flag
 // where there is one, else the field ("CalibrationOptions::step_window_count"). A
@@ -88,6 +89,17 @@ struct CalibrationOptions {
   // then uses the full axis u(theta, tilt). Off, the tilt is only reported, as a
   // diagnostic at the calibrated offset (CalibrationResult::tilt). Default: false.
   bool estimate_tilt = false;
+
+  // The offset's random walk drifts: one rate for the whole recording, estimated with the
+  // knots under a zero-mean prior of this 1-sigma, deg/h; 0 holds it at zero. A band creeps
+  // steadily, and a walk without drift lags a steady creep by about a knot interval at each
+  // piece's edge, which a re-seat step measured between two edges takes into its size
+  // (+0.33 deg for a 2 deg ramp over 16 minutes of NCSU walking). The prior is ten times
+  // the creep of a day (10 degrees over 14 hours), so that the recording decides wherever
+  // it spans enough knots to measure a drift (a 14 h day to about 0.5 deg/h), and a
+  // recording of a few minutes, which cannot, keeps none (a free drift moved the level of
+  // 2-minute HuGaDB recordings by up to 0.5 deg). Default: 10 (README, "Real gait").
+  double offset_drift_prior_deg_per_h = 10.0;
 
   // Fewest informative windows for the offset to count as observable. Default: 20.
   int min_informative_windows = 20;

@@ -87,6 +87,11 @@ struct CalibrationResult : Calibration {
   std::size_t saturated_windows = 0;
   std::size_t gap_count = 0;
 
+  // The drift of the offset's random walk, deg/h: one rate for the recording, estimated
+  // with the spline (CalibrationOptions::estimate_offset_drift; else 0). The spline holds
+  // it already: it is reported, not applied again.
+  double offset_drift_deg_per_h = 0.0;
+
   CrossCheck cross_check;
   SolverReport solver;
   TiltReport tilt;

@@ -163,6 +163,7 @@ def calibrate(t_s, gyro_rad_s=None, accel_m_s2=None, *, sampling_rate_hz=None, g
     options: keywords named like the C++ CalibrationOptions fields, as the calibration
         JSON's ``options`` records them (OPTION_KEYWORDS), each in the unit its name says:
         knot_spacing_s (s, default 120), offset_random_walk_deg_sqrt_h (deg/sqrt(h), 2),
+        offset_drift_prior_deg_per_h (deg/h, 10; 0 holds the offset's drift at zero),
         bias_model ("spline" or "constant"), bias_knot_spacing_s (s, 3600),
         bias_random_walk_deg_s_sqrt_h (deg/s per sqrt(h), 0.05), bias_prior_deg_s
         (deg/s, 1), smoothing_deg_s (deg/s, 1), outlier_threshold (4.685), detect_steps

@@ -217,14 +217,21 @@ double OffsetObjective(const Recording& recording, const Segmentation& segmentat
   }
   const double sigma_step_rad = options.offset_random_walk_deg_sqrt_h *
                                 std::sqrt(options.knot_spacing_s / 3600.0) * kDegToRad;
+  const double drift_rad_per_knot =
+      result.offset_drift_deg_per_h * kDegToRad * options.knot_spacing_s / 3600.0;
+  const double drift_prior =
+      options.offset_drift_prior_deg_per_h > 0.0
+          ? 0.5 * std::pow(drift_rad_per_knot / DriftPriorRadPerKnot(options), 2)
+          : 0.0;
   double prior = 0.0;
   for (const OffsetSegment& segment : result.offset) {
     const auto& knots = segment.spline_rad.knots();
     for (std::size_t j = 0; j + 1 < knots.size(); ++j) {
-      prior += 0.5 * std::pow((knots[j + 1][0] - knots[j][0]) / sigma_step_rad, 2);
+      prior += 0.5 * std::pow((knots[j + 1][0] - knots[j][0] - drift_rad_per_knot) /
+                                  sigma_step_rad, 2);
     }
   }
-  return data + prior;
+  return data + prior + drift_prior;
 }
 
 }  // namespace internal
@@ -313,7 +320,17 @@ CalibrationResult CalibrateClassified(const Recording& recording,
 
   // First fit: one spline, per-window weights only. Its windows show any re-seat steps.
   // It only proposes steps and warm-starts the final fit, so a loose tolerance does.
-  auto solve = std::make_unique<PiecewiseSolve>(inputs, std::vector<double>{}, false);
+  // It holds the offset's drift at zero: with a re-seat that it does not have, a drift
+  // tilts the whole spline towards the step (an injected -3 deg step in 16 minutes of NCSU
+  // walking came out as -11.7 deg/h), and at a short piece by the recording's edge it bends
+  // the spline towards whatever windows sit there, which the refit then starts from and
+  // trusts (a stairs flight after the last pause of a clipped simulated day: a false
+  // 20 deg step). The refits estimate the drift, starting from zero.
+  CalibrationOptions first_fit_options = options;
+  first_fit_options.offset_drift_prior_deg_per_h = 0.0;
+  const SolveInputs first_fit_inputs{recording, segmentation, grid, first_fit_options, classes,
+                                     bias.bias};
+  auto solve = std::make_unique<PiecewiseSolve>(first_fit_inputs, std::vector<double>{}, false);
   solve->Run(nullptr, kFirstFitToleranceDeg,
              std::min(options.max_reweightings, kFirstFitMaxReweightings));
   std::vector<internal::DetectedStep> steps;
@@ -392,6 +409,8 @@ CalibrationResult CalibrateClassified(const Recording& recording,
     step.pause_end_s = detected.pause_end_s;
     result.steps.push_back(step);
   }
+  result.offset_drift_deg_per_h =
+      solve->layout().offset_drift_rad_per_knot * kRadToDeg * 3600.0 / options.knot_spacing_s;
   result.bias_constant_rad_s = solve->layout().bias.constant;
   result.bias_spline_rad_s = solve->layout().bias.spline;
 

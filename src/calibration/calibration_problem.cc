@@ -63,7 +63,8 @@ CalibrationProblem::CalibrationProblem(ParameterLayout& layout, const Calibratio
     if (problem_->HasParameterBlock(bias.Block(j))) problem_->SetParameterBlockConstant(bias.Block(j));
   }
 
-  // Offset smoothness: a random walk between consecutive knots of each piece.
+  // Offset smoothness: a random walk, with the recording's drift, between consecutive
+  // knots of each piece.
   const double spacing_h = options.knot_spacing_s / 3600.0;
   const double sigma_step_rad =
       options.offset_random_walk_deg_sqrt_h * std::sqrt(spacing_h) * kDegToRad;
@@ -71,9 +72,16 @@ CalibrationProblem::CalibrationProblem(ParameterLayout& layout, const Calibratio
     auto& knots = piece.spline.mutable_knots();
     for (std::size_t j = 0; j + 1 < knots.size(); ++j) {
       auxiliary_blocks_.push_back(problem_->AddResidualBlock(
-          new problems::RandomWalkPrior<1>(sigma_step_rad), nullptr, knots[j].data(),
-          knots[j + 1].data()));
+          new problems::DriftingRandomWalkPrior(sigma_step_rad), nullptr, knots[j].data(),
+          knots[j + 1].data(), &layout.offset_drift_rad_per_knot));
     }
+  }
+  if (layout.estimate_offset_drift) {
+    auxiliary_blocks_.push_back(problem_->AddResidualBlock(
+        new problems::ZeroMeanPrior(DriftPriorRadPerKnot(options)), nullptr,
+        &layout.offset_drift_rad_per_knot));
+  } else {
+    problem_->SetParameterBlockConstant(&layout.offset_drift_rad_per_knot);
   }
 }
 

@@ -282,6 +282,48 @@ TEST(Calibrate, LocatesAReseatStepInsteadOfSmearingIt) {
   EXPECT_LT(errors.spline_rms_deg, 0.5);
 }
 
+// A band that creeps fast (8 deg/h, a 2.7 deg ramp over the 20 minutes) and is re-seated
+// in the middle, on six simulated days: the step's size, between the pieces' data edges, is
+// the truth across the pause on average. Without a drift the random walk is flat where
+// each piece's data end, lags the creep there by about a knot interval, and adds that lag
+// to every step (+0.27 deg on average on these days, the same sign on 5 of 6).
+TEST(Calibrate, AStepInACreepingBandIsMeasuredWithoutTheCreepsLag) {
+  GaitScenario scenario;
+  scenario.offset_initial_deg = 5.0;
+  scenario.offset_drift_deg_per_h = 8.0;
+  scenario.reseat_steps = 1;
+  scenario.reseat_step_deg = 4.0;
+  scenario.bouts = {Bout(Activity::kWalk, 600), Bout(Activity::kRest, 60),
+                    Bout(Activity::kWalk, 600)};
+  CalibrationOptions without_drift = FastOptions();
+  without_drift.offset_drift_prior_deg_per_h = 0.0;
+
+  constexpr int kDays = 6;
+  double drifting_error_sum_deg = 0.0, flat_error_sum_deg = 0.0, drift_sum_deg_per_h = 0.0;
+  for (std::uint64_t seed = 1; seed <= kDays; ++seed) {
+    const Simulation simulation = SimulateGait(scenario, seed);
+    const auto& truth = simulation.truth;
+    const CalibrationResult drifting = Calibrate(simulation.recording, FastOptions());
+    const CalibrationResult flat = Calibrate(simulation.recording, without_drift);
+    ASSERT_EQ(drifting.steps.size(), 1u) << "seed " << seed;
+    ASSERT_EQ(flat.steps.size(), 1u) << "seed " << seed;
+    const ReseatStep& step = drifting.steps[0];
+    const double truth_across_deg = truth.offset_deg[TruthIndex(truth, step.pause_end_s)] -
+                                    truth.offset_deg[TruthIndex(truth, step.pause_begin_s)];
+    drifting_error_sum_deg += step.size_deg - truth_across_deg;
+    flat_error_sum_deg += flat.steps[0].size_deg - truth_across_deg;
+    drift_sum_deg_per_h += drifting.offset_drift_deg_per_h;
+    EXPECT_EQ(flat.offset_drift_deg_per_h, 0.0);
+  }
+  const double drifting_bias_deg = drifting_error_sum_deg / kDays;
+  const double flat_bias_deg = flat_error_sum_deg / kDays;
+  EXPECT_LE(std::abs(drifting_bias_deg), 0.15);
+  EXPECT_GE(flat_bias_deg - drifting_bias_deg, 0.15)
+      << "mean size error without drift " << flat_bias_deg << ", with " << drifting_bias_deg;
+  // The prior (10 deg/h) shrinks a drift that 20 minutes measure to about 4 deg/h.
+  EXPECT_NEAR(drift_sum_deg_per_h / kDays, 8.0, 2.0);
+}
+
 TEST(Calibrate, ARecordingWithoutWalkingIsUnobservable) {
   GaitScenario scenario;
   scenario.bouts = {Bout(Activity::kRest, 300), Bout(Activity::kFidget, 30),
@@ -391,6 +433,12 @@ TEST(CalibrationOptions, RefusesBadValuesNamingTheOption) {
   CalibrationOptions huge_bias_knots;
   huge_bias_knots.bias_knot_spacing_s = 1e12;
   EXPECT_TRUE(refused(huge_bias_knots, "--bias-knot-spacing"));
+  CalibrationOptions negative_drift_prior;
+  negative_drift_prior.offset_drift_prior_deg_per_h = -1.0;
+  EXPECT_TRUE(refused(negative_drift_prior, "--offset-drift-prior"));
+  CalibrationOptions no_drift;  // 0 holds the drift at zero: allowed
+  no_drift.offset_drift_prior_deg_per_h = 0.0;
+  EXPECT_NO_THROW(no_drift.Validate());
   CalibrationOptions tiny_window;
   tiny_window.windows.length_s = 1e-300;
   EXPECT_TRUE(refused(tiny_window, "--window"));

@@ -211,6 +211,22 @@ TEST(RandomWalkPriorJacobian, OneAndThreeDimensionsPassTheGradientChecker) {
   EXPECT_NEAR(residuals[0], (x1[0] - x0[0]) / 0.02, 1e-13);
 }
 
+// The drift is subtracted from each knot difference: a spline that rises by exactly the
+// drift per knot interval costs nothing.
+TEST(DriftingRandomWalkPriorJacobian, PassesTheGradientCheckerAndIsZeroOnTheDrift) {
+  const problems::DriftingRandomWalkPrior prior(0.006);
+  ExpectJacobiansMatch(prior, 0x4a1d3b, 0.05);
+
+  const double x0 = 0.1, x1 = 0.104, on_the_drift = 0.004, flat = 0.0;
+  const double* along[3] = {&x0, &x1, &on_the_drift};
+  const double* without[3] = {&x0, &x1, &flat};
+  double residual = 1.0;
+  ASSERT_TRUE(prior.Evaluate(along, &residual, nullptr));
+  EXPECT_NEAR(residual, 0.0, 1e-12);
+  ASSERT_TRUE(prior.Evaluate(without, &residual, nullptr));
+  EXPECT_NEAR(residual, 0.004 / 0.006, 1e-12);
+}
+
 // A group of windows is the members' residuals stacked, with the same Jacobians.
 TEST(WindowGroupStlCost, StacksItsMembersAndPassesTheGradientChecker) {
   constexpr std::uint64_t kSeed = 0x9a0b;

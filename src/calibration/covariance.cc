@@ -202,7 +202,7 @@ double BoutVarianceFromTriplesRad2(const std::vector<double>& delta_rad,
   return tau_rad * tau_rad;
 }
 
-KnotCovariance ComputeKnotCovariance(ParameterLayout& layout, const Segmentation& segmentation,
+KnotCovariance ComputeKnotCovariance(const ParameterLayout& layout, const Segmentation& segmentation,
                                      const WindowWeights& weights, const CalibrationOptions& options) {
   KnotCovariance result;
   const auto& links = layout.links;
@@ -221,22 +221,47 @@ KnotCovariance ComputeKnotCovariance(ParameterLayout& layout, const Segmentation
   result.autocorrelation_inflation = inflation;
   result.bout_sigma_rad = std::sqrt(tau2);
 
+  // Every parameter of this problem in one array, in a fixed order (the pieces' knots,
+  // the drift, the bouts' offsets): Ceres orders the covariance's columns by the blocks'
+  // addresses, and blocks allocated apart came in an order that moved from run to run,
+  // and with it the last digits of every sigma once the drift ties all knots together.
+  // The problem is linear, so the values do not matter; the knots' are copied all the same.
+  std::vector<std::size_t> first_knot_of_piece;
+  std::size_t parameter_count = 0;
+  for (const Piece& piece : layout.pieces) {
+    first_knot_of_piece.push_back(parameter_count);
+    parameter_count += piece.spline.knots().size();
+  }
+  const std::size_t drift_index = parameter_count++;
+  const std::size_t first_bout_index = parameter_count;
+  parameter_count += used.bout_count;
+  std::vector<double> parameters(parameter_count, 0.0);
+  for (std::size_t p = 0; p < layout.pieces.size(); ++p) {
+    const auto& knots = layout.pieces[p].spline.knots();
+    for (std::size_t j = 0; j < knots.size(); ++j) parameters[first_knot_of_piece[p] + j] = knots[j][0];
+  }
+  parameters[drift_index] = layout.offset_drift_rad_per_knot;
+  const auto knot = [&](std::size_t piece, std::size_t j) {
+    return &parameters[first_knot_of_piece[piece] + j];
+  };
+  double* const drift = &parameters[drift_index];
+
   ceres::Problem::Options problem_options;
   ceres::Problem problem(problem_options);
-  std::vector<double> bout_offsets(used.bout_count, 0.0);
   for (std::size_t k = 0; k < used.link.size(); ++k) {
     const WindowLink& link = links[used.link[k]];
-    auto& knots = layout.pieces[link.piece].spline.mutable_knots();
+    const auto piece = static_cast<std::size_t>(link.piece);
+    const auto first = static_cast<std::size_t>(link.theta.first_knot);
     const double theta_star = weights.theta_star_rad[used.link[k]];
     const double information = used.information[k] / inflation;
-    double* k0 = knots[link.theta.first_knot].data();
-    double* k1 = knots[link.theta.first_knot + 1].data();
-    double* k2 = knots[link.theta.first_knot + 2].data();
-    double* k3 = knots[link.theta.first_knot + 3].data();
+    double* k0 = knot(piece, first);
+    double* k1 = knot(piece, first + 1);
+    double* k2 = knot(piece, first + 2);
+    double* k3 = knot(piece, first + 3);
     if (tau2 > 0.0) {
       problem.AddResidualBlock(
           new problems::WindowAxisObservationInBout(theta_star, information, link.theta.weights),
-          nullptr, k0, k1, k2, k3, &bout_offsets[used.bout[k]]);
+          nullptr, k0, k1, k2, k3, &parameters[first_bout_index + used.bout[k]]);
     } else {
       problem.AddResidualBlock(
           new problems::WindowAxisObservation(theta_star, information, link.theta.weights),
@@ -244,29 +269,38 @@ KnotCovariance ComputeKnotCovariance(ParameterLayout& layout, const Segmentation
     }
   }
   if (tau2 > 0.0) {
-    for (double& offset : bout_offsets) {
-      problem.AddResidualBlock(new problems::ZeroMeanPrior(std::sqrt(tau2)), nullptr, &offset);
+    for (std::size_t b = 0; b < used.bout_count; ++b) {
+      problem.AddResidualBlock(new problems::ZeroMeanPrior(std::sqrt(tau2)), nullptr,
+                               &parameters[first_bout_index + b]);
     }
   }
   const double spacing_h = options.knot_spacing_s / 3600.0;
   const double sigma_step_rad =
       options.offset_random_walk_deg_sqrt_h * std::sqrt(spacing_h) * kDegToRad;
-  for (Piece& piece : layout.pieces) {
-    auto& knots = piece.spline.mutable_knots();
-    for (std::size_t j = 0; j < knots.size(); ++j) {
-      if (!problem.HasParameterBlock(knots[j].data())) problem.AddParameterBlock(knots[j].data(), 1);
+  // The drift as in the solve: estimated, its uncertainty is the knots' too (at a piece's
+  // edge most of all, where it carries the level past the last windows).
+  for (std::size_t p = 0; p < layout.pieces.size(); ++p) {
+    const std::size_t knot_count = layout.pieces[p].spline.knots().size();
+    for (std::size_t j = 0; j < knot_count; ++j) {
+      if (!problem.HasParameterBlock(knot(p, j))) problem.AddParameterBlock(knot(p, j), 1);
     }
-    for (std::size_t j = 0; j + 1 < knots.size(); ++j) {
-      problem.AddResidualBlock(new problems::RandomWalkPrior<1>(sigma_step_rad), nullptr,
-                               knots[j].data(), knots[j + 1].data());
+    for (std::size_t j = 0; j + 1 < knot_count; ++j) {
+      problem.AddResidualBlock(new problems::DriftingRandomWalkPrior(sigma_step_rad), nullptr,
+                               knot(p, j), knot(p, j + 1), drift);
     }
   }
+  if (layout.estimate_offset_drift) {
+    problem.AddResidualBlock(new problems::ZeroMeanPrior(DriftPriorRadPerKnot(options)), nullptr,
+                             drift);
+  } else if (problem.HasParameterBlock(drift)) {
+    problem.SetParameterBlockConstant(drift);
+  }
   std::vector<std::pair<const double*, const double*>> pairs;
-  for (Piece& piece : layout.pieces) {
-    const auto& knots = piece.spline.knots();
-    for (std::size_t j = 0; j < knots.size(); ++j) {
-      for (std::size_t d = 0; d < 4 && j + d < knots.size(); ++d) {
-        pairs.emplace_back(knots[j].data(), knots[j + d].data());
+  for (std::size_t p = 0; p < layout.pieces.size(); ++p) {
+    const std::size_t knot_count = layout.pieces[p].spline.knots().size();
+    for (std::size_t j = 0; j < knot_count; ++j) {
+      for (std::size_t d = 0; d < 4 && j + d < knot_count; ++d) {
+        pairs.emplace_back(knot(p, j), knot(p, j + d));
       }
     }
   }
@@ -277,12 +311,12 @@ KnotCovariance ComputeKnotCovariance(ParameterLayout& layout, const Segmentation
   covariance_options.num_threads = options.threads;
   ceres::Covariance covariance(covariance_options);
   if (!covariance.Compute(pairs, &problem)) return result;
-  for (const Piece& piece : layout.pieces) {
-    const auto& knots = piece.spline.knots();
-    std::vector<std::array<double, 4>> band(knots.size(), std::array<double, 4>{0, 0, 0, 0});
-    for (std::size_t j = 0; j < knots.size(); ++j) {
-      for (std::size_t d = 0; d < 4 && j + d < knots.size(); ++d) {
-        covariance.GetCovarianceBlock(knots[j].data(), knots[j + d].data(), &band[j][d]);
+  for (std::size_t p = 0; p < layout.pieces.size(); ++p) {
+    const std::size_t knot_count = layout.pieces[p].spline.knots().size();
+    std::vector<std::array<double, 4>> band(knot_count, std::array<double, 4>{0, 0, 0, 0});
+    for (std::size_t j = 0; j < knot_count; ++j) {
+      for (std::size_t d = 0; d < 4 && j + d < knot_count; ++d) {
+        covariance.GetCovarianceBlock(knot(p, j), knot(p, j + d), &band[j][d]);
       }
     }
     result.band_rad2.push_back(std::move(band));

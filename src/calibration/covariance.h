@@ -48,8 +48,8 @@ struct KnotCovariance {
 double BoutVarianceFromTriplesRad2(const std::vector<double>& delta_rad,
                                    const std::vector<double>& own_rad2);
 
-// `layout` is only read: its knots serve as the covariance problem's parameter blocks.
-KnotCovariance ComputeKnotCovariance(ParameterLayout& layout, const Segmentation& segmentation,
+// The knots' covariance of the pieces of `layout`, with the bout variance and the drift.
+KnotCovariance ComputeKnotCovariance(const ParameterLayout& layout, const Segmentation& segmentation,
                                      const WindowWeights& weights, const CalibrationOptions& options);
 
 }  // namespace shankcal::internal

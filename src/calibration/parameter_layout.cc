@@ -68,11 +68,15 @@ BiasState MakeBiasState(const Segmentation& segmentation, const CalibrationOptio
   return bias;
 }
 
+double DriftPriorRadPerKnot(const CalibrationOptions& options) {
+  return options.offset_drift_prior_deg_per_h * kDegToRad * options.knot_spacing_s / 3600.0;
+}
+
 ParameterLayout::ParameterLayout(const Segmentation& segmentation,
                                  const std::vector<std::size_t>& informative,
                                  const std::vector<double>& step_times_s,
                                  const CalibrationOptions& options)
-    : estimate_tilt(options.estimate_tilt) {
+    : estimate_tilt(options.estimate_tilt), estimate_offset_drift(options.offset_drift_prior_deg_per_h > 0.0) {
   const auto& windows = segmentation.windows;
   const double t_first = windows[informative.front()].t_center_s();
   const double t_last = windows[informative.back()].t_center_s();
@@ -211,6 +215,7 @@ void ParameterLayout::InitialiseFrom(const ParameterLayout& other, const Segment
   bias.constant = other.bias.constant;
   bias.spline = other.bias.spline;
   tilt_rad = other.tilt_rad;
+  offset_drift_rad_per_knot = other.offset_drift_rad_per_knot;
 }
 
 void ParameterLayout::CopyFrom(const ParameterLayout& other) {
@@ -218,6 +223,7 @@ void ParameterLayout::CopyFrom(const ParameterLayout& other) {
   bias.constant = other.bias.constant;
   bias.spline = other.bias.spline;
   tilt_rad = other.tilt_rad;
+  offset_drift_rad_per_knot = other.offset_drift_rad_per_knot;
 }
 
 std::vector<double> ParameterLayout::Flatten() const {
@@ -230,6 +236,7 @@ std::vector<double> ParameterLayout::Flatten() const {
     values.insert(values.end(), block, block + 3);
   }
   if (estimate_tilt) values.push_back(tilt_rad);
+  if (estimate_offset_drift) values.push_back(offset_drift_rad_per_knot);
   return values;
 }
 
@@ -243,6 +250,7 @@ void ParameterLayout::Assign(const std::vector<double>& values) {
     for (int d = 0; d < 3; ++d) block[d] = values[i++];
   }
   if (estimate_tilt) tilt_rad = values[i++];
+  if (estimate_offset_drift) offset_drift_rad_per_knot = values[i++];
 }
 
 }  // namespace shankcal::internal

@@ -48,6 +48,10 @@ struct BiasState {
 // The bias model the options ask for, over all windows (its knots zero).
 BiasState MakeBiasState(const Segmentation& segmentation, const CalibrationOptions& options);
 
+// The 1-sigma of the offset drift's prior (CalibrationOptions::offset_drift_prior_deg_per_h)
+// per knot interval, rad: the scale of ParameterLayout::offset_drift_rad_per_knot.
+double DriftPriorRadPerKnot(const CalibrationOptions& options);
+
 // How one informative window ties into the parameters.
 struct WindowLink {
   std::size_t window = 0;  // index into the segmentation
@@ -89,7 +93,8 @@ class ParameterLayout {
   // The same pieces: take the knots as they are.
   void CopyFrom(const ParameterLayout& other);
 
-  // Offset knots, then bias knots, then the tilt when estimated, flattened (rad, rad/s).
+  // Offset knots, then bias knots, then the tilt and the offset's drift when estimated,
+  // flattened (rad, rad/s).
   std::vector<double> Flatten() const;
   void Assign(const std::vector<double>& values);
 
@@ -108,6 +113,11 @@ class ParameterLayout {
   // else held at 0. The warm starts carry it over.
   bool estimate_tilt = false;
   double tilt_rad = 0.0;
+  // The offset's drift per knot interval, rad: one parameter block shared by every piece
+  // (problems::DriftingRandomWalkPrior), when estimated
+  // (CalibrationOptions::offset_drift_prior_deg_per_h > 0); else held at 0. The warm starts carry it.
+  bool estimate_offset_drift = true;
+  double offset_drift_rad_per_knot = 0.0;
 };
 
 }  // namespace shankcal::internal

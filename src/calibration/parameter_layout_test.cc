@@ -56,9 +56,15 @@ TEST(ParameterLayout, FlattenAndAssignRoundTripEveryKnot) {
   for (std::size_t i = 0; i < values.size(); ++i) values[i] = 0.001 * static_cast<double>(i);
   layout.Assign(values);
   EXPECT_EQ(layout.Flatten(), values);
-  // Offset knots come first: the first piece's first knot, then the bias' last component.
+  // Offset knots come first: the first piece's first knot; then the bias, its last
+  // component just before the drift (estimated by default), which is last.
   EXPECT_DOUBLE_EQ(layout.pieces[0].spline.knots()[0][0], 0.0);
-  EXPECT_DOUBLE_EQ(layout.bias.spline.knots().back().z(), values.back());
+  EXPECT_DOUBLE_EQ(layout.bias.spline.knots().back().z(), values[values.size() - 2]);
+  EXPECT_DOUBLE_EQ(layout.offset_drift_rad_per_knot, values.back());
+
+  options.offset_drift_prior_deg_per_h = 0.0;  // held at zero: not a parameter
+  const ParameterLayout without_drift(f.segmentation, f.informative, {3000.0}, options);
+  EXPECT_EQ(without_drift.Flatten().size(), values.size() - 1);
 }
 
 TEST(ParameterLayout, AStepIsTheJumpBetweenThePiecesAtItsTime) {

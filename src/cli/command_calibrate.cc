@@ -72,6 +72,9 @@ struct CalibrateCommand {
     app.add_flag("--estimate-tilt", options.estimate_tilt,
                  "Estimate the band's tilt about the sensor's x jointly with the offset; the "
                  "leg frame (apply) then uses it (without: reported only)");
+    app.add_option("--offset-drift-prior", options.offset_drift_prior_deg_per_h,
+                   "Zero-mean prior on the offset's drift (one rate for the recording), "
+                   "deg/h; 0 holds it at zero")->capture_default_str();
     app.add_option("--threads", options.threads, "Worker threads")->capture_default_str();
     memory.AddTo(app, "only the samples that the solve reads again (the walking)",
                  "--report (which plots every sample) or --axes auto");
@@ -109,6 +112,9 @@ struct CalibrateCommand {
     if (Given("--min-step")) merged.min_step_deg = given.min_step_deg;
     if (Given("--no-steps")) merged.detect_steps = given.detect_steps;
     if (Given("--estimate-tilt")) merged.estimate_tilt = given.estimate_tilt;
+    if (Given("--offset-drift-prior")) {
+      merged.offset_drift_prior_deg_per_h = given.offset_drift_prior_deg_per_h;
+    }
     merged.threads = given.threads;
     merged.verbose = given.verbose;
     options = merged;

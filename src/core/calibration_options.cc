@@ -49,6 +49,7 @@ void CalibrationOptions::Validate() const {
     }
   }
   RequirePositive(offset_random_walk_deg_sqrt_h, "--offset-random-walk");
+  RequireNonNegative(offset_drift_prior_deg_per_h, "--offset-drift-prior");
   if (bias_model != BiasModel::kConstant && bias_model != BiasModel::kSpline) {
     throw UsageError("--bias-model must be 'constant' or 'spline'");
   }

@@ -113,6 +113,8 @@ const std::vector<RecordedOption>& RecordedOptions() {
       BoolOption("compute_covariance", "CalibrationOptions::compute_covariance",
                  SHANKCAL_FIELD(compute_covariance)),
       BoolOption("estimate_tilt", "--estimate-tilt", SHANKCAL_FIELD(estimate_tilt)),
+      NumberOption("offset_drift_prior_deg_per_h", "--offset-drift-prior",
+                   SHANKCAL_FIELD(offset_drift_prior_deg_per_h)),
   };
   return options;
 }

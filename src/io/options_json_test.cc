@@ -44,6 +44,8 @@ CalibrationOptions EveryOptionOffItsDefault() {
   o.min_informative_windows = 7;
   o.max_reweightings = 11;
   o.compute_covariance = false;
+  o.estimate_tilt = true;
+  o.offset_drift_prior_deg_per_h = 2.0 / 3.0;
   return o;
 }
 
@@ -83,6 +85,8 @@ TEST(RecordedRunJson, EveryOptionThatCanChangeAResultRoundTripsExactly) {
   EXPECT_EQ(read.min_informative_windows, written.min_informative_windows);
   EXPECT_EQ(read.max_reweightings, written.max_reweightings);
   EXPECT_EQ(read.compute_covariance, written.compute_covariance);
+  EXPECT_EQ(read.estimate_tilt, written.estimate_tilt);
+  EXPECT_EQ(read.offset_drift_prior_deg_per_h, written.offset_drift_prior_deg_per_h);
 }
 
 TEST(RecordedRunJson, ThreadsAndVerboseAreNotRecorded) {

@@ -110,7 +110,8 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
       {"min_informative_windows", options.min_informative_windows},
       {"max_reweightings", options.max_reweightings},
       {"compute_covariance", options.compute_covariance},
-      {"estimate_tilt", options.estimate_tilt}};
+      {"estimate_tilt", options.estimate_tilt},
+      {"offset_drift_prior_deg_per_h", options.offset_drift_prior_deg_per_h}};
   out["offset_observable"] = result.offset_observable;
   out["windows"] = {{"total", result.windows.size()},
                     {"rest", result.rest_windows},
@@ -160,6 +161,7 @@ std::string CalibrationJson(const CalibrationResult& result, const CalibrationOp
   }
   out["offset"] = {{"model", "uniform cubic B-spline, one per segment between re-seat steps"},
                    {"knot_spacing_s", options.knot_spacing_s},
+                   {"drift_deg_per_h", result.offset_drift_deg_per_h},
                    {"segments", segments}};
   json steps = json::array();
   for (const ReseatStep& step : result.steps) {

@@ -42,6 +42,34 @@ class RandomWalkPrior : public ceres::SizedCostFunction<Dim, Dim, Dim> {
   double inverse_sigma_;
 };
 
+// A random walk with drift between consecutive knots of a scalar spline:
+//
+//   residual = (x_{j+1} - x_j - delta) / sigma_step,
+//
+// delta the drift per knot interval, one parameter shared by every pair of the recording.
+// A band creeps steadily (about 10 degrees over 14 hours), and a walk without drift is
+// flat where its data end: at a piece's edge the spline then lags a steady creep by about
+// one knot interval, which a step measured between two edges adds to its size (+0.33 deg
+// for a 2 deg ramp over 16 minutes of NCSU s004_02; benchmarks/README.md).
+// Parameters: x_j, x_{j+1}, delta (one double each).
+class DriftingRandomWalkPrior : public ceres::SizedCostFunction<1, 1, 1, 1> {
+ public:
+  explicit DriftingRandomWalkPrior(double sigma_step) : inverse_sigma_(1.0 / sigma_step) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    residuals[0] = inverse_sigma_ * (parameters[1][0] - parameters[0][0] - parameters[2][0]);
+    if (jacobians == nullptr) return true;
+    if (jacobians[0] != nullptr) jacobians[0][0] = -inverse_sigma_;
+    if (jacobians[1] != nullptr) jacobians[1][0] = inverse_sigma_;
+    if (jacobians[2] != nullptr) jacobians[2][0] = -inverse_sigma_;
+    return true;
+  }
+
+ private:
+  double inverse_sigma_;
+};
+
 // The local quadratic model of a window's cost in theta alone, for the covariance:
 //
 //   residual = sqrt(information) (sum_i alpha_i theta_i - theta_window),
