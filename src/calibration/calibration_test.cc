@@ -257,16 +257,21 @@ TEST(Calibrate, StairsInLevelWalkingDoNotDragTheSpline) {
   EXPECT_TRUE(result.steps.empty());
 }
 
-TEST(Calibrate, LocatesAReseatStepInsteadOfSmearingIt) {
+// Ten minutes of walking, a minute's rest with one re-seat in it, ten more minutes: each
+// side's mean offset is then known to about 0.15 degrees.
+GaitScenario ReseatBetweenTwoWalks(double reseat_step_deg, double drift_deg_per_h) {
   GaitScenario scenario;
   scenario.offset_initial_deg = 5.0;
-  scenario.offset_drift_deg_per_h = 0.0;
+  scenario.offset_drift_deg_per_h = drift_deg_per_h;
   scenario.reseat_steps = 1;
-  scenario.reseat_step_deg = 6.0;
-  // Ten minutes a side: each side's mean offset is then known to about 0.15 degrees.
+  scenario.reseat_step_deg = reseat_step_deg;
   scenario.bouts = {Bout(Activity::kWalk, 600), Bout(Activity::kRest, 60),
                     Bout(Activity::kWalk, 600)};
-  const Simulation simulation = SimulateGait(scenario, 5);
+  return scenario;
+}
+
+TEST(Calibrate, LocatesAReseatStepInsteadOfSmearingIt) {
+  const Simulation simulation = SimulateGait(ReseatBetweenTwoWalks(6.0, 0.0), 5);
   const auto& truth = simulation.truth;
   const double true_step_deg = truth.offset_deg.back() - truth.offset_deg.front();
   ASSERT_GT(std::abs(true_step_deg), 2.0);
@@ -288,13 +293,7 @@ TEST(Calibrate, LocatesAReseatStepInsteadOfSmearingIt) {
 // each piece's data end, lags the creep there by about a knot interval, and adds that lag
 // to every step (+0.27 deg on average on these days, the same sign on 5 of 6).
 TEST(Calibrate, AStepInACreepingBandIsMeasuredWithoutTheCreepsLag) {
-  GaitScenario scenario;
-  scenario.offset_initial_deg = 5.0;
-  scenario.offset_drift_deg_per_h = 8.0;
-  scenario.reseat_steps = 1;
-  scenario.reseat_step_deg = 4.0;
-  scenario.bouts = {Bout(Activity::kWalk, 600), Bout(Activity::kRest, 60),
-                    Bout(Activity::kWalk, 600)};
+  const GaitScenario scenario = ReseatBetweenTwoWalks(4.0, 8.0);
   CalibrationOptions without_drift = FastOptions();
   without_drift.offset_drift_prior_deg_per_h = 0.0;
 
@@ -433,12 +432,6 @@ TEST(CalibrationOptions, RefusesBadValuesNamingTheOption) {
   CalibrationOptions huge_bias_knots;
   huge_bias_knots.bias_knot_spacing_s = 1e12;
   EXPECT_TRUE(refused(huge_bias_knots, "--bias-knot-spacing"));
-  CalibrationOptions negative_drift_prior;
-  negative_drift_prior.offset_drift_prior_deg_per_h = -1.0;
-  EXPECT_TRUE(refused(negative_drift_prior, "--offset-drift-prior"));
-  CalibrationOptions no_drift;  // 0 holds the drift at zero: allowed
-  no_drift.offset_drift_prior_deg_per_h = 0.0;
-  EXPECT_NO_THROW(no_drift.Validate());
   CalibrationOptions tiny_window;
   tiny_window.windows.length_s = 1e-300;
   EXPECT_TRUE(refused(tiny_window, "--window"));

@@ -50,6 +50,7 @@ TEST(CalibrationOptions, BoundaryValuesThatAreAllowedValidate) {
   CalibrationOptions options;
   options.consistency_half_span_s = 0.0;
   options.min_motion_deg = 0.0;
+  options.offset_drift_prior_deg_per_h = 0.0;
   options.min_single_axis_score = 0.0;
   options.min_informative_windows = 1;
   options.step_window_count = 5;
@@ -102,6 +103,12 @@ TEST(CalibrationOptions, KnotSpacingIsAtLeastTwoWindows) {
 TEST(CalibrationOptions, OffsetRandomWalkIsPositive) {
   ExpectEachRefused(&CalibrationOptions::offset_random_walk_deg_sqrt_h, kNotPositive,
                     "--offset-random-walk");
+}
+
+// 0 holds the drift at zero.
+TEST(CalibrationOptions, OffsetDriftPriorIsFiniteAndNotNegative) {
+  ExpectEachRefused(&CalibrationOptions::offset_drift_prior_deg_per_h, kNegativeOrNotFinite,
+                    "--offset-drift-prior");
 }
 
 TEST(CalibrationOptions, BiasModelIsConstantOrSpline) {
