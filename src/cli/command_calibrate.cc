@@ -287,9 +287,9 @@ struct CalibrateCommand {
                 input.path.c_str(), (t_end - t_begin) / 3600.0, result.windows.size(),
                 result.informative_windows, result.used_windows, result.rest_windows,
                 result.saturated_windows, result.gap_count);
-    std::printf("offset: %.2f deg at start, %.2f deg at end (sigma %.2f deg)",
+    std::printf("offset: %.2f deg at start, %.2f deg at end (sigma %.2f deg; drift %+.2f deg/h)",
                 result.OffsetDeg(t_begin), result.OffsetDeg(t_end),
-                result.OffsetSigmaDeg(0.5 * (t_begin + t_end)));
+                result.OffsetSigmaDeg(0.5 * (t_begin + t_end)), result.offset_drift_deg_per_h);
     for (const ReseatStep& step : result.steps) {
       std::printf("; re-seat step %+.2f +- %.2f deg at %.0f s (pause %.0f-%.0f s)",
                   step.size_deg, step.sigma_deg, step.t_s, step.pause_begin_s, step.pause_end_s);
