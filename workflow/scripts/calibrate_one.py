@@ -65,6 +65,8 @@ def summarise(calibration_path, offsets_path):
         return row
     row["offset_start_deg"] = windows[0][1]
     row["offset_end_deg"] = windows[-1][1]
+    # The offset's creep, one rate for the recording (already in the spline).
+    row["offset_drift_deg_per_h"] = calibration["offset"].get("drift_deg_per_h", "")
     row["steps"] = len(calibration.get("steps", []))
     for axis, bias, sigma in zip("xyz", calibration["bias_rad_s"],
                                  calibration["bias_sigma_rad_s"]):

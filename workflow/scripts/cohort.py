@@ -13,7 +13,8 @@ import io
 import json
 import os
 
-COLUMNS = (["recording", "status", "hours", "offset_start_deg", "offset_end_deg", "steps"]
+COLUMNS = (["recording", "status", "hours", "offset_start_deg", "offset_end_deg",
+            "offset_drift_deg_per_h", "steps"]
            + [f"bias_{a}_rad_s" for a in "xyz"] + [f"bias_sigma_{a}_rad_s" for a in "xyz"]
            + ["within_5deg_fraction", "sha256", "shankcal_version", "options", "message"])
 # Times above this are taken as Unix times (UTC); below, t = 0 is taken as midnight.

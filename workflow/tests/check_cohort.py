@@ -41,6 +41,9 @@ def main():
             for column in ("offset_start_deg", "offset_end_deg"):
                 if not abs(float(row[column] or "nan") - truth) <= 2.0:
                     errors.append(f"{name}: {column} {row[column]}, simulated {truth}")
+            # Simulated without drift: five minutes under the 10 deg/h prior keep it small.
+            if not abs(float(row["offset_drift_deg_per_h"] or "nan")) <= 5.0:
+                errors.append(f"{name}: offset_drift_deg_per_h {row['offset_drift_deg_per_h']}")
             if not float(row["within_5deg_fraction"] or "nan") >= 0.8:
                 errors.append(f"{name}: within_5deg_fraction {row['within_5deg_fraction']}")
         elif row["offset_start_deg"] or not row["message"]:
