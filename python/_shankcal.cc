@@ -322,6 +322,7 @@ class PyCalibration {
       out["bias_sigma_rad_s"] =
           std::vector<double>(r.bias_sigma_rad_s.data(), r.bias_sigma_rad_s.data() + 3);
       out["bias_source"] = std::vector<std::string>(r.bias_source.begin(), r.bias_source.end());
+      out["offset_drift_deg_per_h"] = r.offset_drift_deg_per_h;
       out["converged"] = r.solver.converged;
       out["reweightings"] = r.solver.reweightings;
     }

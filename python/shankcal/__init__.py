@@ -292,6 +292,13 @@ class Calibration:
         return None if value is None else np.array(value)
 
     @property
+    def offset_drift_deg_per_h(self) -> Optional[float]:
+        """The offset's drift, deg/h: one rate for the recording, estimated with the spline
+        (the option offset_drift_prior_deg_per_h; already in offset_deg). None when read
+        from its file."""
+        return self._summary.get("offset_drift_deg_per_h")
+
+    @property
     def t_begin_s(self) -> float:
         """Start of the span the offset was estimated over, s."""
         return self._summary["t_begin_s"]

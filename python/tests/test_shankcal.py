@@ -161,6 +161,17 @@ def test_a_keyword_option_changes_the_result(day, cal):
     assert json.loads(_json_text(stiff))["options"]["knot_spacing_s"] == 600.0
 
 
+def test_the_offset_drift_is_the_jsons_and_its_prior_a_keyword(day, cal):
+    # The hour is simulated with the default creep, 10 degrees over 14 hours (0.71 deg/h),
+    # and one re-seat.
+    recorded = json.loads(_json_text(cal))
+    assert cal.offset_drift_deg_per_h == recorded["offset"]["drift_deg_per_h"]
+    assert 0.2 <= cal.offset_drift_deg_per_h <= 1.5
+    held = shankcal.calibrate(day["t_s"], day["gyro_rad_s"], offset_drift_prior_deg_per_h=0.0)
+    assert held.offset_drift_deg_per_h == 0.0
+    assert json.loads(_json_text(held))["options"]["offset_drift_prior_deg_per_h"] == 0.0
+
+
 def test_threads_do_not_change_the_result(day, cal):
     one = shankcal.calibrate(day["t_s"], day["gyro_rad_s"], threads=1)
     t = cal.windows["t"].to_numpy()
@@ -434,6 +445,7 @@ def test_calibrate_copies_no_numpy_array_it_need_not(day):
     (shankcal.Calibration.steps, ["deg", " s"]),
     (shankcal.Calibration.windows, ["deg", "rad/s", " s"]),
     (shankcal.Calibration.bias_mean_rad_s, ["rad/s"]),
+    (shankcal.Calibration.offset_drift_deg_per_h, ["deg/h"]),
 ])
 def test_docstrings_give_the_units(member, units):
     doc = member.__doc__ or ""
