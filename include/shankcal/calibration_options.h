@@ -97,8 +97,10 @@ struct CalibrationOptions {
   // (+0.33 deg for a 2 deg ramp over 16 minutes of NCSU walking). The prior is ten times
   // the creep of a day (10 degrees over 14 hours), so that the recording decides wherever
   // it spans enough knots to measure a drift (a 14 h day to about 0.5 deg/h), and a
-  // recording of a few minutes, which cannot, keeps none (a free drift moved the level of
-  // 2-minute HuGaDB recordings by up to 0.5 deg). Default: 10 (README, "Real gait").
+  // recording of a few minutes, which cannot, keeps little (a free drift moved the level of
+  // 2-minute HuGaDB recordings by up to 0.5 deg; under the prior, 5-minute walks with a
+  // constant offset came out 0.03 deg RMS worse than without a drift). Default: 10
+  // (README, "How it works"; benchmarks/README.md, "A drifting random walk").
   double offset_drift_prior_deg_per_h = 10.0;
 
   // Fewest informative windows for the offset to count as observable. Default: 20.
