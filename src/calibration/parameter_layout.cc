@@ -76,7 +76,8 @@ ParameterLayout::ParameterLayout(const Segmentation& segmentation,
                                  const std::vector<std::size_t>& informative,
                                  const std::vector<double>& step_times_s,
                                  const CalibrationOptions& options)
-    : estimate_tilt(options.estimate_tilt), estimate_offset_drift(options.offset_drift_prior_deg_per_h > 0.0) {
+    : estimate_tilt(options.estimate_tilt),
+      estimate_offset_drift(options.offset_drift_prior_deg_per_h > 0.0) {
   const auto& windows = segmentation.windows;
   const double t_first = windows[informative.front()].t_center_s();
   const double t_last = windows[informative.back()].t_center_s();
