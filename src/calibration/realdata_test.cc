@@ -136,6 +136,42 @@ TEST(RealData, InjectedRampStepAndBiasAreRecoveredOnNcsu) {
   EXPECT_LT((b.bias_mean_rad_s - expected_bias).norm(), 0.001);
 }
 
+// A band that creeps steadily does not make a re-seat look larger: a +5 deg step put into
+// NCSU s005_02's 8 s pause at 742-750 s, alone and with a ramp of 4 deg over the recording
+// (0.04 deg of it across the pause). The drifting random walk follows the ramp to each
+// piece's edge; held without drift, each edge lagged it and the step took the lags in.
+// Measured: 5.08 -> 5.20 deg with the drift, 4.97 -> 5.48 without.
+TEST(RealData, ASteadyCreepDoesNotEnlargeAReseatStep) {
+  const std::string path = RealDataPath("ncsu_terrain_s005_02_shin_40hz.csv");
+  SKIP_IF_ABSENT(path);
+  const Recording clean = ReadNcsu(path);
+  const double t0 = clean.t_s.front(), span = clean.t_s.back() - t0, step_t = 746.0;
+  const auto step_size_deg = [&](double ramp_deg, const CalibrationOptions& options) {
+    Recording injected = clean;
+    for (std::size_t k = 0; k < injected.size(); ++k) {
+      const double t = injected.t_s[k];
+      const double d_deg = ramp_deg * (t - t0) / span + (t >= step_t ? 5.0 : 0.0);
+      injected.gyro_rad_s[k] = SensorFromLeg(d_deg * kDegToRad) * clean.gyro_rad_s[k];
+    }
+    const CalibrationResult result = Calibrate(injected, options);
+    for (const ReseatStep& step : result.steps) {
+      if (std::abs(step.t_s - step_t) < 30.0) return step.size_deg;
+    }
+    ADD_FAILURE() << "no step found near " << step_t << " s with a ramp of " << ramp_deg;
+    return 0.0;
+  };
+  const CalibrationOptions drifting;
+  CalibrationOptions without_drift;
+  without_drift.offset_drift_prior_deg_per_h = 0.0;
+  const double ramp_across_pause_deg = 4.0 * 8.0 / span;
+  const double with_drift =
+      step_size_deg(4.0, drifting) - step_size_deg(0.0, drifting) - ramp_across_pause_deg;
+  const double flat =
+      step_size_deg(4.0, without_drift) - step_size_deg(0.0, without_drift) - ramp_across_pause_deg;
+  EXPECT_LT(std::abs(with_drift), 0.25);
+  EXPECT_GT(flat, with_drift + 0.25) << "the ramp's share without the drift " << flat;
+}
+
 TEST(RealData, NcsuStairsUpDoNotMoveTheSpline) {
   for (const char* stem : {"ncsu_terrain_s001_01_shin_40hz", "ncsu_terrain_s002_04_shin_40hz",
                            "ncsu_terrain_s003_02_shin_40hz"}) {
