@@ -2,6 +2,7 @@
 """Real-data benchmark of `shankcal calibrate`: bias, re-seat steps, sigma and stairs.
 
 usage: realdata_benchmark.py SHANKCAL [--realdata DIR] [--out TABLE.md] [--only NAME ...]
+                             [--keep DIR] [--with-variants]
 
 SHANKCAL is the shankcal binary to measure. DIR (default: ../shared/realdata next to the
 repository) holds the shared recordings described in its SOURCES.md. Every recording there
@@ -35,6 +36,8 @@ Per recording (one Markdown table row):
     median over level-walking windows within +-60 s of them, the same for the raw grid,
     and the shift of the level offset when the stairs samples are cut out of the file.
 Then a summary: per target, how many recordings meet it, and the diagnostic 3c.
+--with-variants measures each recording's time-reversed and mirrored copies too
+(realdata_variants.py): other recordings of the same kinds, three times as many.
 
 A calibrate that exits non-zero gives `fail (exit N)` in its cells. Needs numpy
 (Debian: /usr/bin/python3 with python3-numpy).
@@ -667,6 +670,9 @@ def main(argv):
                    help="keep each recording's inputs and outputs in DIR/<name>/")
     p.add_argument("--only", nargs="+", metavar="NAME",
                    help="only the recordings whose file name contains one of these")
+    p.add_argument("--with-variants", action="store_true",
+                   help="also each recording reversed in time and mirrored "
+                        "(realdata_variants.py): other recordings of the same kinds")
     args = p.parse_args(argv)
 
     exe = os.path.abspath(args.shankcal)
@@ -676,6 +682,13 @@ def main(argv):
         p.error(f"{args.realdata}: no such folder")
     version = subprocess.run([exe, "--version"], capture_output=True, text=True).stdout.strip()
 
+    variants_dir, source = None, os.path.abspath(args.realdata)
+    if args.with_variants:
+        variants_dir = tempfile.TemporaryDirectory(prefix="shankcal-variants-")
+        subprocess.run([sys.executable, os.path.join(repo, "benchmarks", "realdata_variants.py"),
+                        variants_dir.name, "--realdata", args.realdata, "--keep-originals"],
+                       check=True, capture_output=True)
+        args.realdata = variants_dir.name
     files = sorted(f for f in os.listdir(args.realdata)
                    if f.endswith(".csv") and not f.endswith(".labels.csv"))
     if args.only:
@@ -707,7 +720,9 @@ def main(argv):
                 rows.append(measure(sc, rec))
         runs, run_s = runs + sc.runs, run_s + sc.seconds
 
-    out = [f"shankcal: `{exe}` ({version}); recordings: `{os.path.abspath(args.realdata)}`", "",
+    described = f"`{source}`" + (", each also reversed in time and mirrored (`_rev`, `_mir`)"
+                                 if args.with_variants else "")
+    out = [f"shankcal: `{exe}` ({version}); recordings: {described}", "",
            table(rows), "", summary(rows)]
     if skipped:
         out += ["", "Skipped: " + "; ".join(f"`{f}` ({why})" for f, why in skipped) + "."]
