@@ -222,9 +222,10 @@ KnotCovariance ComputeKnotCovariance(const ParameterLayout& layout, const Segmen
   result.bout_sigma_rad = std::sqrt(tau2);
 
   // Every parameter of this problem in one array, in a fixed order (the pieces' knots,
-  // the drift, the bouts' offsets): Ceres orders the covariance's columns by the blocks'
-  // addresses, and blocks allocated apart came in an order that moved from run to run,
-  // and with it the last digits of every sigma once the drift ties all knots together.
+  // the drift, the bouts' offsets): Ceres' covariance depends on the blocks' addresses
+  // (the order it keeps them in), and blocks allocated apart lay in an order that moved
+  // from run to run with --threads 2, and with it the last digits of every sigma once the
+  // drift ties all knots together (the layout's own knots had served as the blocks).
   // The problem is linear, so the values do not matter; the knots' are copied all the same.
   std::vector<std::size_t> first_knot_of_piece;
   std::size_t parameter_count = 0;
@@ -238,7 +239,9 @@ KnotCovariance ComputeKnotCovariance(const ParameterLayout& layout, const Segmen
   std::vector<double> parameters(parameter_count, 0.0);
   for (std::size_t p = 0; p < layout.pieces.size(); ++p) {
     const auto& knots = layout.pieces[p].spline.knots();
-    for (std::size_t j = 0; j < knots.size(); ++j) parameters[first_knot_of_piece[p] + j] = knots[j][0];
+    for (std::size_t j = 0; j < knots.size(); ++j) {
+      parameters[first_knot_of_piece[p] + j] = knots[j][0];
+    }
   }
   parameters[drift_index] = layout.offset_drift_rad_per_knot;
   const auto knot = [&](std::size_t piece, std::size_t j) {
