@@ -76,7 +76,8 @@ std::string SummaryList(const ReportData& d) {
                      sigmas.begin() + static_cast<std::ptrdiff_t>(sigmas.size() / 2), sigmas.end());
     html += "<li><b>Offset</b> " + Fixed(r.OffsetDeg(d.t_begin_s), 2) + "\u00b0 at the start, " +
             Fixed(r.OffsetDeg(d.t_end_s), 2) + "\u00b0 at the end; median 1\u03c3 " +
-            Fixed(sigmas[sigmas.size() / 2], 2) + "\u00b0; " + std::to_string(r.steps.size()) +
+            Fixed(sigmas[sigmas.size() / 2], 2) + "\u00b0; drift " +
+            Signed(r.offset_drift_deg_per_h, 2) + "\u00b0/h; " + std::to_string(r.steps.size()) +
             " re-seat step" + (r.steps.size() == 1 ? "" : "s");
     for (const ReseatStep& step : r.steps) {
       html += ", " + Signed(step.size_deg, 2) + "\u00b0 at " + ClockText(step.t_s - d.t_begin_s);

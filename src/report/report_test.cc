@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -203,6 +204,11 @@ TEST(ReportTest, AxesHaveUnitsAndTheRunCanBeReproduced) {
   EXPECT_TRUE(Contains(html, "knot_spacing_s"));
   EXPECT_TRUE(Contains(html, "termination"));
   EXPECT_TRUE(Contains(html, "shankcal_version"));
+  // The offset's drift, as the result has it.
+  const Calibrated& mix = DailyMix();
+  char drift[64];
+  std::snprintf(drift, sizeof drift, "drift %+.2f\u00b0/h", mix.result.offset_drift_deg_per_h);
+  EXPECT_TRUE(Contains(html, drift)) << drift;
   // The bias comes with its uncertainty and where it came from.
   EXPECT_TRUE(Contains(html, "1\u03c3 of its mean as a band"));
   EXPECT_TRUE(Contains(html, "rest window"));
