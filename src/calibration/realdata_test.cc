@@ -259,23 +259,31 @@ Recording WithoutStillCells(const Recording& recording) {
   return cut;
 }
 
-// Issue 11: with rest, the bias within 0.05 deg/s of the still windows' mean, per axis.
-// On NCSU s003_02 (3 still cells) a window swaying at 1.6 deg/s about y had passed as rest
-// and put the bias 0.53 deg/s off; on HuGaDB various_01_10_LS (a single still second) that
-// and the zero-mean prior put it 0.62 deg/s off; on RealWorld's phone, whose bursts were
-// cut as dropouts until stop 31, 0.067 deg/s off.
 // A shared shin recording and its mapping (README, "Bring your own device").
 struct ShinFile {
   const char* file;
   const char* axes;
 };
 
-Recording ReadWithAxes(const std::string& path, const char* axes) {
-  CsvReadOptions read;
-  read.axes = AxisMapping::Parse(axes);
-  return ReadRecordingCsv(path, read);
+// `check` on each of `files`, read with its mapping under a trace of its name; the test is
+// skipped at the first one absent.
+template <typename Check>
+void ForEachShinFile(const std::vector<ShinFile>& files, const Check& check) {
+  for (const ShinFile& c : files) {
+    SCOPED_TRACE(c.file);
+    const std::string path = RealDataPath(c.file);
+    SKIP_IF_ABSENT(path);
+    CsvReadOptions read;
+    read.axes = AxisMapping::Parse(c.axes);
+    check(ReadRecordingCsv(path, read));
+  }
 }
 
+// Issue 11: with rest, the bias within 0.05 deg/s of the still windows' mean, per axis.
+// On NCSU s003_02 (3 still cells) a window swaying at 1.6 deg/s about y had passed as rest
+// and put the bias 0.53 deg/s off; on HuGaDB various_01_10_LS (a single still second) that
+// and the zero-mean prior put it 0.62 deg/s off; on RealWorld's phone, whose bursts were
+// cut as dropouts until stop 31, 0.067 deg/s off.
 TEST(RealData, TheBiasWithRestIsTheStillWindowsMean) {
   const std::vector<ShinFile> files = {{"ncsu_terrain_s001_01_shin_40hz.csv", "-z,y,x"},
                                        {"ncsu_terrain_s003_02_shin_40hz.csv", "-z,y,x"},
@@ -283,11 +291,7 @@ TEST(RealData, TheBiasWithRestIsTheStillWindowsMean) {
                                        {"hugadb_session01_LS.csv", "z,-x,-y"},
                                        {"hugadb_various_01_10_LS.csv", "z,-x,-y"},
                                        {"realworld_s1_shin_walking_50hz.csv", "-z,y,x"}};
-  for (const ShinFile& c : files) {
-    SCOPED_TRACE(c.file);
-    const std::string path = RealDataPath(c.file);
-    SKIP_IF_ABSENT(path);
-    const Recording recording = ReadWithAxes(path, c.axes);
+  ForEachShinFile(files, [](const Recording& recording) {
     const CalibrationResult result = Calibrate(recording, {});
     ASSERT_TRUE(result.offset_observable);
     ASSERT_GT(result.rest_windows, 0u);
@@ -297,7 +301,7 @@ TEST(RealData, TheBiasWithRestIsTheStillWindowsMean) {
       EXPECT_NEAR(result.bias_mean_rad_s[axis], still_mean[axis], 0.05 * kDegToRad)
           << "axis " << axis;
     }
-  }
+  });
 }
 
 // Issue 11: with the rest cut out, the bias within 1 deg/s (norm) and each axis within 3
@@ -309,11 +313,7 @@ TEST(RealData, WithTheRestCutOutQuietPausesGiveTheBias) {
   const std::vector<ShinFile> files = {{"hugadb_session01_LS.csv", "z,-x,-y"},
                                        {"hugadb_various_01_11_LS.csv", "z,-x,-y"},
                                        {"realworld_s1_shin_walking_50hz.csv", "-z,y,x"}};
-  for (const ShinFile& c : files) {
-    SCOPED_TRACE(c.file);
-    const std::string path = RealDataPath(c.file);
-    SKIP_IF_ABSENT(path);
-    const Recording recording = ReadWithAxes(path, c.axes);
+  ForEachShinFile(files, [](const Recording& recording) {
     const Eigen::Vector3d still_mean = StillCellsMean(recording);
     const CalibrationResult result = Calibrate(WithoutStillCells(recording), {});
     ASSERT_TRUE(result.offset_observable);
@@ -325,7 +325,7 @@ TEST(RealData, WithTheRestCutOutQuietPausesGiveTheBias) {
       EXPECT_EQ(result.bias_source[axis], "quiet");
       EXPECT_LT(std::abs(error[axis]), 3.0 * result.bias_sigma_rad_s[axis]) << "axis " << axis;
     }
-  }
+  });
 }
 
 // The leg frame (issue 12, item 5) on every shared shin recording with walking, with the
