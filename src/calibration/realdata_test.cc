@@ -374,5 +374,54 @@ TEST(RealData, TheLegFrameOfEveryShinRecording) {
   }
 }
 
+// The same recording at half its rate (every other sample, as a logger set to 20 Hz
+// instead of 40 would write it) is another recording of the same kind: its offset moves by
+// well under its sigma, and its bias by under its sigma on each axis. Measured over the 18
+// shared recordings (benchmarks/realdata_perturbations.py): offsets by at most 0.33 of
+// their sigma, the bias by at most 0.8 of it (NCSU s003_02, where a fourth rest window
+// joins its three; not among these, which keep their rest).
+TEST(RealData, HalfTheSampleRateMovesTheOffsetByLessThanItsSigma) {
+  const std::vector<ShinFile> files = {{"ncsu_terrain_s001_01_shin_40hz.csv", "-z,y,x"},
+                                       {"ncsu_terrain_s005_03_shin_40hz.csv", "-z,y,x"},
+                                       {"hugadb_session01_RS.csv", "z,-x,-y"},
+                                       {"realworld_s1_shin_walking_50hz.csv", "-z,y,x"}};
+  ForEachShinFile(files, [](const Recording& recording) {
+    Recording half;
+    half.t_origin_ns = recording.t_origin_ns;
+    half.source = recording.source;
+    for (std::size_t k = 0; k < recording.size(); k += 2) {
+      half.t_s.push_back(recording.t_s[k]);
+      half.gyro_rad_s.push_back(recording.Gyro(k));
+      if (recording.has_accel()) half.accel_m_s2.push_back(recording.accel_m_s2[k]);
+    }
+    const CalibrationResult full_rate = Calibrate(recording, {});
+    const CalibrationResult half_rate = Calibrate(half, {});
+    ASSERT_TRUE(full_rate.offset_observable);
+    ASSERT_TRUE(half_rate.offset_observable);
+    // The windows lie on the same grid (from the same first sample): the ones both used.
+    std::map<long long, const WindowEstimate*> full_by_ms;
+    for (const WindowEstimate& w : full_rate.windows) {
+      if (w.used()) full_by_ms[std::llround(w.t_center_s * 1e3)] = &w;
+    }
+    double shift_sum_deg = 0.0, sigma_sum_deg = 0.0;
+    int both = 0;
+    for (const WindowEstimate& w : half_rate.windows) {
+      const auto it = full_by_ms.find(std::llround(w.t_center_s * 1e3));
+      if (!w.used() || it == full_by_ms.end()) continue;
+      shift_sum_deg += w.offset_deg - it->second->offset_deg;
+      sigma_sum_deg += it->second->sigma_deg;
+      ++both;
+    }
+    ASSERT_GT(both, 30);
+    const double shift_deg = shift_sum_deg / both, sigma_deg = sigma_sum_deg / both;
+    EXPECT_LT(std::abs(shift_deg), 0.5 * sigma_deg) << "shift " << shift_deg << " deg";
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_LT(std::abs(half_rate.bias_mean_rad_s[axis] - full_rate.bias_mean_rad_s[axis]),
+                full_rate.bias_sigma_rad_s[axis])
+          << "axis " << axis;
+    }
+  });
+}
+
 }  // namespace
 }  // namespace shankcal
