@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Other recordings of the same kinds: each shared recording reversed in time and mirrored.
 
-usage: realdata_variants.py OUT_DIR [--realdata DIR] [--keep-originals]
+usage: realdata_variants.py OUT_DIR [--realdata DIR] [--keep-originals] [--half-rate]
 
 Writes two copies of every recording in DIR (default ../shared/realdata) into OUT_DIR, in
 the file's own axes and with its own header, named so that realdata_benchmark.py maps them
@@ -15,6 +15,9 @@ as their source (the kind's prefix is kept):
   gyro (an axial vector) det(M) M w. The flexion axis stays the medio-lateral one, and the
   offset theta becomes -theta: a +3 deg step injected into the copy is a -3 deg step
   injected into the original, seen in the mirror.
+- `_half` (with `--half-rate`): every other row, as the same logger set to half its rate
+  would write it (NCSU at 20 Hz, HuGaDB at 30, RealWorld at about 25 with its bursts
+  broken up), labels as they are.
 The medio-lateral axis per kind is SOURCES.md's: file x for NCSU and RealWorld, file y for
 HuGaDB and gaitmap. `--keep-originals` links the originals in too, for one benchmark run
 over all of them:
@@ -64,6 +67,8 @@ def main(argv):
     p.add_argument("--realdata", default=os.path.join(repo, "..", "shared", "realdata"))
     p.add_argument("--keep-originals", action="store_true",
                    help="also link the original recordings into OUT_DIR")
+    p.add_argument("--half-rate", action="store_true",
+                   help="also write _half, every other row of each recording")
     args = p.parse_args(argv)
     if not os.path.isdir(args.realdata):
         p.error(f"{args.realdata}: no such folder")
@@ -111,12 +116,18 @@ def main(argv):
         if labels is not None:
             write_labels(os.path.join(args.out_dir, name + ".labels.csv"), labels)
 
+        if args.half_rate:
+            name = tagged_name(stem, "half")
+            write_csv(os.path.join(args.out_dir, name + ".csv"), header, data[::2], label_column)
+            if labels is not None:
+                write_labels(os.path.join(args.out_dir, name + ".labels.csv"), labels)
+
         if args.keep_originals:
             for path in [source] + ([label_path] if labels is not None else []):
                 link = os.path.join(args.out_dir, os.path.basename(path))
                 if not os.path.exists(link):
                     os.symlink(os.path.abspath(path), link)
-        print(f"{f}: _rev and _mir written", file=sys.stderr)
+        print(f"{f}: _rev, _mir{', _half' if args.half_rate else ''} written", file=sys.stderr)
 
 
 if __name__ == "__main__":
