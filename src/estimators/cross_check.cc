@@ -2,7 +2,7 @@
 #include "estimators/cross_check.h"
 
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 
 #include "core/median.h"
 #include "shankcal/angles.h"
@@ -50,11 +50,14 @@ CrossCheck ComputeCrossCheck(const std::vector<WindowEstimate>& estimates) {
   check.systematic_disagreement =
       std::abs(check.median_difference_deg) > 2.0 || check.within_5deg_fraction < 0.7;
   if (check.systematic_disagreement) {
-    std::ostringstream message;
-    message << "the grid and the calibration disagree systematically: median difference "
-            << check.median_difference_deg << " deg, " << 100.0 * check.within_5deg_fraction
-            << "% of informative windows within 5 deg";
-    check.warning = message.str();
+    // In the summary line's form (+0.23 deg, 89.6%), with the bounds it broke.
+    char message[200];
+    std::snprintf(message, sizeof message,
+                  "the grid and the calibration disagree systematically: median difference "
+                  "%+.2f deg, %.1f%% of informative windows within 5 deg (expected: at most "
+                  "2 deg, at least 70%%)",
+                  check.median_difference_deg, 100.0 * check.within_5deg_fraction);
+    check.warning = message;
   }
   return check;
 }

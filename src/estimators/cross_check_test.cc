@@ -51,6 +51,12 @@ TEST(ComputeCrossCheck, WarnsWhenTheMedianDifferenceExceedsTwoDegrees) {
   const CrossCheck check = ComputeCrossCheck(windows);
   EXPECT_TRUE(check.systematic_disagreement);
   EXPECT_NE(check.warning.find("disagree systematically"), std::string::npos);
+  // The figures as the summary line prints them, and the bounds they broke.
+  EXPECT_NE(check.warning.find("median difference +3.00 deg, 100.0% of informative windows"),
+            std::string::npos)
+      << check.warning;
+  EXPECT_NE(check.warning.find("at most 2 deg, at least 70%"), std::string::npos)
+      << check.warning;
 }
 
 TEST(ComputeCrossCheck, LeavesOutWindowsThatAreNotInformativeOrHaveNoGrid) {
