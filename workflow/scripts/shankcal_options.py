@@ -4,6 +4,7 @@ calibrate options from the workflow's config, and a job's memory and run time.
 Standard library only: it runs in whatever python runs snakemake.
 """
 
+import csv
 import math
 import os
 import shlex
@@ -11,7 +12,7 @@ import shutil
 import subprocess
 
 # Config keys that belong to the workflow, not to `shankcal calibrate`.
-WORKFLOW_KEYS = {"recordings", "results", "shankcal", "threads"}
+WORKFLOW_KEYS = {"recordings", "results", "shankcal", "threads", "manifest"}
 # Options the workflow sets itself for every recording.
 OWNED_OPTIONS = {"out", "offset_csv", "report", "quiet", "verbose"}
 
@@ -54,6 +55,69 @@ def calibrate_options(config):
         else:
             raise ValueError(f"config key '{key}': want one value, got {value!r}")
     return args
+
+
+def read_manifest(path, recordings):
+    """The cohort listed in a manifest CSV: {name: {option key: value}}.
+
+    Its header names a `recording` column (the file's name in the folder `recordings`,
+    with or without `.csv`) and any calibrate options, spelt as config keys (`axes`,
+    `gyro_unit`, `knot_spacing`, ...). A cell gives that recording's value, overriding the
+    config's; an empty cell leaves the config's. Only the listed recordings are calibrated.
+    Raises ValueError naming the manifest's line and column for a row that cannot be
+    right: a recording not in the folder or listed twice, a column the workflow owns.
+    """
+    def fail(line, column, what):
+        where = f"{path}, line {line}" + (f", column {column}" if column else "")
+        raise ValueError(f"manifest: {where}: {what}")
+
+    try:
+        f = open(path, newline="", encoding="utf-8-sig")
+    except OSError as e:
+        raise ValueError(f"manifest={path}: {e.strerror}") from None
+    with f:
+        reader = csv.reader(f)
+        header = [name.strip() for name in next(reader, [])]
+        if "recording" not in header:
+            fail(1, None, f"no 'recording' column (the header is {','.join(header)!r})")
+        for name in header:
+            key = name.replace("-", "_")
+            if not name:
+                fail(1, None, "a column without a name")
+            if header.count(name) > 1:
+                fail(1, name, "named twice")
+            if key in WORKFLOW_KEYS or key in OWNED_OPTIONS:
+                fail(1, name, "the workflow's own setting, not a calibrate option")
+        cohort, first_line = {}, {}
+        for row in reader:
+            line = reader.line_num
+            if not any(cell.strip() for cell in row):
+                continue  # a blank line
+            if len(row) != len(header):
+                fail(line, None, f"{len(row)} fields, the header has {len(header)}")
+            cells = dict(zip(header, (cell.strip() for cell in row)))
+            name = cells.pop("recording")
+            if name.endswith(".csv"):
+                name = name[:-len(".csv")]
+            if not name or "/" in name or name.startswith("."):
+                fail(line, "recording", f"{name!r} is not a file name in {recordings}")
+            if not os.path.isfile(os.path.join(recordings, name + ".csv")):
+                fail(line, "recording", f"{os.path.join(recordings, name + '.csv')} does not exist")
+            if name in cohort:
+                fail(line, "recording", f"{name} is listed on line {first_line[name]} too")
+            first_line[name] = line
+            cohort[name] = {key.replace("-", "_"): value for key, value in cells.items() if value}
+    if not cohort:
+        raise ValueError(f"manifest: {path}: lists no recording")
+    return cohort
+
+
+def recording_options(config, overrides):
+    """calibrate_options of the config with one recording's manifest cells in place of
+    the config's values for the same options (`gyro-unit` and `gyro_unit` are one)."""
+    merged = {k.replace("-", "_"): v for k, v in config.items() if k not in WORKFLOW_KEYS}
+    merged.update(overrides)
+    return calibrate_options(merged)
 
 
 def options_text(args):

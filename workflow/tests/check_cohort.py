@@ -12,7 +12,8 @@ import os
 import re
 import sys
 
-SIMULATED_OFFSET_DEG = {"walk_a": 12.0, "walk_b": -5.0, "walk_c": 30.0}
+# walk_a_turned: walk_a as a device with other axes writes it (test_local.sh).
+SIMULATED_OFFSET_DEG = {"walk_a": 12.0, "walk_b": -5.0, "walk_c": 30.0, "walk_a_turned": 12.0}
 
 
 def main():

@@ -2,9 +2,10 @@
 # The workflow on one machine (CTest: Workflow.Local): three short walks, a corrupt file and
 # one with no walking. Checks the statuses and the table (check_cohort.py), that a second
 # run has nothing to do, that a changed option re-runs every recording, that a solver
-# failure (exit 4) is the status `failed` and does not stop the others, and that a real
-# failure (an option shankcal does not know) fails the run; the Slurm profile's dry run
-# plans every recording. Exit 77 (skipped) without
+# failure (exit 4) is the status `failed` and does not stop the others, that a manifest
+# runs the recordings it lists with their own options (and a wrong row stops the run
+# before any job), and that a real failure (an option shankcal does not know) fails the
+# run; the Slurm profile's dry run plans every recording. Exit 77 (skipped) without
 # snakemake.
 # Usage: test_local.sh SHANKCAL
 set -euo pipefail
@@ -54,6 +55,45 @@ chmod +x fake_shankcal.sh
 run --config recordings=fails results=out_fails shankcal="$PWD/fake_shankcal.sh" \
   > fails.log 2>&1 || { cat fails.log; echo "test_local: exit 4 failed the run"; exit 1; }
 python3 "$here/check_cohort.py" out_fails fails walk_a=ok walk_b=failed
+
+# A manifest lists the recordings to run, each with options of its own: walk_a written by
+# a device whose x is the sensor's z and whose z is its -x needs --axes=-z,y,x, and walk_b
+# none; walk_c, in the folder but not listed, is not run.
+mkdir listed && cp rec/walk_b.csv rec/walk_c.csv listed/
+python3 - rec/walk_a.csv listed/walk_a_turned.csv <<'PY'
+import sys
+lines = open(sys.argv[1]).read().splitlines()
+col = {n: i for i, n in enumerate(lines[0].split(","))}
+out = [lines[0]]
+for line in lines[1:]:
+    f = line.split(",")
+    for x, z in (("gx", "gz"), ("ax", "az")):
+        sensor_x, sensor_z = f[col[x]], f[col[z]]
+        f[col[x]] = sensor_z
+        f[col[z]] = sensor_x[1:] if sensor_x.startswith("-") else "-" + sensor_x
+    out.append(",".join(f))
+open(sys.argv[2], "w").write("\n".join(out) + "\n")
+PY
+printf 'recording,axes,knot_spacing\nwalk_a_turned.csv,"-z,y,x",60\nwalk_b,,\n' > cohort.csv
+run --config recordings=listed results=out_listed shankcal="$shankcal" manifest=cohort.csv \
+  > listed.log 2>&1 || { cat listed.log; echo "test_local: the manifest's run failed"; exit 1; }
+python3 "$here/check_cohort.py" out_listed listed walk_a_turned=ok walk_b=ok
+grep -q -- '--axes=-z,y,x --knot-spacing=60' out_listed/cohort.csv || {
+  cat out_listed/cohort.csv; echo "test_local: cohort.csv does not show walk_a_turned's options"; exit 1; }
+# A changed cell re-runs its recording alone.
+printf 'recording,axes,knot_spacing\nwalk_a_turned.csv,"-z,y,x",90\nwalk_b,,\n' > changed_cohort.csv
+run -n --config recordings=listed results=out_listed shankcal="$shankcal" \
+  manifest=changed_cohort.csv > changed_cell.log 2>&1
+grep -Eq "^calibrate +1 " changed_cell.log || {
+  cat changed_cell.log; echo "test_local: a changed manifest cell does not re-run one recording"; exit 1; }
+# A row that cannot be right stops the run before any job, naming its line and column.
+printf 'recording,axes\nwalk_b,\nwalk_z,\n' > bad_cohort.csv
+if run -n --config recordings=listed results=out_bad_manifest shankcal="$shankcal" \
+     manifest=bad_cohort.csv > bad_manifest.log 2>&1; then
+  cat bad_manifest.log; echo "test_local: a manifest naming a missing file did not fail"; exit 1
+fi
+grep -q "bad_cohort.csv, line 3, column recording: listed/walk_z.csv does not exist" \
+  bad_manifest.log || { cat bad_manifest.log; echo "test_local: the manifest error is unclear"; exit 1; }
 
 mkdir one && cp rec/walk_a.csv one/
 if run --config recordings=one results=out_bad shankcal="$shankcal" no_such_option=1 \
