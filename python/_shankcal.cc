@@ -147,9 +147,29 @@ py::tuple RecordingTuple(Recording&& recording) {
                         HandVectors(std::move(recording.gyro_rad_s)), accel, recording.source);
 }
 
-py::tuple ReadCsv(const std::string& path, const std::string& gyro_unit, const std::string& axes,
-                  int threads, bool keep_accel) {
+// How a file is read, as the CLI's --time-unit, --columns, --rate, --no-header and
+// --nonfinite say it (their messages name those flags): also what a calibration of it
+// records, so that `shankcal apply` and `--options-from` read the file alike.
+CsvReadOptions FileReadOptions(const std::string& gyro_unit, const std::string& axes,
+                               int threads, const std::string& time_unit,
+                               const std::string& columns, double rate_hz, bool header,
+                               const std::string& nonfinite) {
   CsvReadOptions options = ReadOptions(gyro_unit, axes, threads);
+  options.time_unit = ParseTimeUnit(time_unit);
+  options.columns = CsvColumnChoice::Parse(columns);
+  options.rate_hz = rate_hz;
+  options.header = header;
+  options.nonfinite = ParseNonFinitePolicy(nonfinite);
+  options.Validate();
+  return options;
+}
+
+py::tuple ReadCsv(const std::string& path, const std::string& gyro_unit, const std::string& axes,
+                  int threads, bool keep_accel, const std::string& time_unit,
+                  const std::string& columns, double rate_hz, bool header,
+                  const std::string& nonfinite) {
+  CsvReadOptions options =
+      FileReadOptions(gyro_unit, axes, threads, time_unit, columns, rate_hz, header, nonfinite);
   options.keep_accel = keep_accel;
   Recording recording;
   {
@@ -469,18 +489,24 @@ PYBIND11_MODULE(_shankcal, m) {
 
   py::class_<RunInfo>(m, "RunInfo")
       .def(py::init([](std::string input_path, const std::string& gyro_unit,
-                       const std::string& axes, std::string command_line) {
+                       const std::string& axes, std::string command_line,
+                       const std::string& time_unit, const std::string& columns,
+                       double rate_hz, bool header, const std::string& nonfinite) {
              RunInfo run;
              run.input_path = std::move(input_path);
-             run.read = ReadOptions(gyro_unit, axes, 1);
+             run.read = FileReadOptions(gyro_unit, axes, 1, time_unit, columns, rate_hz,
+                                        header, nonfinite);
              run.command_line = std::move(command_line);
              return run;
            }),
-           py::arg("input_path"), py::arg("gyro_unit"), py::arg("axes"), py::arg("command_line"))
+           py::arg("input_path"), py::arg("gyro_unit"), py::arg("axes"), py::arg("command_line"),
+           py::arg("time_unit") = "s", py::arg("columns") = "", py::arg("rate_hz") = 0.0,
+           py::arg("header") = true, py::arg("nonfinite") = "refuse")
       .def_readwrite("command_line", &RunInfo::command_line);
   m.def("option_keywords", &OptionKeywords);
   m.def("read_csv", &ReadCsv, py::arg("path"), py::arg("gyro_unit"), py::arg("axes"),
-        py::arg("threads"), py::arg("keep_accel"));
+        py::arg("threads"), py::arg("keep_accel"), py::arg("time_unit"), py::arg("columns"),
+        py::arg("rate_hz"), py::arg("header"), py::arg("nonfinite"));
   m.def("grid", &Grid, py::arg("name"), py::arg("t_s"), py::arg("gyro"), py::arg("gyro_unit"),
         py::arg("axes"), py::arg("window_s"), py::arg("step_deg"), py::arg("threads"));
   m.def("calibrate", &CalibrateArrays, py::arg("name"), py::arg("t_s"), py::arg("gyro"),

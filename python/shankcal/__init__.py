@@ -55,8 +55,9 @@ class Recording:
     gyro_rad_s: angular rate, rad/s, shape (n, 3), sensor frame.
     accel_m_s2: specific force, m/s^2, shape (n, 3), or None without an accelerometer.
     source: where the samples came from (a path or a scenario name), for messages.
-    gyro_unit, axes: how the file was read ("rad/s", "x,y,z" for data not from a file),
-        which a calibration of it records so that ``shankcal apply`` reads the file alike.
+    gyro_unit, axes, time_unit, columns, rate_hz, header, nonfinite: how the file was read
+        (read_csv's arguments; the defaults for data not from a file), which a calibration
+        of it records so that ``shankcal apply`` reads the file alike.
     """
 
     t_s: np.ndarray
@@ -65,10 +66,17 @@ class Recording:
     source: str = ""
     gyro_unit: str = "rad/s"
     axes: str = "x,y,z"
+    time_unit: str = "s"
+    columns: str = ""
+    rate_hz: Optional[float] = None
+    header: bool = True
+    nonfinite: str = "refuse"
 
 
 def read_csv(path, axes: str = "x,y,z", gyro_unit: str = "rad/s", threads: int = 2,
-             keep_accel: bool = True) -> Recording:
+             keep_accel: bool = True, *, time_unit: str = "s", columns: Optional[str] = None,
+             rate_hz: Optional[float] = None, header: bool = True,
+             nonfinite: str = "refuse") -> Recording:
     """Reads a recording CSV (t,gx,gy,gz[,ax,ay,az]) as ``shankcal calibrate`` does.
 
     axes: the file's axes onto the sensor's with signs, as --axes: "-z,y,x" means
@@ -76,14 +84,28 @@ def read_csv(path, axes: str = "x,y,z", gyro_unit: str = "rad/s", threads: int =
     gyro_unit: unit of gx,gy,gz, "rad/s" or "deg/s"; the Recording is in rad/s.
     threads: threads that parse the file (the result is the same for any count).
     keep_accel: False drops ax,ay,az after checking them (accel_m_s2 is then None).
+    time_unit: unit of the t column, "s", "ms", "us" or "ns", as --time-unit: read
+        exactly (epoch times included), and t_s counts from the first row.
+    columns: which column feeds which field, as --columns: "t=time,gx=3,gy=4,gz=5" (by
+        header name or 1-based number; fields not given: the column of their name).
+    rate_hz: the sample rate, Hz, for a file without a time column, as --rate: row k is
+        at k / rate_hz s.
+    header: False when line 1 is data (--no-header); then give every column by number.
+    nonfinite: rows with NaN or inf in a column used: "refuse" (an InputError naming the
+        line) or "drop" (they leave a gap in t, like a dropout), as --nonfinite.
 
     Returns a Recording: t_s in s, gyro_rad_s in rad/s and accel_m_s2 in m/s^2, sensor
-    frame. Raises InputError naming the file, line and column of the first problem.
+    frame, which records how it was read. Raises InputError naming the file, line and
+    column of the first problem, UsageError for a bad argument (its message names the
+    command line's flag).
     """
     path = os.fspath(path)
-    t_s, gyro_rad_s, accel_m_s2, source = _shankcal.read_csv(path, gyro_unit, axes, threads,
-                                                             keep_accel)
-    return Recording(t_s, gyro_rad_s, accel_m_s2, source, gyro_unit, axes)
+    columns = columns or ""
+    rate = 0.0 if rate_hz is None else float(rate_hz)
+    t_s, gyro_rad_s, accel_m_s2, source = _shankcal.read_csv(
+        path, gyro_unit, axes, threads, keep_accel, time_unit, columns, rate, header, nonfinite)
+    return Recording(t_s, gyro_rad_s, accel_m_s2, source, gyro_unit, axes, time_unit, columns,
+                     rate_hz, header, nonfinite)
 
 
 def _samples(caller, t_s, gyro_rad_s, accel_m_s2, sampling_rate_hz, gyro_unit, axes):
@@ -117,7 +139,10 @@ def _samples(caller, t_s, gyro_rad_s, accel_m_s2, sampling_rate_hz, gyro_unit, a
         recording = t_s
         if gyro_rad_s is not None:
             raise UsageError(f"{caller}: a Recording holds the gyro; give no array beside it")
-        run = _shankcal.RunInfo(recording.source, recording.gyro_unit, recording.axes, "")
+        run = _shankcal.RunInfo(
+            recording.source, recording.gyro_unit, recording.axes, "", recording.time_unit,
+            recording.columns or "", 0.0 if recording.rate_hz is None else recording.rate_hz,
+            recording.header, recording.nonfinite)
         return (recording.source or caller, recording.t_s, recording.gyro_rad_s,
                 recording.accel_m_s2 if accel_m_s2 is None else accel_m_s2, "rad/s", "x,y,z",
                 run)

@@ -122,6 +122,59 @@ def test_axes_and_gyro_unit_read_as_the_cli_reads(tmp_path, day):
                                atol=1e-12)
 
 
+def test_time_unit_columns_rate_and_nonfinite_read_as_the_cli_reads(tmp_path, day):
+    n = 3000
+    t_s, gyro = day["t_s"][:n], day["gyro_rad_s"][:n]
+    # t in ms since 1970 and the columns under other names.
+    logged = tmp_path / "logged.csv"
+    with open(logged, "w") as f:
+        f.write("wz,time_ms,wx,wy\n")
+        for k in range(n):
+            f.write(f"{gyro[k, 2]!r},{1.7e12 + round(t_s[k] * 1e5) / 100:.2f},"
+                    f"{gyro[k, 0]!r},{gyro[k, 1]!r}\n")
+    read = shankcal.read_csv(logged, time_unit="ms", columns="t=time_ms,gx=wx,gy=wy,gz=wz")
+    np.testing.assert_allclose(read.t_s, t_s - t_s[0], rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(read.gyro_rad_s, gyro)
+    assert (read.time_unit, read.columns) == ("ms", "t=time_ms,gx=wx,gy=wy,gz=wz")
+    # No header and no time column: row k is at k / rate_hz.
+    bare = tmp_path / "bare.csv"
+    np.savetxt(bare, gyro, delimiter=",", fmt="%.17g")
+    rated = shankcal.read_csv(bare, header=False, columns="gx=1,gy=2,gz=3", rate_hz=100.0)
+    np.testing.assert_allclose(rated.t_s, np.arange(n) / 100.0, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(rated.gyro_rad_s, gyro)
+    # A NaN row is refused, naming its line, or dropped.
+    lines = day["csv"].read_text().splitlines()[:n + 1]
+    fields = lines[10].split(",")
+    fields[2] = "nan"
+    lines[10] = ",".join(fields)
+    holed = tmp_path / "holed.csv"
+    holed.write_text("\n".join(lines) + "\n")
+    with pytest.raises(shankcal.InputError, match=r"holed\.csv:11: column .gy."):
+        shankcal.read_csv(holed)
+    assert len(shankcal.read_csv(holed, nonfinite="drop").t_s) == n - 1
+    with pytest.raises(shankcal.UsageError, match="time-unit"):
+        shankcal.read_csv(logged, time_unit="hours")
+
+
+def test_a_calibration_records_how_its_file_was_read_for_apply(tmp_path, day):
+    # The day with t in ms since 1970: calibrated from read_csv, the JSON says so, and the
+    # CLI's apply reads the same file with it unprompted.
+    table = pd.read_csv(day["csv"], dtype=str)
+    table["t"] = [f"{1.7e12 + round(float(t) * 1e5) / 100:.2f}" for t in table["t"]]
+    logged = tmp_path / "ms.csv"
+    table.to_csv(logged, index=False)
+    recording = shankcal.read_csv(logged, time_unit="ms")
+    calibration = shankcal.calibrate(recording)
+    calibration.to_json(tmp_path / "ms.json")
+    written = json.loads((tmp_path / "ms.json").read_text())
+    assert written["input"]["time_unit"] == "ms"
+    run_cli("apply", logged, "--calibration", tmp_path / "ms.json", "--out",
+            tmp_path / "leg.csv", "--quiet")
+    applied = read_numbers(tmp_path / "leg.csv")
+    assert len(applied) == len(recording.t_s)
+    np.testing.assert_allclose(applied["t"], recording.t_s, rtol=0, atol=5e-6)
+
+
 def test_python_simulate_is_the_cli_simulate(day):
     recording, truth = shankcal.simulate(hours=1, seed=3, reseat_steps=1)
     # REC.csv holds t to 5 decimals and the gyro to 7.
