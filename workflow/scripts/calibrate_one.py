@@ -68,10 +68,12 @@ def summarise(calibration_path, offsets_path):
     # The offset's creep, one rate for the recording (already in the spline).
     row["offset_drift_deg_per_h"] = calibration["offset"].get("drift_deg_per_h", "")
     row["steps"] = len(calibration.get("steps", []))
-    for axis, bias, sigma in zip("xyz", calibration["bias_rad_s"],
-                                 calibration["bias_sigma_rad_s"]):
+    for axis, bias, sigma, source in zip("xyz", calibration["bias_rad_s"],
+                                         calibration["bias_sigma_rad_s"],
+                                         calibration["bias_source"]):
         row[f"bias_{axis}_rad_s"] = bias
         row[f"bias_sigma_{axis}_rad_s"] = sigma
+        row[f"bias_source_{axis}"] = source
     row["within_5deg_fraction"] = calibration["cross_check"]["within_5deg_fraction"]
     row["message"] = calibration["cross_check"].get("warning", "")
     stride = max(1, -(-len(windows) // MAX_CURVE_POINTS))

@@ -16,6 +16,9 @@ import os
 COLUMNS = (["recording", "status", "hours", "offset_start_deg", "offset_end_deg",
             "offset_drift_deg_per_h", "steps"]
            + [f"bias_{a}_rad_s" for a in "xyz"] + [f"bias_sigma_{a}_rad_s" for a in "xyz"]
+           # What decided each axis' bias: rest, quiet pauses, or only the zero-mean prior
+           # (a recording without rest: its bias is not observed, its sigma says how little).
+           + [f"bias_source_{a}" for a in "xyz"]
            + ["within_5deg_fraction", "sha256", "shankcal_version", "options", "message"])
 # Times above this are taken as Unix times (UTC); below, t = 0 is taken as midnight.
 EPOCH_THRESHOLD_S = 365 * 86400.0

@@ -45,6 +45,10 @@ def main():
             # Simulated without drift: five minutes under the 10 deg/h prior keep it small.
             if not abs(float(row["offset_drift_deg_per_h"] or "nan")) <= 5.0:
                 errors.append(f"{name}: offset_drift_deg_per_h {row['offset_drift_deg_per_h']}")
+            # Five minutes of walking and nothing else: no rest, no quiet pause.
+            sources = [row[f"bias_source_{a}"] for a in "xyz"]
+            if sources != ["prior"] * 3:
+                errors.append(f"{name}: bias_source {sources}, want the prior on every axis")
             if not float(row["within_5deg_fraction"] or "nan") >= 0.8:
                 errors.append(f"{name}: within_5deg_fraction {row['within_5deg_fraction']}")
         elif row["offset_start_deg"] or not row["message"]:
