@@ -317,6 +317,14 @@ class Calibration:
         return None if value is None else np.array(value)
 
     @property
+    def bias_source(self) -> Optional[tuple]:
+        """Per axis, what decided bias_mean_rad_s: "rest" (rest windows), "quiet" (no
+        rest: quiet pauses) or "prior" (neither: the zero-mean prior, unobserved; its
+        sigma says how little is known). None when read from its file."""
+        value = self._summary.get("bias_source")
+        return None if value is None else tuple(value)
+
+    @property
     def offset_drift_deg_per_h(self) -> Optional[float]:
         """The offset's drift, deg/h: one rate for the recording, estimated with the spline
         (the option offset_drift_prior_deg_per_h; already in offset_deg). None when read

@@ -225,6 +225,16 @@ def test_the_offset_drift_is_the_jsons_and_its_prior_a_keyword(day, cal):
     assert json.loads(_json_text(held))["options"]["offset_drift_prior_deg_per_h"] == 0.0
 
 
+def test_the_bias_source_is_the_jsons(day, cal):
+    # The simulated hour of daily life has rest: rest decides every axis.
+    assert cal.bias_source == tuple(json.loads(_json_text(cal))["bias_source"])
+    assert cal.bias_source == ("rest", "rest", "rest")
+    # Five minutes of walking alone (no rest, no quiet pause) leave the prior's zero.
+    walk, _ = shankcal.simulate(SOURCE_DIR / "datasets" / "straight_walk.json", seed=1)
+    assert shankcal.calibrate(walk).bias_source == ("prior",) * 3
+    assert day["cli"].bias_source is None  # read from its file
+
+
 def test_threads_do_not_change_the_result(day, cal):
     one = shankcal.calibrate(day["t_s"], day["gyro_rad_s"], threads=1)
     t = cal.windows["t"].to_numpy()
