@@ -80,11 +80,11 @@ def read_manifest(path, recordings):
         header = [name.strip() for name in next(reader, [])]
         if "recording" not in header:
             fail(1, None, f"no 'recording' column (the header is {','.join(header)!r})")
-        for name in header:
-            key = name.replace("-", "_")
+        keys = [name.replace("-", "_") for name in header]  # gyro-unit is gyro_unit
+        for name, key in zip(header, keys):
             if not name:
                 fail(1, None, "a column without a name")
-            if header.count(name) > 1:
+            if keys.count(key) > 1:
                 fail(1, name, "named twice")
             if key in WORKFLOW_KEYS or key in OWNED_OPTIONS:
                 fail(1, name, "the workflow's own setting, not a calibrate option")
