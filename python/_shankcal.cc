@@ -123,12 +123,12 @@ SampleArrays Samples(const std::string& name, const DoubleArray& t_s, const Doub
   return samples;
 }
 
+// Arrays in `gyro_unit` and the caller's `axes`, read as a file with the defaults would be.
 CsvReadOptions ReadOptions(const std::string& gyro_unit, const std::string& axes, int threads) {
-  CsvReadOptions options;
-  options.gyro_unit = ParseGyroUnit(gyro_unit);
-  options.axes = AxisMapping::Parse(axes);
-  options.threads = threads;
-  return options;
+  CsvReadWords words;
+  words.gyro_unit = gyro_unit;
+  words.axes = axes;
+  return ParseCsvReadOptions(words, threads);
 }
 
 // A recording from arrays in `gyro_unit` and the caller's `axes` (the CSV reader's options,
@@ -147,29 +147,13 @@ py::tuple RecordingTuple(Recording&& recording) {
                         HandVectors(std::move(recording.gyro_rad_s)), accel, recording.source);
 }
 
-// How a file is read, as the CLI's --time-unit, --columns, --rate, --no-header and
-// --nonfinite say it (their messages name those flags): also what a calibration of it
-// records, so that `shankcal apply` and `--options-from` read the file alike.
-CsvReadOptions FileReadOptions(const std::string& gyro_unit, const std::string& axes,
-                               int threads, const std::string& time_unit,
-                               const std::string& columns, double rate_hz, bool header,
-                               const std::string& nonfinite) {
-  CsvReadOptions options = ReadOptions(gyro_unit, axes, threads);
-  options.time_unit = ParseTimeUnit(time_unit);
-  options.columns = CsvColumnChoice::Parse(columns);
-  options.rate_hz = rate_hz;
-  options.header = header;
-  options.nonfinite = ParseNonFinitePolicy(nonfinite);
-  options.Validate();
-  return options;
-}
-
 py::tuple ReadCsv(const std::string& path, const std::string& gyro_unit, const std::string& axes,
                   int threads, bool keep_accel, const std::string& time_unit,
                   const std::string& columns, double rate_hz, bool header,
                   const std::string& nonfinite) {
-  CsvReadOptions options =
-      FileReadOptions(gyro_unit, axes, threads, time_unit, columns, rate_hz, header, nonfinite);
+  // As the CLI's reading flags say it (their messages name those flags).
+  CsvReadOptions options = ParseCsvReadOptions(
+      {gyro_unit, axes, time_unit, columns, rate_hz, header, nonfinite}, threads);
   options.keep_accel = keep_accel;
   Recording recording;
   {
@@ -494,8 +478,9 @@ PYBIND11_MODULE(_shankcal, m) {
                        double rate_hz, bool header, const std::string& nonfinite) {
              RunInfo run;
              run.input_path = std::move(input_path);
-             run.read = FileReadOptions(gyro_unit, axes, 1, time_unit, columns, rate_hz,
-                                        header, nonfinite);
+             // How the file was read, for `shankcal apply` and --options-from.
+             run.read = ParseCsvReadOptions(
+                 {gyro_unit, axes, time_unit, columns, rate_hz, header, nonfinite}, 1);
              run.command_line = std::move(command_line);
              return run;
            }),

@@ -113,6 +113,23 @@ struct CsvReadOptions {
   void Validate() const;
 };
 
+// How a file is read, in the command line's words (--gyro-unit, --axes, --time-unit,
+// --columns, --rate, --no-header's opposite, --nonfinite): for the CLI and the Python
+// package alike.
+struct CsvReadWords {
+  std::string gyro_unit = "rad/s";
+  std::string axes = "x,y,z";
+  std::string time_unit = "s";
+  std::string columns;
+  double rate_hz = 0.0;
+  bool header = true;
+  std::string nonfinite = "refuse";
+};
+
+// Each word parsed as its flag takes it (a UsageError naming the flag), on `threads`
+// threads, then Validate()d.
+CsvReadOptions ParseCsvReadOptions(const CsvReadWords& words, int threads);
+
 // The median sample interval an IMU recording may have (10 kHz to 1 Hz).
 inline constexpr double kMinSampleIntervalS = 1e-4;
 inline constexpr double kMaxSampleIntervalS = 1.0;

@@ -62,17 +62,9 @@ void InputOptions::AddTo(CLI::App& app, const char* defaults_help) {
 }
 
 CsvReadOptions InputOptions::ReadOptions(int threads) const {
-  CsvReadOptions options;
-  options.threads = threads;
-  options.gyro_unit = ParseGyroUnit(gyro_unit);
-  options.axes = AutoAxes() ? AxisMapping() : AxisMapping::Parse(axes);
-  options.time_unit = ParseTimeUnit(time_unit);
-  options.rate_hz = rate_hz;
-  options.columns = CsvColumnChoice::Parse(columns);
-  options.header = !no_header;
-  options.nonfinite = ParseNonFinitePolicy(nonfinite);
-  options.Validate();
-  return options;
+  return ParseCsvReadOptions(
+      {gyro_unit, AutoAxes() ? "x,y,z" : axes, time_unit, columns, rate_hz, !no_header, nonfinite},
+      threads);
 }
 
 CsvReadOptions InputOptions::ReadOptionsOver(const CsvReadOptions& recorded, int threads,

@@ -309,6 +309,43 @@ TEST(GyroUnitTest, UnknownUnitRefused) {
   }
 }
 
+// The command line's words become the reader's options, each as its flag takes it, and a
+// wrong one is refused naming its flag.
+TEST(ParseCsvReadOptions, ReadsEachWordAsItsFlagAndNamesTheFlagItRefuses) {
+  CsvReadWords words;
+  words.gyro_unit = "deg/s";
+  words.axes = "-z,y,x";
+  words.time_unit = "ms";
+  words.columns = "t=time,gx=3";
+  words.header = false;
+  words.nonfinite = "drop";
+  const CsvReadOptions options = ParseCsvReadOptions(words, 3);
+  EXPECT_EQ(options.threads, 3);
+  EXPECT_EQ(options.gyro_unit, GyroUnit::kDegPerSecond);
+  EXPECT_EQ(options.axes.ToString(), "-z,y,x");
+  EXPECT_EQ(options.time_unit, TimeUnit::kMilliseconds);
+  EXPECT_EQ(options.columns.ToString(), "t=time,gx=3");
+  EXPECT_FALSE(options.header);
+  EXPECT_EQ(options.nonfinite, NonFinitePolicy::kDrop);
+  const auto refused_naming = [](CsvReadWords wrong, const std::string& flag) {
+    try {
+      ParseCsvReadOptions(wrong, 1);
+      ADD_FAILURE() << "accepted a wrong " << flag;
+    } catch (const UsageError& error) {
+      EXPECT_TRUE(Contains(error.what(), flag)) << error.what();
+    }
+  };
+  CsvReadWords wrong;
+  wrong.time_unit = "h";
+  refused_naming(wrong, "--time-unit");
+  wrong = {};
+  wrong.nonfinite = "keep";
+  refused_naming(wrong, "--nonfinite");
+  wrong = {};
+  wrong.rate_hz = 0.5;
+  refused_naming(wrong, "--rate");
+}
+
 // ---- real recordings ---------------------------------------------------------------------
 
 std::string RealDataPath(const std::string& file_name) {

@@ -268,6 +268,20 @@ void CsvReadOptions::Validate() const {
   }
 }
 
+CsvReadOptions ParseCsvReadOptions(const CsvReadWords& words, int threads) {
+  CsvReadOptions options;
+  options.threads = threads;
+  options.gyro_unit = ParseGyroUnit(words.gyro_unit);
+  options.axes = AxisMapping::Parse(words.axes);
+  options.time_unit = ParseTimeUnit(words.time_unit);
+  options.rate_hz = words.rate_hz;
+  options.columns = CsvColumnChoice::Parse(words.columns);
+  options.header = words.header;
+  options.nonfinite = ParseNonFinitePolicy(words.nonfinite);
+  options.Validate();
+  return options;
+}
+
 const char* GyroUnitName(GyroUnit unit) {
   return unit == GyroUnit::kDegPerSecond ? "deg/s" : "rad/s";
 }
