@@ -217,8 +217,7 @@ double OffsetObjective(const Recording& recording, const Segmentation& segmentat
   }
   const double sigma_step_rad = options.offset_random_walk_deg_sqrt_h *
                                 std::sqrt(options.knot_spacing_s / 3600.0) * kDegToRad;
-  const double drift_rad_per_knot =
-      result.offset_drift_deg_per_h * kDegToRad * options.knot_spacing_s / 3600.0;
+  const double drift_rad_per_knot = DriftRadPerKnot(result.offset_drift_deg_per_h, options);
   const double drift_prior =
       options.offset_drift_prior_deg_per_h > 0.0
           ? 0.5 * std::pow(drift_rad_per_knot / DriftPriorRadPerKnot(options), 2)
@@ -410,7 +409,7 @@ CalibrationResult CalibrateClassified(const Recording& recording,
     result.steps.push_back(step);
   }
   result.offset_drift_deg_per_h =
-      solve->layout().offset_drift_rad_per_knot * kRadToDeg * 3600.0 / options.knot_spacing_s;
+      internal::DriftDegPerHour(solve->layout().offset_drift_rad_per_knot, options);
   result.bias_constant_rad_s = solve->layout().bias.constant;
   result.bias_spline_rad_s = solve->layout().bias.spline;
 

@@ -68,8 +68,16 @@ BiasState MakeBiasState(const Segmentation& segmentation, const CalibrationOptio
   return bias;
 }
 
+double DriftRadPerKnot(double drift_deg_per_h, const CalibrationOptions& options) {
+  return drift_deg_per_h * kDegToRad * options.knot_spacing_s / 3600.0;
+}
+
+double DriftDegPerHour(double drift_rad_per_knot, const CalibrationOptions& options) {
+  return drift_rad_per_knot * kRadToDeg * 3600.0 / options.knot_spacing_s;
+}
+
 double DriftPriorRadPerKnot(const CalibrationOptions& options) {
-  return options.offset_drift_prior_deg_per_h * kDegToRad * options.knot_spacing_s / 3600.0;
+  return DriftRadPerKnot(options.offset_drift_prior_deg_per_h, options);
 }
 
 ParameterLayout::ParameterLayout(const Segmentation& segmentation,

@@ -48,6 +48,10 @@ struct BiasState {
 // The bias model the options ask for, over all windows (its knots zero).
 BiasState MakeBiasState(const Segmentation& segmentation, const CalibrationOptions& options);
 
+// An offset drift in deg/h as rad per offset knot interval (the unit of
+// ParameterLayout::offset_drift_rad_per_knot), and back.
+double DriftRadPerKnot(double drift_deg_per_h, const CalibrationOptions& options);
+double DriftDegPerHour(double drift_rad_per_knot, const CalibrationOptions& options);
 // The 1-sigma of the offset drift's prior (CalibrationOptions::offset_drift_prior_deg_per_h)
 // per knot interval, rad: the scale of ParameterLayout::offset_drift_rad_per_knot.
 double DriftPriorRadPerKnot(const CalibrationOptions& options);
