@@ -78,19 +78,22 @@ def write_lines(path, lines, line_end="\n"):
             f.write(line + line_end)
 
 
-def copies(lines, work):
-    """(label, csv path, extra calibrate args, compare the bias) for each copy."""
+def copies(source, lines, work, axes):
+    """(label, csv path, calibrate args, compare the bias) for each copy of `source` (its
+    `lines`, written into `work`); `axes` is its documented mapping, which every copy but
+    the last is read with."""
     header, rows = lines[0], lines[1:]
     names = header.split(",")
+    mapping = ["--axes=" + axes]
     out = []
     path = os.path.join(work, "crlf.csv")
     write_lines(path, lines, "\r\n")
-    out.append(("CRLF line ends", path, [], True))
+    out.append(("CRLF line ends", path, mapping, True))
     order = [0] + list(range(len(names) - 1, 0, -1))
     path = os.path.join(work, "reordered.csv")
     write_lines(path, [",".join(names[i] for i in order)] +
                 [",".join(r.split(",")[i] for i in order) for r in rows])
-    out.append(("columns reordered", path, [], True))
+    out.append(("columns reordered", path, mapping, True))
     t_col = names.index("t")
     in_ms = []
     for r in rows:
@@ -100,7 +103,7 @@ def copies(lines, work):
         in_ms.append(",".join(fields))
     path = os.path.join(work, "ms.csv")
     write_lines(path, [header] + in_ms)
-    out.append(("t in ms since 1970", path, ["--time-unit", "ms"], True))
+    out.append(("t in ms since 1970", path, mapping + ["--time-unit", "ms"], True))
     gyro = [names.index(c) for c in ("gx", "gy", "gz")]
     in_deg = []
     for r in rows:
@@ -110,14 +113,17 @@ def copies(lines, work):
         in_deg.append(",".join(fields))
     path = os.path.join(work, "degs.csv")
     write_lines(path, [header] + in_deg)
-    out.append(("gyro in deg/s", path, ["--gyro-unit", "deg/s"], True))
+    out.append(("gyro in deg/s", path, mapping + ["--gyro-unit", "deg/s"], True))
     path = os.path.join(work, "half_rate.csv")
     write_lines(path, [header] + rows[::2])
-    out.append(("every other row", path, [], True))
+    out.append(("every other row", path, mapping, True))
     keep = np.random.default_rng(DROP_SEED).random(len(rows)) >= DROP_SHARE
     path = os.path.join(work, "thinned.csv")
     write_lines(path, [header] + [r for r, k in zip(rows, keep) if k])
-    out.append(("3 % of rows dropped", path, [], True))
+    out.append(("3 % of rows dropped", path, mapping, True))
+    # The file as it is, its mapping found from the data: the bias is in that mapping's
+    # frame, so only the offset compares.
+    out.append(("--axes auto", source, ["--axes", "auto"], False))
     return out
 
 
@@ -156,10 +162,8 @@ def main():
             base_bias = np.degrees(np.array(base_json["bias_rad_s"]))
             base_sigma = np.degrees(np.array(base_json["bias_sigma_rad_s"]))
             base_rest = base_json["windows"]["rest"]
-            runs = copies(lines, work) + [("--axes auto", source, [], False)]
-            for label, path, extra, compare_bias in runs:
-                mapping = ["--axes", "auto"] if label == "--axes auto" else ["--axes=" + axes]
-                got, why = calibrate(exe, path, work, "copy", mapping + extra)
+            for label, path, arguments, compare_bias in copies(source, lines, work, axes):
+                got, why = calibrate(exe, path, work, "copy", arguments)
                 if got is None:
                     table.append(f"| {name[:-4]} | {label} | {why} | | | | |")
                     print(table[-1], flush=True)
