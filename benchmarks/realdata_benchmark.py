@@ -2,7 +2,7 @@
 """Real-data benchmark of `shankcal calibrate`: bias, re-seat steps, sigma and stairs.
 
 usage: realdata_benchmark.py SHANKCAL [--realdata DIR] [--out TABLE.md] [--only NAME ...]
-                             [--keep DIR] [--with-variants]
+                             [--keep DIR] [--with-variants] [--axes MAP] [--labels SCHEME]
 
 SHANKCAL is the shankcal binary to measure. DIR (default: ../shared/realdata next to the
 repository) holds the shared recordings described in its SOURCES.md. Every recording there
@@ -36,6 +36,9 @@ Per recording (one Markdown table row):
     median over level-walking windows within +-60 s of them, the same for the raw grid,
     and the shift of the level offset when the stairs samples are cut out of the file.
 Then a summary: per target, how many recordings meet it, and the diagnostic 3c.
+A recording whose name is not one of the shared kinds (RECORDING_KINDS) is measured with
+the --axes mapping given, else the one `calibrate --axes auto` finds in it (skipped, with
+the reason, when auto finds none), and with --labels' ids if any.
 --with-variants measures each recording's time-reversed and mirrored copies too
 (realdata_variants.py): other recordings of the same kinds, three times as many.
 
@@ -173,6 +176,30 @@ def load_recording(path, kind, axes):
             labels = lab[j, 1].astype(int)
     name = os.path.basename(path)[:-len(".csv")]
     return Recording(name, kind, axes, t, g, a, labels)
+
+
+def recording_kind(exe, path, axes=None, labels=None):
+    """(--axes mapping onto S, label scheme, how the mapping was chosen) for the recording at
+    path. A shared kind (RECORDING_KINDS, by file-name prefix) has its documented mapping and
+    labels. Any other recording takes `axes` when given, else the mapping that
+    `calibrate --axes auto` finds in it, and the label scheme `labels` (None: its labels, if
+    any, are not read). Raises Failure, its text the reason, when auto finds none."""
+    name = os.path.basename(path)
+    for prefix, kind_axes, kind in RECORDING_KINDS:
+        if name.startswith(prefix):
+            return kind_axes, kind, ""
+    if axes:
+        return axes, labels, ", given"
+    with tempfile.TemporaryDirectory(prefix="shankcal-axes-") as d:
+        out = os.path.join(d, "auto.json")
+        r = subprocess.run([exe, "calibrate", path, "--axes", "auto", "--out", out, "--quiet"],
+                           capture_output=True, text=True, timeout=CALIBRATE_TIMEOUT_S)
+        if r.returncode != 0 or not os.path.exists(out):
+            why = (r.stderr.strip().splitlines() or [f"exit {r.returncode}"])[-1]
+            raise Failure(f"not a shared kind, and `--axes auto` found no mapping: {why}")
+        with open(out) as f:
+            found = json.load(f)["input"]["axes"]
+    return found, labels, ", from --axes auto"
 
 
 def cell_index(t, t0):
@@ -673,6 +700,12 @@ def main(argv):
     p.add_argument("--with-variants", action="store_true",
                    help="also each recording reversed in time and mirrored "
                         "(realdata_variants.py): other recordings of the same kinds")
+    p.add_argument("--axes", metavar="MAP",
+                   help="the --axes of every recording whose name is not one of the shared "
+                        "kinds (default: what `calibrate --axes auto` finds in each)")
+    p.add_argument("--labels", choices=sorted(STAIRS_LABELS),
+                   help="the label ids of such recordings (a `label` column or a "
+                        ".labels.csv beside them): NCSU's or HuGaDB's (default: unlabelled)")
     args = p.parse_args(argv)
 
     exe = os.path.abspath(args.shankcal)
@@ -697,17 +730,18 @@ def main(argv):
     start = time.monotonic()
     runs, run_s = 0, 0.0
     for f in files:
-        kind_row = next(((ax, k) for pre, ax, k in RECORDING_KINDS if f.startswith(pre)), None)
-        if kind_row is None:
-            skipped.append((f, "unknown recording (no axis mapping)"))
+        path = os.path.join(args.realdata, f)
+        try:
+            axes, kind, how = recording_kind(exe, path, args.axes, args.labels)
+        except Failure as e:
+            skipped.append((f, str(e)))
             continue
-        axes, kind = kind_row
-        rec = load_recording(os.path.join(args.realdata, f), kind, axes)
+        rec = load_recording(path, kind, axes)
         has_labels = rec.labels is not None and kind in STAIRS_LABELS
         if not has_labels and len(still_cells(rec)[0]) == 0:
             skipped.append((f, "no labels and no still windows"))
             continue
-        print(f"[{time.monotonic() - start:6.1f} s] {rec.name} (--axes={axes})",
+        print(f"[{time.monotonic() - start:6.1f} s] {rec.name} (--axes={axes}{how})",
               file=sys.stderr, flush=True)
         if args.keep:  # the spliced inputs and every output, to look into a row
             d = os.path.join(args.keep, rec.name)
