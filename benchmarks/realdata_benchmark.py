@@ -255,14 +255,30 @@ def cell_labels(rec, t0):
 
 # ----------------------------------------------------------------------------- shankcal
 
+def first_time_s(csv_path):
+    """The t of the first data row of a recording CSV with a header."""
+    with open(csv_path) as f:
+        f.readline()
+        return float(f.readline().split(",")[0])
+
+
 class Calibration:
+    """A calibration's JSON and OFF.csv, its times (the windows' t and the steps' t_s,
+    pause_begin_s, pause_end_s) in the recording's own clock: shankcal writes them from the
+    first sample (the JSON's input.t_origin_ns), which is not 0 where a cut removed the
+    recording's start (part 2's rest) or a file counts from elsewhere."""
+
     def __init__(self, csv_path, cal_json, off_path):
         self.csv_path = csv_path  # the input that was calibrated
         self.json = cal_json
+        origin_s = cal_json["input"]["t_origin_ns"] / 1e9
+        self.steps = [dict(s, **{k: s[k] + origin_s for k in ("t_s", "pause_begin_s",
+                                                             "pause_end_s") if k in s})
+                      for s in cal_json.get("steps", [])]
         with open(off_path, newline="") as f:
             rows = list(csv.DictReader(f))
         num = lambda key: np.array([float(r[key]) if r[key] != "" else np.nan for r in rows])
-        self.t = num("t")
+        self.t = num("t") + origin_s
         self.offset = num("offset_deg")
         self.grid = num("grid_deg")
         self.role = np.array([r["role"] for r in rows])
@@ -312,7 +328,8 @@ class Shankcal:
         out = os.path.join(self.workdir, tag + ".grid.csv")
         self._run(["grid", csv_path, "--out", out])
         data = np.genfromtxt(out, delimiter=",", names=True)
-        return data["t"], data["grid_deg"]
+        # The grid's t counts from the first sample, as the calibration's does.
+        return data["t"] + first_time_s(csv_path), data["grid_deg"]
 
 
 # ----------------------------------------------------------------------------- cells
@@ -535,7 +552,7 @@ def part_step(row, sc, rec, full, still_ids, cells):
         row.put("own_jump", f"{own_jump:+.1f}")
     else:
         row.put("own_jump", "n/a")
-    steps = inj_cal.json.get("steps", [])
+    steps = inj_cal.steps
     if steps:
         nearest = min(steps, key=lambda s: abs(s["t_s"] - t_step))
         inside = lo <= nearest["t_s"] <= hi

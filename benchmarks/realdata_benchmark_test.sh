@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Benchmarks.RealDataOnAnotherDevice: realdata_benchmark.py on a recording that is not
 # one of the shared kinds, as a user's own folder would hold: a simulated half hour (no
-# re-seat of its own) written by a device whose axes are not the sensor frame's
-# (file x = S.z, y = S.y, z = -S.x, that is --axes=-z,y,x). The benchmark must find that
-# mapping with `calibrate --axes auto`, measure the row, and on this easy case meet the
-# bias targets and find the spliced 3 deg step in its pause; with --axes given it must
-# write the same row.
+# re-seat of its own; it starts with 152 s of rest) written by a device whose axes are not
+# the sensor frame's (file x = S.z, y = S.y, z = -S.x, that is --axes=-z,y,x) and whose
+# clock reads 1000 s at the first sample. The benchmark must find that mapping with
+# `calibrate --axes auto`, measure the row, and on this easy case meet the bias targets,
+# keep the offset where it was when the rest (the start among it) is cut out, and find
+# the spliced 3 deg step in its pause; with --axes given it must write the same row.
 #
 # usage: realdata_benchmark_test.sh SHANKCAL
 set -euo pipefail
@@ -18,7 +19,7 @@ python=/usr/bin/python3
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir "$work/recordings"
-"$shankcal" simulate --scenario "$here/../datasets/day_2h.json" --hours 0.5 --seed 4 \
+"$shankcal" simulate --scenario "$here/../datasets/day_2h.json" --hours 0.5 --seed 2 \
   --reseat-steps 0 --out "$work/sim.csv" >/dev/null
 "$python" - "$work/sim.csv" "$work/recordings/mydevice_walk.csv" <<'EOF'
 import sys
@@ -27,6 +28,7 @@ s = np.loadtxt(sys.argv[1], delimiter=",", skiprows=1)
 f = s.copy()
 for first in (1, 4):  # the gyro's and the accelerometer's columns
     f[:, first], f[:, first + 1], f[:, first + 2] = s[:, first + 2], s[:, first + 1], -s[:, first]
+f[:, 0] += 1000.0  # a logger's clock that does not start at 0
 np.savetxt(sys.argv[2], f, fmt="%.7g", delimiter=",", header="t,gx,gy,gz,ax,ay,az", comments="")
 EOF
 
@@ -46,7 +48,8 @@ row=$(grep "^| mydevice_walk |" "$work/auto.md") || fail "no row for the recordi
 met() { grep -F "| $1 |" "$work/auto.md" | awk -F'|' '{gsub(/ /, "", $3); gsub(/ /, "", $4); print $3 "/" $4}'; }
 for target in "1. bias with rest, largest axis <= 0.05 deg/s" \
               "2. bias without rest, norm <= 1 deg/s" \
+              "2. offset shift without rest, abs(median) <= 0.1 deg" \
               "3. step found inside the pause"; do
   [ "$(met "$target")" = "1/1" ] || fail "$target: $(met "$target")"
 done
-echo "ok: mapping found by --axes auto, bias targets met, the spliced step found"
+echo "ok: mapping found by --axes auto, bias and shift targets met, the spliced step found"
