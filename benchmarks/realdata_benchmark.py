@@ -477,6 +477,14 @@ def splice_pause(rec, full, still_ids, cells):
     balanced = (rank >= 0.25 * len(walk_t)) & (rank <= 0.75 * len(walk_t))
     pick = np.argmax(np.where(balanced, gaps, -1.0)) if balanced.any() else np.argmax(gaps)
     t_insert = 0.5 * (walk_t[pick] + walk_t[pick + 1])
+    spliced, begin, end = splice_still_at(rec, still_ids, cells, t_insert)
+    return spliced, begin, end, float(gaps[pick])
+
+
+def splice_still_at(rec, still_ids, cells, t_insert):
+    """12 s of the recording's own still samples (its still cell nearest t_insert,
+    repeated) inserted at t_insert, later times shifted. Returns (recording, pause begin,
+    pause end)."""
     i = int(np.searchsorted(rec.t, t_insert))
     dt = float(np.median(np.diff(rec.t)))
     t0 = rec.t[0]
@@ -491,7 +499,7 @@ def splice_pause(rec, full, still_ids, cells):
     cat = lambda v: None if v is None else np.concatenate([v[:i], v[take], v[i:]])
     spliced = Recording(rec.name, rec.kind, rec.axes, t, cat(rec.g), cat(rec.a),
                         cat(rec.labels))
-    return spliced, t_block[0], t_block[-1], float(gaps[pick])
+    return spliced, t_block[0], t_block[-1]
 
 
 def part_step(row, sc, rec, full, still_ids, cells):
