@@ -7,6 +7,8 @@
 # `calibrate --axes auto`, measure the row, and on this easy case meet the bias targets,
 # keep the offset where it was when the rest (the start among it) is cut out, and find
 # the spliced 3 deg step in its pause; with --axes given it must write the same row.
+# Then realdata_false_steps.py on the same folder: no step in its 5 pauses spliced
+# mid-bout into this step-free recording.
 #
 # usage: realdata_benchmark_test.sh SHANKCAL
 set -euo pipefail
@@ -52,4 +54,8 @@ for target in "1. bias with rest, largest axis <= 0.05 deg/s" \
               "3. step found inside the pause"; do
   [ "$(met "$target")" = "1/1" ] || fail "$target: $(met "$target")"
 done
-echo "ok: mapping found by --axes auto, bias and shift targets met, the spliced step found"
+"$python" "$here/realdata_false_steps.py" "$shankcal" --realdata "$work/recordings" \
+  --out "$work/false.md" >/dev/null 2>&1
+grep -q "^| mydevice_walk | [0-9]* | none | 0 of 5 |" "$work/false.md" \
+  || { cat "$work/false.md"; echo "FAIL: false steps in the spliced pauses"; exit 1; }
+echo "ok: mapping found by --axes auto, bias and shift targets met, the spliced step found, no false step in 5 spliced pauses"

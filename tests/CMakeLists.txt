@@ -58,9 +58,9 @@ add_test(NAME Workflow.Local
   COMMAND bash ${PROJECT_SOURCE_DIR}/workflow/tests/test_local.sh $<TARGET_FILE:shankcal_cli>)
 set_tests_properties(Workflow.Local PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
-# The real-data benchmark (benchmarks/realdata_benchmark.py) on a folder like a user's own:
-# a simulated recording from a device with other axes, its mapping found by --axes auto;
-# skipped (exit 77) without numpy.
+# The real-data benchmarks (benchmarks/realdata_benchmark.py, realdata_false_steps.py) on a
+# folder like a user's own: a simulated recording from a device with other axes, its
+# mapping found by --axes auto; skipped (exit 77) without numpy.
 add_test(NAME Benchmarks.RealDataOnAnotherDevice
   COMMAND bash ${PROJECT_SOURCE_DIR}/benchmarks/realdata_benchmark_test.sh $<TARGET_FILE:shankcal_cli>)
 set_tests_properties(Benchmarks.RealDataOnAnotherDevice PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
