@@ -18,7 +18,10 @@ each side, the jump between the two blocks, measured three ways:
 Reported per recording: the standard deviation of each over the splits (there is no step
 in them, so this is the statistic's own spread on real walking), the detector's own sigma
 for the median's difference (pi/2 s^2 (1/n + 1/n) / c, s = 1.4826 MAD, c from the lag-1
-correlation; StepDetectionOptions), and 3 deg in units of the median's measured spread.
+correlation; StepDetectionOptions), 3 deg in units of the median's measured spread, and
+how the blocks' median optimum follows the azimuth of their mean specific force in the
+sensor's x-z plane (blocks of N every N/2: correlation and slope; a band turned about the
+sensor's y moves both alike, slope 1, while the gait's lean moves the azimuth alone).
 Recordings with fewer than 2 N used windows are listed without figures.
 Needs numpy (Debian: /usr/bin/python3 with python3-numpy).
 """
@@ -38,7 +41,8 @@ BEND_SPAN = 4  # sweep steps either side of the optimum (1 deg) for the curve's 
 
 
 def window_curves(rec, cal, off_rows):
-    """(optimum deg, STL curve) of each used window, in time order, at the window's bias."""
+    """(optimum deg, STL curve, mean specific force or None) of each used window, in time
+    order, at the window's bias."""
     out = []
     for r in off_rows:
         if r["used"] != "1":
@@ -54,8 +58,30 @@ def window_curves(rec, cal, off_rows):
         half_chord = np.sin(rate * dt / 2.0)
         cross = np.linalg.norm(np.cross((w / rate[:, None])[:, None, :], AXES_S[None]), axis=2)
         curve = (2.0 * np.arcsin(np.clip(half_chord[:, None] * cross, 0.0, 1.0))).sum(axis=0)
-        out.append((np.degrees(SWEEP_RAD[np.argmin(curve)]), curve))
+        force = None if rec.a is None else rec.a[i0:i1].mean(axis=0)
+        out.append((np.degrees(SWEEP_RAD[np.argmin(curve)]), curve, force))
     return out
+
+
+def azimuth_tracking(windows, side):
+    """(correlation, slope) of the blocks' median optimum against the azimuth of their mean
+    specific force in the sensor's x-z plane (atan2(x, z), deg), over blocks of `side`
+    windows every side / 2; None without an accelerometer. A band turned about S.y by d
+    moves both by d (slope 1); the gait's lean moves the azimuth alone."""
+    if not windows or windows[0][2] is None:
+        return None
+    optima, azimuths = [], []
+    for start in range(0, len(windows) - side + 1, side // 2):
+        block = windows[start:start + side]
+        force = np.mean([f for _, _, f in block], axis=0)
+        optima.append(np.median([o for o, _, _ in block]))
+        azimuths.append(np.degrees(np.arctan2(force[0], force[2])))
+    if len(optima) < 4:
+        return None
+    optima = np.array(optima)
+    azimuths = np.array(azimuths)
+    azimuths = (azimuths - np.median(azimuths) + 180.0) % 360.0 - 180.0
+    return float(np.corrcoef(optima, azimuths)[0, 1]), float(np.polyfit(azimuths, optima, 1)[0])
 
 
 def bend(curve):
@@ -89,19 +115,20 @@ def measure(exe, path, side):
             import csv
             off_rows = list(csv.DictReader(f))
     windows = window_curves(rec, cal, off_rows)
-    optima = np.array([o for o, _ in windows])
+    optima = np.array([o for o, _, _ in windows])
     jumps = {"median": [], "summed STL": [], "weighted median": []}
     sigmas = []
     for split in range(side, len(windows) - side + 1, 10):
         before, after = windows[split - side:split], windows[split:split + side]
         ob, oa = optima[split - side:split], optima[split:split + side]
         jumps["median"].append(np.median(oa) - np.median(ob))
-        summed = lambda block: np.degrees(SWEEP_RAD[np.argmin(sum(c for _, c in block))])
+        summed = lambda block: np.degrees(SWEEP_RAD[np.argmin(sum(c for _, c, _ in block))])
         jumps["summed STL"].append(summed(after) - summed(before))
-        wmed = lambda block: weighted_median([o for o, _ in block], [bend(c) for _, c in block])
+        wmed = lambda block: weighted_median([o for o, _, _ in block],
+                                             [bend(c) for _, c, _ in block])
         jumps["weighted median"].append(wmed(after) - wmed(before))
         sigmas.append(detector_sigma(ob, oa))
-    return rec.name, len(windows), jumps, sigmas
+    return rec.name, len(windows), jumps, sigmas, azimuth_tracking(windows, side)
 
 
 def main(argv):
@@ -118,21 +145,25 @@ def main(argv):
     lines = [f"Step-free jumps between blocks of {args.side} used windows (shankcal: `{exe}`; "
              f"recordings: `{os.path.abspath(args.realdata)}`), deg", "",
              "| recording | used windows | splits | sd, median | sd, summed STL | "
-             "sd, weighted median | detector's sigma (median over splits) | 3 deg / sd, median |",
-             "|---|---|---|---|---|---|---|---|"]
+             "sd, weighted median | detector's sigma (median over splits) | 3 deg / sd, median | "
+             "blocks' optimum against their force azimuth: corr, slope |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for f in files:
         try:
-            name, n, jumps, sigmas = measure(exe, os.path.join(args.realdata, f), args.side)
+            name, n, jumps, sigmas, tracking = measure(exe, os.path.join(args.realdata, f),
+                                                       args.side)
         except rb.Failure as e:
-            lines.append(f"| {f[:-4]} | {e} | | | | | | |")
+            lines.append(f"| {f[:-4]} | {e} | | | | | | | |")
             continue
         if not sigmas:
-            lines.append(f"| {name} | {n} | 0 (fewer than {2 * args.side}) | | | | | |")
+            lines.append(f"| {name} | {n} | 0 (fewer than {2 * args.side}) | | | | | | |")
             continue
         sd = {k: float(np.std(v)) for k, v in jumps.items()}
         lines.append(f"| {name} | {n} | {len(sigmas)} | {sd['median']:.2f} | "
                      f"{sd['summed STL']:.2f} | {sd['weighted median']:.2f} | "
-                     f"{np.median(sigmas):.2f} | {3.0 / sd['median']:.1f} |")
+                     f"{np.median(sigmas):.2f} | {3.0 / sd['median']:.1f} | " +
+                     ("n/a" if tracking is None else f"{tracking[0]:+.2f}, {tracking[1]:+.2f}") +
+                     " |")
     rb.emit("\n".join(lines) + "\n", args.out)
     return 0
 
