@@ -21,7 +21,8 @@ for the median's difference (pi/2 s^2 (1/n + 1/n) / c, s = 1.4826 MAD, c from th
 correlation; StepDetectionOptions), 3 deg in units of the median's measured spread, and
 how the blocks' median optimum follows the azimuth of their mean specific force in the
 sensor's x-z plane (blocks of N every N/2: correlation and slope; a band turned about the
-sensor's y moves both alike, slope 1, while the gait's lean moves the azimuth alone).
+sensor's y moves both alike, slope 1, while the gait's lean moves the azimuth alone), with
+the azimuth's own spread and that of its difference from the optimum.
 Recordings with fewer than 2 N used windows are listed without figures.
 Needs numpy (Debian: /usr/bin/python3 with python3-numpy).
 """
@@ -64,7 +65,8 @@ def window_curves(rec, cal, off_rows):
 
 
 def azimuth_tracking(windows, side):
-    """(correlation, slope) of the blocks' median optimum against the azimuth of their mean
+    """(correlation, slope, sd of the azimuth, sd of optimum minus azimuth) of the blocks'
+    median optimum against the azimuth of their mean
     specific force in the sensor's x-z plane (atan2(x, z), deg), over blocks of `side`
     windows every side / 2; None without an accelerometer. A band turned about S.y by d
     moves both by d (slope 1); the gait's lean moves the azimuth alone."""
@@ -81,7 +83,8 @@ def azimuth_tracking(windows, side):
     optima = np.array(optima)
     azimuths = np.array(azimuths)
     azimuths = (azimuths - np.median(azimuths) + 180.0) % 360.0 - 180.0
-    return float(np.corrcoef(optima, azimuths)[0, 1]), float(np.polyfit(azimuths, optima, 1)[0])
+    return (float(np.corrcoef(optima, azimuths)[0, 1]), float(np.polyfit(azimuths, optima, 1)[0]),
+            float(np.std(azimuths)), float(np.std(optima - azimuths)))
 
 
 def bend(curve):
@@ -146,7 +149,8 @@ def main(argv):
              f"recordings: `{os.path.abspath(args.realdata)}`), deg", "",
              "| recording | used windows | splits | sd, median | sd, summed STL | "
              "sd, weighted median | detector's sigma (median over splits) | 3 deg / sd, median | "
-             "blocks' optimum against their force azimuth: corr, slope |",
+             "blocks' optimum against their force azimuth: corr, slope; azimuth sd, sd of "
+             "the difference |",
              "|---|---|---|---|---|---|---|---|---|"]
     for f in files:
         try:
@@ -162,7 +166,9 @@ def main(argv):
         lines.append(f"| {name} | {n} | {len(sigmas)} | {sd['median']:.2f} | "
                      f"{sd['summed STL']:.2f} | {sd['weighted median']:.2f} | "
                      f"{np.median(sigmas):.2f} | {3.0 / sd['median']:.1f} | " +
-                     ("n/a" if tracking is None else f"{tracking[0]:+.2f}, {tracking[1]:+.2f}") +
+                     ("n/a" if tracking is None else
+                      f"{tracking[0]:+.2f}, {tracking[1]:+.2f}; {tracking[2]:.2f}, "
+                      f"{tracking[3]:.2f}") +
                      " |")
     rb.emit("\n".join(lines) + "\n", args.out)
     return 0
