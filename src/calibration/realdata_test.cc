@@ -259,14 +259,16 @@ Recording WithoutStillCells(const Recording& recording) {
   return cut;
 }
 
-// A shared shin recording and its mapping (README, "Bring your own device").
+// A shared shin recording and its mapping (README, "Bring your own device"), with the
+// turn of the leg frame that mapping leaves (README's table: RealWorld's z points left).
 struct ShinFile {
   const char* file;
   const char* axes;
+  const char* turn = "none";
 };
 
-// `check` on each of `files`, read with its mapping under a trace of its name; the test is
-// skipped at the first one absent.
+// check(recording, file) on each of `files`, read with its mapping under a trace of its
+// name; the test is skipped at the first one absent.
 template <typename Check>
 void ForEachShinFile(const std::vector<ShinFile>& files, const Check& check) {
   for (const ShinFile& c : files) {
@@ -275,7 +277,7 @@ void ForEachShinFile(const std::vector<ShinFile>& files, const Check& check) {
     SKIP_IF_ABSENT(path);
     CsvReadOptions read;
     read.axes = AxisMapping::Parse(c.axes);
-    check(ReadRecordingCsv(path, read));
+    check(ReadRecordingCsv(path, read), c);
   }
 }
 
@@ -291,7 +293,7 @@ TEST(RealData, TheBiasWithRestIsTheStillWindowsMean) {
                                        {"hugadb_session01_LS.csv", "z,-x,-y"},
                                        {"hugadb_various_01_10_LS.csv", "z,-x,-y"},
                                        {"realworld_s1_shin_walking_50hz.csv", "-z,y,x"}};
-  ForEachShinFile(files, [](const Recording& recording) {
+  ForEachShinFile(files, [](const Recording& recording, const ShinFile&) {
     const CalibrationResult result = Calibrate(recording, {});
     ASSERT_TRUE(result.offset_observable);
     ASSERT_GT(result.rest_windows, 0u);
@@ -313,7 +315,7 @@ TEST(RealData, WithTheRestCutOutQuietPausesGiveTheBias) {
   const std::vector<ShinFile> files = {{"hugadb_session01_LS.csv", "z,-x,-y"},
                                        {"hugadb_various_01_11_LS.csv", "z,-x,-y"},
                                        {"realworld_s1_shin_walking_50hz.csv", "-z,y,x"}};
-  ForEachShinFile(files, [](const Recording& recording) {
+  ForEachShinFile(files, [](const Recording& recording, const ShinFile&) {
     const Eigen::Vector3d still_mean = StillCellsMean(recording);
     const CalibrationResult result = Calibrate(WithoutStillCells(recording), {});
     ASSERT_TRUE(result.offset_observable);
@@ -334,36 +336,26 @@ TEST(RealData, WithTheRestCutOutQuietPausesGiveTheBias) {
 // the others none, HuGaDB's left shins included (its boards sit on the front of each shin
 // with the same axes). The tilt comes out within 20 degrees.
 TEST(RealData, TheLegFrameOfEveryShinRecording) {
-  struct Case {
-    const char* file;
-    const char* axes;
-    const char* turn;
-  };
-  const std::vector<Case> cases = {
-      {"ncsu_terrain_s001_01_shin_40hz.csv", "-z,y,x", "none"},
-      {"ncsu_terrain_s002_04_shin_40hz.csv", "-z,y,x", "none"},
-      {"ncsu_terrain_s003_02_shin_40hz.csv", "-z,y,x", "none"},
-      {"ncsu_terrain_s004_01_shin_40hz.csv", "-z,y,x", "none"},
-      {"ncsu_terrain_s004_02_shin_40hz.csv", "-z,y,x", "none"},
-      {"ncsu_terrain_s005_02_shin_40hz.csv", "-z,y,x", "none"},
-      {"ncsu_terrain_s005_03_shin_40hz.csv", "-z,y,x", "none"},
-      {"hugadb_session01_LS.csv", "z,-x,-y", "none"},
-      {"hugadb_session01_RS.csv", "z,-x,-y", "none"},
-      {"hugadb_various_01_10_LS.csv", "z,-x,-y", "none"},
-      {"hugadb_various_01_10_RS.csv", "z,-x,-y", "none"},
-      {"hugadb_various_01_11_LS.csv", "z,-x,-y", "none"},
-      {"hugadb_various_01_11_RS.csv", "z,-x,-y", "none"},
-      {"hugadb_various_02_00_LS.csv", "z,-x,-y", "none"},
-      {"hugadb_various_02_00_RS.csv", "z,-x,-y", "none"},
+  const std::vector<ShinFile> files = {
+      {"ncsu_terrain_s001_01_shin_40hz.csv", "-z,y,x"},
+      {"ncsu_terrain_s002_04_shin_40hz.csv", "-z,y,x"},
+      {"ncsu_terrain_s003_02_shin_40hz.csv", "-z,y,x"},
+      {"ncsu_terrain_s004_01_shin_40hz.csv", "-z,y,x"},
+      {"ncsu_terrain_s004_02_shin_40hz.csv", "-z,y,x"},
+      {"ncsu_terrain_s005_02_shin_40hz.csv", "-z,y,x"},
+      {"ncsu_terrain_s005_03_shin_40hz.csv", "-z,y,x"},
+      {"hugadb_session01_LS.csv", "z,-x,-y"},
+      {"hugadb_session01_RS.csv", "z,-x,-y"},
+      {"hugadb_various_01_10_LS.csv", "z,-x,-y"},
+      {"hugadb_various_01_10_RS.csv", "z,-x,-y"},
+      {"hugadb_various_01_11_LS.csv", "z,-x,-y"},
+      {"hugadb_various_01_11_RS.csv", "z,-x,-y"},
+      {"hugadb_various_02_00_LS.csv", "z,-x,-y"},
+      {"hugadb_various_02_00_RS.csv", "z,-x,-y"},
       {"realworld_s1_shin_walking_50hz.csv", "-z,y,x", "half turn about y"},
   };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.file);
-    const std::string path = RealDataPath(c.file);
-    SKIP_IF_ABSENT(path);
-    CsvReadOptions read;
-    read.axes = AxisMapping::Parse(c.axes);
-    const CalibrationResult result = Calibrate(ReadRecordingCsv(path, read), {});
+  ForEachShinFile(files, [](const Recording& recording, const ShinFile& c) {
+    const CalibrationResult result = Calibrate(recording, {});
     ASSERT_TRUE(result.offset_observable);
     EXPECT_EQ(result.leg_frame.TurnName(), c.turn);
     EXPECT_TRUE(result.leg_frame.forward_resolved);
@@ -371,7 +363,7 @@ TEST(RealData, TheLegFrameOfEveryShinRecording) {
     EXPECT_TRUE(result.leg_frame.up_resolved);
     EXPECT_EQ(result.leg_frame.gravity_from, "still");
     EXPECT_LT(std::abs(result.tilt.tilt_deg), 20.0);
-  }
+  });
 }
 
 // The same recording at half its rate (every other sample, as a logger set to 20 Hz
@@ -385,7 +377,7 @@ TEST(RealData, HalfTheSampleRateMovesTheOffsetByLessThanItsSigma) {
                                        {"ncsu_terrain_s005_03_shin_40hz.csv", "-z,y,x"},
                                        {"hugadb_session01_RS.csv", "z,-x,-y"},
                                        {"realworld_s1_shin_walking_50hz.csv", "-z,y,x"}};
-  ForEachShinFile(files, [](const Recording& recording) {
+  ForEachShinFile(files, [](const Recording& recording, const ShinFile&) {
     Recording half;
     half.t_origin_ns = recording.t_origin_ns;
     half.source = recording.source;
