@@ -54,9 +54,9 @@ def measure(exe, path, positions, work):
         t_insert = 0.5 * (walk_t[j] + walk_t[j + 1])
         copy, begin, end = rb.splice_still_at(rec, still_ids, cells, t_insert)
         cal = sc.calibrate(copy, f"spliced_{k}")
-        length = end - begin
+        shift = copy.t[-1] - rec.t[-1]  # how far the splice moved the later samples
         # The recording's own steps, moved by the splice where they lie after it.
-        own = [s["t_s"] + (length if s["t_s"] > t_insert else 0.0) for s in full.steps]
+        own = [s["t_s"] + (shift if s["t_s"] > t_insert else 0.0) for s in full.steps]
         inside = [s for s in cal.steps if begin - 1.0 <= s["t_s"] <= end + 1.0]
         elsewhere = [s["t_s"] for s in cal.steps if s not in inside]
         lost = [o for o in own if min((abs(o - t) for t in elsewhere), default=np.inf) > 15.0]

@@ -27,6 +27,7 @@ Recordings with fewer than 2 N used windows are listed without figures.
 Needs numpy (Debian: /usr/bin/python3 with python3-numpy).
 """
 import argparse
+import csv
 import os
 import sys
 import tempfile
@@ -41,7 +42,7 @@ AXES_S = np.stack([np.sin(SWEEP_RAD), np.zeros_like(SWEEP_RAD), np.cos(SWEEP_RAD
 BEND_SPAN = 4  # sweep steps either side of the optimum (1 deg) for the curve's bend
 
 
-def window_curves(rec, cal, off_rows):
+def window_curves(rec, off_rows):
     """(optimum deg, STL curve, mean specific force or None) of each used window, in time
     order, at the window's bias."""
     out = []
@@ -113,11 +114,10 @@ def measure(exe, path, side):
     axes, kind, _ = rb.recording_kind(exe, path)
     rec = rb.load_recording(path, kind, axes)
     with tempfile.TemporaryDirectory(prefix="shankcal-jumps-") as d:
-        cal = rb.Shankcal(exe, d).calibrate(rec, "full")
+        rb.Shankcal(exe, d).calibrate(rec, "full")
         with open(os.path.join(d, "full.off.csv"), newline="") as f:
-            import csv
             off_rows = list(csv.DictReader(f))
-    windows = window_curves(rec, cal, off_rows)
+    windows = window_curves(rec, off_rows)
     optima = np.array([o for o, _, _ in windows])
     jumps = {"median": [], "summed STL": [], "weighted median": []}
     sigmas = []
